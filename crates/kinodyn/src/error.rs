@@ -1,0 +1,118 @@
+//! The crate's one error type. Every variant says what was wrong, where, and
+//! (where one exists) what to do instead.
+
+/// Result alias for kinodyn.
+pub type Result<T, E = Error> = std::result::Result<T, E>;
+
+/// Everything that can go wrong on input the caller gave.
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum Error {
+    /// A model failed validation; `location` names the joint or link and field.
+    #[error("invalid model: {location}: {msg}")]
+    InvalidModel {
+        /// e.g. `link 2 (upper_arm) inertia`.
+        location: String,
+        /// What is wrong with it.
+        msg: String,
+    },
+    /// A quantity such as `"800 mm"` could not be read.
+    #[error("cannot read `{input}`: {msg}")]
+    Quantity {
+        /// The text as given.
+        input: String,
+        /// Why, with the accepted units.
+        msg: String,
+    },
+    /// A model or data file could not be parsed.
+    #[error("{file}{}: {msg}", line.map(|l| format!(":{l}")).unwrap_or_default())]
+    Parse {
+        /// File name (or `<string>`).
+        file: String,
+        /// 1-based line, where known.
+        line: Option<usize>,
+        /// What is wrong.
+        msg: String,
+    },
+    /// A joint vector of the wrong length.
+    #[error("expected {expected} joint values ({names}), got {got}")]
+    JointCount {
+        /// The model's number of joints.
+        expected: usize,
+        /// How many were given.
+        got: usize,
+        /// The joint names, comma separated.
+        names: String,
+    },
+    /// A joint value outside the joint's position limits.
+    #[error("joint {joint} ({name}) = {value} is outside its limits [{min}, {max}] (SI units)")]
+    JointLimit {
+        /// 1-based joint number.
+        joint: usize,
+        /// Joint name.
+        name: String,
+        /// The value (m or rad).
+        value: f64,
+        /// Lower limit.
+        min: f64,
+        /// Upper limit.
+        max: f64,
+    },
+    /// A non-finite number where a finite one is required.
+    #[error("{what} is not finite ({value})")]
+    NotFinite {
+        /// What the number is.
+        what: String,
+        /// The value.
+        value: f64,
+    },
+    /// An IK target no configuration can reach.
+    #[error("target is out of reach by {distance:.6} m: {msg}")]
+    OutOfReach {
+        /// How far outside the reachable set, metres.
+        distance: f64,
+        /// Which condition fails.
+        msg: String,
+    },
+    /// Solutions exist but none is inside the joint limits.
+    #[error("no inverse-kinematics solution within the joint limits: {msg}")]
+    NoSolutionWithinLimits {
+        /// Which branches break which limits.
+        msg: String,
+    },
+    /// The numeric IK solver did not reach the tolerance.
+    #[error(
+        "inverse kinematics did not converge: best residual {residual:.3e} (tolerance {tolerance:.1e}) after {restarts} starts; the target may be unreachable or singular"
+    )]
+    IkNotConverged {
+        /// Smallest residual reached.
+        residual: f64,
+        /// Tolerance asked for.
+        tolerance: f64,
+        /// Configuration with the smallest residual.
+        best_q: Vec<f64>,
+        /// Number of starts tried.
+        restarts: usize,
+    },
+    /// The requested operation does not apply to this model.
+    #[error("{0}")]
+    Unsupported(String),
+    /// An argument is invalid (sizes, names, options).
+    #[error("{0}")]
+    InvalidArgument(String),
+    /// Reading or writing a file failed.
+    #[error("{path}: {source}")]
+    Io {
+        /// The file.
+        path: String,
+        /// The OS error.
+        source: std::io::Error,
+    },
+}
+
+impl Error {
+    /// Shorthand for [`Error::InvalidModel`].
+    pub fn model(location: impl Into<String>, msg: impl Into<String>) -> Self {
+        Error::InvalidModel { location: location.into(), msg: msg.into() }
+    }
+}

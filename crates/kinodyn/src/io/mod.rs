@@ -1,0 +1,1 @@
+//! Model files (placeholder until the TOML reader lands).

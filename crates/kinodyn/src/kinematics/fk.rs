@@ -1,0 +1,83 @@
+//! Forward kinematics: every body, link and tool frame for a joint vector.
+//!
+//! For each joint in tree order (the recursion of Craig 3e sec. 3.6 /
+//! Featherstone, *Rigid Body Dynamics Algorithms*, sec. 4.2):
+//! `t_world_joint = t_world_link[parent] * t_parent_joint`,
+//! `t_world_body = t_world_joint * motion(axis, sign q + offset)`,
+//! `t_world_link = t_world_body * t_joint_link`, and finally
+//! `t_world_tool = t_world_link[tool_link] * t_flange_tool`.
+
+use crate::data::Data;
+use crate::error::{Error, Result};
+use crate::math::{DVec, Vec3};
+use crate::model::{JointKind, Model, TaskCoord};
+use crate::spatial::{Se3, rotation_about};
+
+/// The motion of a joint by `value` (rad or m) about/along the unit `axis`.
+#[inline]
+pub fn joint_motion(kind: JointKind, axis: &Vec3, value: f64) -> Se3 {
+    match kind {
+        JointKind::Revolute => {
+            if *axis == Vec3::z() {
+                Se3::rot_z(value)
+            } else {
+                Se3::from_rotation(rotation_about(axis, value))
+            }
+        }
+        JointKind::Prismatic => Se3::from_translation(axis * value),
+    }
+}
+
+/// Forward kinematics for `q` (length `model.dof()`, SI, the user's variables).
+///
+/// Writes `data.t_world_body`, `data.t_world_link`, `data.axis_world` and
+/// `data.t_world_tool`, and returns the tool pose. Cost O(n).
+///
+/// # Panics
+/// If `q.len() != model.dof()` (call [`Model::check_q`] first on user input).
+pub fn fk<'a>(model: &Model, data: &'a mut Data, q: &[f64]) -> &'a Se3 {
+    assert_eq!(q.len(), model.dof(), "fk: q has the wrong length");
+    let base = *model.t_world_base();
+    for (i, (joint, link)) in model.joints().iter().zip(model.links()).enumerate() {
+        let t_world_parent = match joint.parent {
+            Some(p) => data.t_world_link[p],
+            None => base,
+        };
+        let t_world_joint = &t_world_parent * &joint.t_parent_joint;
+        let motion = joint_motion(joint.kind, &joint.axis, joint.motion_value(q[i]));
+        let t_world_body = &t_world_joint * &motion;
+        data.axis_world[i] = t_world_joint.rotation * joint.axis;
+        data.t_world_link[i] = &t_world_body * &link.t_joint_link;
+        data.t_world_body[i] = t_world_body;
+    }
+    data.t_world_tool = &data.t_world_link[model.tool_link()] * model.t_flange_tool();
+    &data.t_world_tool
+}
+
+/// The value of one task coordinate at the tool pose `t_world_tool`.
+pub fn task_value(coord: &TaskCoord, t_world_tool: &Se3) -> f64 {
+    match coord {
+        TaskCoord::Position(k) => t_world_tool.translation[*k],
+        TaskCoord::Angle { axis, reference, tool_axis } => {
+            let a = t_world_tool.rotation * tool_axis;
+            axis.dot(&reference.cross(&a)).atan2(reference.dot(&a))
+        }
+    }
+}
+
+/// The model's task coordinates at `q` (runs [`fk`]); writes `data.task`.
+///
+/// Errors if the model declares no task space.
+///
+/// # Panics
+/// If `q.len() != model.dof()`.
+pub fn task_coordinates<'a>(model: &Model, data: &'a mut Data, q: &[f64]) -> Result<&'a DVec> {
+    let task = model
+        .task_space()
+        .ok_or_else(|| Error::Unsupported(format!("model `{}` declares no task space", model.name())))?;
+    fk(model, data, q);
+    for (k, e) in task.coords.iter().enumerate() {
+        data.task[k] = task_value(&e.coord, &data.t_world_tool);
+    }
+    Ok(&data.task)
+}

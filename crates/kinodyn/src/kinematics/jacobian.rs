@@ -1,0 +1,168 @@
+//! Geometric and task Jacobians, and the measures derived from them.
+//!
+//! Column `i` of the geometric Jacobian of a point `p` on a body moved by joint
+//! `i` (Spong 2e sec. 4.6; Siciliano et al., *Robotics*, eq 3.30): with `z_i`
+//! the joint axis in the world, `o_i` a point on it and `s_i = +-1` the flip,
+//! - revolute: `[v; w] = s_i [z_i x (p - o_i); z_i]`,
+//! - prismatic: `[v; w] = s_i [z_i; 0]`,
+//!
+//! and zero for joints that do not move the body. Rows are `vx vy vz wx wy wz`
+//! (linear first, as RTB, Pinocchio and MATLAB print them); columns are per
+//! joint in the user's variables, flips included.
+
+use super::ReferenceFrame;
+use super::fk::{fk, task_value};
+use crate::data::Data;
+use crate::error::{Error, Result};
+use crate::math::{DMat, Mat3, Vec3};
+use crate::model::{JointKind, Model, TaskCoord};
+use serde::Serialize;
+
+/// Fills `out` (6 x n) with the Jacobian of the point `p` (world) rigidly
+/// attached to `link`, world axes. Needs `data` from [`fk`].
+fn point_jacobian(model: &Model, data: &Data, link: usize, p: &Vec3, out: &mut DMat) {
+    out.fill(0.0);
+    let mut cur = Some(link);
+    while let Some(i) = cur {
+        let joint = &model.joints()[i];
+        let z = data.axis_world[i] * joint.sign();
+        match joint.kind {
+            JointKind::Revolute => {
+                let v = z.cross(&(p - data.t_world_body[i].translation));
+                for r in 0..3 {
+                    out[(r, i)] = v[r];
+                    out[(r + 3, i)] = z[r];
+                }
+            }
+            JointKind::Prismatic => {
+                for r in 0..3 {
+                    out[(r, i)] = z[r];
+                }
+            }
+        }
+        cur = joint.parent;
+    }
+}
+
+/// Re-expresses a world-axes Jacobian in the axes of a frame with rotation `r_world_frame`.
+fn rotate_to_local(j: &mut DMat, r_world_frame: &Mat3) {
+    let rt = r_world_frame.transpose();
+    for c in 0..j.ncols() {
+        let v = rt * Vec3::new(j[(0, c)], j[(1, c)], j[(2, c)]);
+        let w = rt * Vec3::new(j[(3, c)], j[(4, c)], j[(5, c)]);
+        for r in 0..3 {
+            j[(r, c)] = v[r];
+            j[(r + 3, c)] = w[r];
+        }
+    }
+}
+
+/// Geometric Jacobian of the tool frame at `q`: `[v; w] = J qd` with `v` the
+/// velocity of the tool point. Runs [`fk`]; writes and returns `data.jacobian`
+/// (6 x n). Cost O(n).
+///
+/// # Panics
+/// If `q.len() != model.dof()`.
+pub fn tool_jacobian<'a>(model: &Model, data: &'a mut Data, q: &[f64], frame: ReferenceFrame) -> &'a DMat {
+    fk(model, data, q);
+    let p = data.t_world_tool.translation;
+    let mut j = std::mem::take(&mut data.jacobian);
+    point_jacobian(model, data, model.tool_link(), &p, &mut j);
+    if frame == ReferenceFrame::Local {
+        rotate_to_local(&mut j, &data.t_world_tool.rotation);
+    }
+    data.jacobian = j;
+    &data.jacobian
+}
+
+/// Geometric Jacobian of link frame `link` (0-based) at its origin. Runs
+/// [`fk`]; writes and returns `data.jacobian` (6 x n; zero columns for joints
+/// that do not move the link).
+///
+/// # Panics
+/// If `q.len() != model.dof()` or `link >= model.dof()`.
+pub fn link_jacobian<'a>(
+    model: &Model,
+    data: &'a mut Data,
+    q: &[f64],
+    link: usize,
+    frame: ReferenceFrame,
+) -> &'a DMat {
+    fk(model, data, q);
+    let p = data.t_world_link[link].translation;
+    let mut j = std::mem::take(&mut data.jacobian);
+    point_jacobian(model, data, link, &p, &mut j);
+    if frame == ReferenceFrame::Local {
+        rotate_to_local(&mut j, &data.t_world_link[link].rotation);
+    }
+    data.jacobian = j;
+    &data.jacobian
+}
+
+/// Task Jacobian `d(task)/dq` (the SCARA's eq 16, rows in the model's task
+/// order): a position row is the matching row of the tool Jacobian's linear
+/// part; an angle row about axis `n` is `n^T` times its angular part. Runs
+/// [`tool_jacobian`]; writes `data.task`, `data.jacobian` and returns
+/// `data.task_jacobian`. Errors if the model declares no task space.
+pub fn task_jacobian<'a>(model: &Model, data: &'a mut Data, q: &[f64]) -> Result<&'a DMat> {
+    let task = model
+        .task_space()
+        .ok_or_else(|| Error::Unsupported(format!("model `{}` declares no task space", model.name())))?;
+    tool_jacobian(model, data, q, ReferenceFrame::World);
+    for (k, e) in task.coords.iter().enumerate() {
+        data.task[k] = task_value(&e.coord, &data.t_world_tool);
+        for c in 0..model.dof() {
+            data.task_jacobian[(k, c)] = match &e.coord {
+                TaskCoord::Position(a) => data.jacobian[(*a, c)],
+                TaskCoord::Angle { axis, .. } => {
+                    axis.x * data.jacobian[(3, c)] + axis.y * data.jacobian[(4, c)] + axis.z * data.jacobian[(5, c)]
+                }
+            };
+        }
+    }
+    Ok(&data.task_jacobian)
+}
+
+/// Measures of a Jacobian `J` (m x n), from its singular values.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct JacobianMeasures {
+    /// `det J` where `J` is square, else `None`.
+    pub determinant: Option<f64>,
+    /// Yoshikawa's manipulability `sqrt(det(J J^T))` for `m <= n`; for a tall
+    /// `J` (`m > n`), `sqrt(det(J^T J))`. Both are the product of the singular values.
+    pub manipulability: f64,
+    /// `sigma_max / sigma_min`; `None` when `sigma_min` is 0 (infinitely ill-conditioned).
+    pub condition_number: Option<f64>,
+    /// Smallest singular value.
+    pub min_singular_value: f64,
+    /// Largest singular value.
+    pub max_singular_value: f64,
+    /// `sigma_min <= tolerance * max(1, sigma_max)`.
+    pub singular: bool,
+    /// The tolerance used for `singular`.
+    pub tolerance: f64,
+}
+
+/// Determinant (if square), manipulability, condition number and a
+/// singularity flag of `j`, from its SVD. Allocates (an SVD); not a hot kernel.
+///
+/// Units: a Jacobian mixing lengths and angles (the SCARA's task Jacobian)
+/// has a condition number that depends on the unit of length; kinodyn uses SI.
+pub fn jacobian_measures(j: &DMat, tolerance: f64) -> JacobianMeasures {
+    let sv = j.clone().svd(false, false).singular_values;
+    let k = sv.len();
+    let max = sv.iter().cloned().fold(0.0, f64::max);
+    let min = if k == 0 { 0.0 } else { sv.iter().cloned().fold(f64::INFINITY, f64::min) };
+    let manipulability = sv.iter().product::<f64>();
+    let determinant = (j.nrows() == j.ncols()).then(|| j.determinant() + 0.0);
+    let condition_number = (min > 0.0).then(|| max / min);
+    JacobianMeasures {
+        determinant,
+        manipulability,
+        condition_number,
+        min_singular_value: min,
+        max_singular_value: max,
+        singular: min <= tolerance * max.max(1.0),
+        tolerance,
+    }
+}

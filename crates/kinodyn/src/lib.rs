@@ -1,0 +1,24 @@
+#![doc = include_str!("../README.md")]
+#![warn(missing_docs)]
+
+pub mod data;
+pub mod error;
+pub mod io;
+pub mod kinematics;
+pub mod math;
+pub mod model;
+pub mod spatial;
+pub mod units;
+
+pub use data::Data;
+pub use error::{Error, Result};
+pub use kinematics::ReferenceFrame;
+pub use model::{DhConvention, DhTable, Inertial, Joint, JointKind, Limits, Link, Model, ModelParts};
+pub use spatial::{AngleAxis, Quaternion, Rpy, Se3};
+
+/// The names most programs need: `use kinodyn::prelude::*;`.
+pub mod prelude {
+    pub use crate::kinematics::{fk, task_jacobian, tool_jacobian};
+    pub use crate::math::{DMat, DVec, Mat3, Vec3};
+    pub use crate::{Data, Error, Model, ReferenceFrame, Result, Se3};
+}

@@ -1,0 +1,210 @@
+//! `ModelParts` (the open form of a model) and the validation that turns it
+//! into a [`Model`](super::Model).
+
+use super::{Inertial, Joint, Link, TaskCoord, TaskSpace};
+use crate::error::{Error, Result};
+use crate::math::{Mat3, Vec3};
+use crate::spatial::Se3;
+
+/// Everything a model is made of, with public fields. Fill it in, then call
+/// [`Model::from_parts`](super::Model::from_parts), which validates it.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ModelParts {
+    /// Model name.
+    pub name: String,
+    /// Free-text description.
+    pub description: String,
+    /// Where the parameters come from (a citation).
+    pub source: String,
+    /// Joints in tree order: a joint's parent comes before it.
+    pub joints: Vec<Joint>,
+    /// One link per joint, moved by it.
+    pub links: Vec<Link>,
+    /// Gravity in the world frame, m/s^2.
+    pub gravity: Vec3,
+    /// Base frame in the world frame.
+    pub t_world_base: Se3,
+    /// Tool frame in the flange frame (link frame of `tool_link`).
+    pub t_flange_tool: Se3,
+    /// Index of the link carrying the tool.
+    pub tool_link: usize,
+    /// Optional task-space coordinates.
+    pub task: Option<TaskSpace>,
+}
+
+const ORTHO_TOL: f64 = 1e-9;
+const UNIT_TOL: f64 = 1e-9;
+
+fn finite_vec(v: &Vec3, loc: &str, field: &str) -> Result<()> {
+    if v.iter().all(|x| x.is_finite()) {
+        Ok(())
+    } else {
+        Err(Error::model(loc, format!("{field} has a non-finite entry ({}, {}, {})", v.x, v.y, v.z)))
+    }
+}
+
+fn check_unit(v: &Vec3, loc: &str, field: &str) -> Result<()> {
+    finite_vec(v, loc, field)?;
+    let n = v.norm();
+    if (n - 1.0).abs() > UNIT_TOL {
+        return Err(Error::model(loc, format!("{field} must be a unit vector, its norm is {n}")));
+    }
+    Ok(())
+}
+
+fn check_pose(t: &Se3, loc: &str, field: &str) -> Result<()> {
+    finite_vec(&t.translation, loc, &format!("{field} translation"))?;
+    let r = &t.rotation;
+    if !r.iter().all(|x| x.is_finite()) {
+        return Err(Error::model(loc, format!("{field} rotation has a non-finite entry")));
+    }
+    let err = (r.transpose() * r - Mat3::identity()).abs().max();
+    if err > ORTHO_TOL || r.determinant() <= 0.0 {
+        return Err(Error::model(
+            loc,
+            format!("{field} rotation is not a proper rotation (|R^T R - I| = {err:.2e}, det = {:.6})", r.determinant()),
+        ));
+    }
+    Ok(())
+}
+
+/// Checks mass > 0, finite centre of mass, and an inertia tensor that is
+/// symmetric, positive semi-definite and obeys the triangle inequality of its
+/// principal moments (`I1 <= I2 + I3` for every permutation).
+pub(crate) fn check_inertial(inertial: &Inertial, loc: &str) -> Result<()> {
+    let m = inertial.mass;
+    if !m.is_finite() {
+        return Err(Error::model(loc, format!("mass is not finite ({m})")));
+    }
+    if m <= 0.0 {
+        return Err(Error::model(loc, format!("mass must be > 0 kg, got {m}")));
+    }
+    finite_vec(&inertial.com, loc, "centre of mass")?;
+    let i = &inertial.inertia;
+    if !i.iter().all(|x| x.is_finite()) {
+        return Err(Error::model(loc, "inertia has a non-finite entry"));
+    }
+    let scale = i.abs().max().max(f64::MIN_POSITIVE);
+    let asym = (i - i.transpose()).abs().max();
+    if asym > 1e-12 * scale {
+        return Err(Error::model(loc, format!("inertia is not symmetric (largest |I - I^T| entry {asym:.3e} kg m^2)")));
+    }
+    let eig = i.symmetric_eigenvalues();
+    let tol = 1e-12 * scale;
+    let (e0, e1, e2) = (eig[0], eig[1], eig[2]);
+    let min = e0.min(e1).min(e2);
+    if min < -tol {
+        return Err(Error::model(
+            loc,
+            format!("inertia is not positive semi-definite (principal moment {min:.6e} kg m^2 < 0)"),
+        ));
+    }
+    for (a, b, c) in [(e0, e1, e2), (e1, e0, e2), (e2, e0, e1)] {
+        if a > b + c + tol {
+            return Err(Error::model(
+                loc,
+                format!(
+                    "inertia breaks the triangle inequality: principal moment {a:.6e} > {b:.6e} + {c:.6e} kg m^2 (no rigid body has it)"
+                ),
+            ));
+        }
+    }
+    Ok(())
+}
+
+fn check_task(task: &TaskSpace) -> Result<()> {
+    if task.coords.is_empty() {
+        return Err(Error::model("task space", "declares no coordinates"));
+    }
+    for (k, e) in task.coords.iter().enumerate() {
+        let loc = format!("task coordinate `{}`", e.name);
+        if e.name.trim().is_empty() {
+            return Err(Error::model("task space", format!("coordinate {} has an empty name", k + 1)));
+        }
+        if task.coords[..k].iter().any(|o| o.name == e.name) {
+            return Err(Error::model(loc, "name is used twice"));
+        }
+        if let TaskCoord::Angle { axis, reference, tool_axis } = &e.coord {
+            check_unit(axis, &loc, "axis")?;
+            check_unit(reference, &loc, "reference")?;
+            check_unit(tool_axis, &loc, "tool_axis")?;
+            if axis.dot(reference).abs() > 1e-9 {
+                return Err(Error::model(loc, "reference must be perpendicular to axis"));
+            }
+        }
+    }
+    Ok(())
+}
+
+pub(crate) fn validate(p: &ModelParts) -> Result<()> {
+    if p.name.trim().is_empty() {
+        return Err(Error::model("model", "name is empty"));
+    }
+    if p.joints.is_empty() {
+        return Err(Error::model("model", "has no joints"));
+    }
+    if p.links.len() != p.joints.len() {
+        return Err(Error::model(
+            "model",
+            format!("has {} joints but {} links (one link per joint)", p.joints.len(), p.links.len()),
+        ));
+    }
+    for (i, (j, l)) in p.joints.iter().zip(&p.links).enumerate() {
+        let jl = format!("joint {} ({})", i + 1, j.name);
+        if j.name.trim().is_empty() {
+            return Err(Error::model(format!("joint {}", i + 1), "name is empty"));
+        }
+        if p.joints[..i].iter().any(|o| o.name == j.name) {
+            return Err(Error::model(jl, "name is used by an earlier joint"));
+        }
+        if let Some(parent) = j.parent {
+            if parent >= i {
+                return Err(Error::model(
+                    jl,
+                    format!("parent {} must come before the joint (tree order)", parent + 1),
+                ));
+            }
+        }
+        check_pose(&j.t_parent_joint, &jl, "placement")?;
+        check_unit(&j.axis, &jl, "axis")?;
+        if !j.offset.is_finite() {
+            return Err(Error::model(jl, format!("offset is not finite ({})", j.offset)));
+        }
+        if let Some((lo, hi)) = j.limits.position {
+            if !lo.is_finite() || !hi.is_finite() {
+                return Err(Error::model(jl, format!("position limits [{lo}, {hi}] are not finite")));
+            }
+            if lo > hi {
+                return Err(Error::model(jl, format!("position limits [{lo}, {hi}]: lower is above upper")));
+            }
+        }
+        for (what, v) in [("velocity", j.limits.velocity), ("effort", j.limits.effort)] {
+            if let Some(v) = v {
+                if !(v.is_finite() && v > 0.0) {
+                    return Err(Error::model(jl.clone(), format!("{what} limit must be finite and > 0, got {v}")));
+                }
+            }
+        }
+        let ll = format!("link {} ({})", i + 1, l.name);
+        if l.name.trim().is_empty() {
+            return Err(Error::model(format!("link {}", i + 1), "name is empty"));
+        }
+        if p.links[..i].iter().any(|o| o.name == l.name) {
+            return Err(Error::model(ll, "name is used by an earlier link"));
+        }
+        check_pose(&l.t_joint_link, &ll, "link frame")?;
+        if let Some(inertial) = &l.inertial {
+            check_inertial(inertial, &ll)?;
+        }
+    }
+    finite_vec(&p.gravity, "model", "gravity")?;
+    check_pose(&p.t_world_base, "model", "base transform")?;
+    check_pose(&p.t_flange_tool, "model", "tool transform")?;
+    if p.tool_link >= p.joints.len() {
+        return Err(Error::model("model", format!("tool link {} does not exist", p.tool_link + 1)));
+    }
+    if let Some(task) = &p.task {
+        check_task(task)?;
+    }
+    Ok(())
+}

@@ -1,0 +1,5 @@
+//! kinodyn's integration tests: one binary, one module per area.
+
+mod support;
+
+mod fk;
