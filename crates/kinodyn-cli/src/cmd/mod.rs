@@ -1,0 +1,45 @@
+//! One file per subcommand: resolve arguments, call the library, hand the result to `output`.
+
+mod fk;
+mod ik;
+mod jacobian;
+mod model;
+mod robots;
+
+use crate::cli::{Cli, Command};
+use anyhow::Context;
+
+/// Runs a parsed command line.
+pub fn run(cli: Cli) -> anyhow::Result<()> {
+    match cli.command {
+        Command::Robots(a) => robots::run(&a),
+        Command::Model(a) => model::run(&a),
+        Command::Fk(a) => fk::run(&a),
+        Command::Jacobian(a) => jacobian::run(&a),
+        Command::Ik(a) => ik::run(&a),
+    }
+}
+
+/// Loads `--robot` (a built-in name or a model file).
+pub fn load_robot(spec: &str) -> anyhow::Result<kinodyn::Model> {
+    Ok(kinodyn::io::load_robot(spec)?)
+}
+
+/// Parses `--q` for `model`.
+pub fn parse_q(model: &kinodyn::Model, text: &str) -> anyhow::Result<kinodyn::math::DVec> {
+    kinodyn::io::parse_joint_vector(text, model).with_context(|| "--q")
+}
+
+/// A hint line for common errors, printed under the error.
+pub fn hint(err: &anyhow::Error) -> Option<String> {
+    match err.downcast_ref::<kinodyn::Error>()? {
+        kinodyn::Error::JointCount { names, .. } => Some(format!("give one value per joint, in order: {names}")),
+        kinodyn::Error::OutOfReach { .. } => Some("check the target's units (bare numbers are metres and radians)".into()),
+        kinodyn::Error::IkNotConverged { .. } => {
+            Some("try more starts (--restarts 32), an --initial guess, or a --mask for fewer pose components".into())
+        }
+        kinodyn::Error::NoSolutionWithinLimits { .. } => Some("--ignore-limits shows the solutions anyway".into()),
+        kinodyn::Error::Quantity { .. } => Some("values take units like 800mm, 0.8m, 90deg, 1.57rad; bare numbers are SI".into()),
+        _ => None,
+    }
+}
