@@ -189,3 +189,12 @@ pub struct IkArgs {
     #[command(flatten)]
     pub out: OutputArgs,
 }
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn clap_definition_is_consistent() {
+        use clap::CommandFactory;
+        super::Cli::command().debug_assert();
+    }
+}

@@ -4,3 +4,4 @@ mod support;
 
 mod fk;
 mod jacobian;
+mod model;
