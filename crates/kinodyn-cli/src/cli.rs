@@ -107,6 +107,9 @@ pub struct FkArgs {
     /// Joint values, comma separated, one per joint (e.g. `800mm,0,90deg,100mm`).
     #[arg(long, value_name = "Q", allow_hyphen_values = true)]
     pub q: String,
+    /// Accept joint values outside the model's position limits.
+    #[arg(long)]
+    pub ignore_limits: bool,
     #[command(flatten)]
     pub out: OutputArgs,
 }
@@ -130,6 +133,9 @@ pub struct JacobianArgs {
     /// Joint values, comma separated, one per joint (e.g. `800mm,30deg,90deg,100mm`).
     #[arg(long, value_name = "Q", allow_hyphen_values = true)]
     pub q: String,
+    /// Accept joint values outside the model's position limits.
+    #[arg(long)]
+    pub ignore_limits: bool,
     /// Jacobian of link N's frame (1-based) instead of the tool.
     #[arg(long, value_name = "N")]
     pub link: Option<usize>,

@@ -201,3 +201,10 @@ fn help_examples_work_as_printed() {
     }
     assert!(ran >= 10, "only {ran} examples found");
 }
+
+#[test]
+fn joint_values_outside_the_limits_are_refused_unless_asked() {
+    fails(&["fk", "--q", "2m,0,0,0"], 2, "joint 1 (b1) = 2 is outside its limits [-0.2, 1.5]");
+    let o = kinodyn(&["fk", "--q", "2m,0,0,0", "--ignore-limits"]);
+    assert!(o.status.success());
+}

@@ -11,7 +11,7 @@ use serde_json::{Value, json};
 pub fn run(args: &FkArgs) -> anyhow::Result<()> {
     let model = load_robot(&args.robot.robot)?;
     let q = parse_q(&model, &args.q)?;
-    model.check_q(q.as_slice())?;
+    super::check_q(&model, q.as_slice(), args.ignore_limits)?;
     let mut data = Data::new(&model);
     let task = match model.task_space() {
         Some(_) => Some(task_coordinates(&model, &mut data, q.as_slice())?.clone()),

@@ -13,7 +13,7 @@ const ROWS: [&str; 6] = ["vx", "vy", "vz", "wx", "wy", "wz"];
 pub fn run(args: &JacobianArgs) -> anyhow::Result<()> {
     let model = load_robot(&args.robot.robot)?;
     let q = parse_q(&model, &args.q)?;
-    model.check_q(q.as_slice())?;
+    super::check_q(&model, q.as_slice(), args.ignore_limits)?;
     if !(args.tolerance.is_finite() && args.tolerance >= 0.0) {
         anyhow::bail!("--tolerance must be a finite number >= 0, got {}", args.tolerance);
     }

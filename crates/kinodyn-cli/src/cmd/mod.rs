@@ -30,6 +30,12 @@ pub fn parse_q(model: &kinodyn::Model, text: &str) -> anyhow::Result<kinodyn::ma
     kinodyn::io::parse_joint_vector(text, model).with_context(|| "--q")
 }
 
+/// Checks `q` (finite, and inside the position limits unless `ignore_limits`).
+pub fn check_q(model: &kinodyn::Model, q: &[f64], ignore_limits: bool) -> anyhow::Result<()> {
+    if ignore_limits { model.check_q(q)? } else { model.check_q_limits(q)? }
+    Ok(())
+}
+
 /// A hint line for common errors, printed under the error.
 pub fn hint(err: &anyhow::Error) -> Option<String> {
     match err.downcast_ref::<kinodyn::Error>()? {
@@ -39,6 +45,9 @@ pub fn hint(err: &anyhow::Error) -> Option<String> {
             Some("try more starts (--restarts 32), an --initial guess, or a --mask for fewer pose components".into())
         }
         kinodyn::Error::NoSolutionWithinLimits { .. } => Some("--ignore-limits shows the solutions anyway".into()),
+        kinodyn::Error::JointLimit { .. } => {
+            Some("`kinodyn model` shows the limits; --ignore-limits accepts the value anyway".into())
+        }
         kinodyn::Error::Quantity { .. } => Some("values take units like 800mm, 0.8m, 90deg, 1.57rad; bare numbers are SI".into()),
         _ => None,
     }
