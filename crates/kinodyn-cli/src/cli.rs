@@ -166,7 +166,13 @@ pub struct IkArgs {
     #[command(flatten)]
     pub robot: RobotArg,
     /// Task-space target, `name=value` per task coordinate (e.g. `x=400mm,y=-157.7mm,z=1050mm,phi=90deg`).
-    #[arg(long, value_name = "TASK", allow_hyphen_values = true, conflicts_with = "pose", required_unless_present = "pose")]
+    #[arg(
+        long,
+        value_name = "TASK",
+        allow_hyphen_values = true,
+        conflicts_with = "pose",
+        required_unless_present = "pose"
+    )]
     pub task: Option<String>,
     /// Tool pose target: `x,y,z,roll,pitch,yaw` or `x,y,z,qw,qx,qy,qz` (numeric solver).
     #[arg(long, value_name = "POSE", allow_hyphen_values = true)]

@@ -18,9 +18,17 @@ impl Display {
     /// mm and deg, the report's units, unless `si`.
     pub fn new(si: bool) -> Self {
         if si {
-            Display { length_scale: 1.0, length_unit: "m", degrees: false }
+            Display {
+                length_scale: 1.0,
+                length_unit: "m",
+                degrees: false,
+            }
         } else {
-            Display { length_scale: 1e-3, length_unit: "mm", degrees: true }
+            Display {
+                length_scale: 1e-3,
+                length_unit: "mm",
+                degrees: true,
+            }
         }
     }
     /// A length in the shown unit.
@@ -58,7 +66,11 @@ impl Display {
 /// A number with `decimals` places, never `-0.0000`.
 pub fn num(v: f64, decimals: usize) -> String {
     let s = format!("{v:.decimals$}");
-    if s.starts_with('-') && s[1..].chars().all(|c| c == '0' || c == '.') { s[1..].to_string() } else { s }
+    if s.starts_with('-') && s[1..].chars().all(|c| c == '0' || c == '.') {
+        s[1..].to_string()
+    } else {
+        s
+    }
 }
 
 /// A number in scientific notation, for small residuals.
@@ -75,7 +87,9 @@ pub struct Table {
 impl Table {
     /// A table with a header row.
     pub fn new<S: Into<String>>(header: impl IntoIterator<Item = S>) -> Self {
-        Table { rows: vec![header.into_iter().map(Into::into).collect()] }
+        Table {
+            rows: vec![header.into_iter().map(Into::into).collect()],
+        }
     }
     /// Appends a row.
     pub fn row<S: Into<String>>(&mut self, cells: impl IntoIterator<Item = S>) {
@@ -143,15 +157,29 @@ pub fn print_json(value: &serde_json::Value) -> anyhow::Result<()> {
 /// JSON of a matrix as row-major nested arrays.
 pub fn json_matrix(m: &kinodyn::math::DMat) -> serde_json::Value {
     serde_json::Value::from(
-        (0..m.nrows()).map(|r| (0..m.ncols()).map(|c| m[(r, c)] + 0.0).collect::<Vec<f64>>()).collect::<Vec<_>>(),
+        (0..m.nrows())
+            .map(|r| {
+                (0..m.ncols())
+                    .map(|c| m[(r, c)] + 0.0)
+                    .collect::<Vec<f64>>()
+            })
+            .collect::<Vec<_>>(),
     )
 }
 
 /// A matrix as an aligned block with row and column labels.
-pub fn matrix_table(m: &kinodyn::math::DMat, rows: &[String], cols: &[String], decimals: usize) -> String {
+pub fn matrix_table(
+    m: &kinodyn::math::DMat,
+    rows: &[String],
+    cols: &[String],
+    decimals: usize,
+) -> String {
     let mut t = Table::new(std::iter::once(String::new()).chain(cols.iter().cloned()));
     for r in 0..m.nrows() {
-        t.row(std::iter::once(rows[r].clone()).chain((0..m.ncols()).map(|c| num(m[(r, c)], decimals))));
+        t.row(
+            std::iter::once(rows[r].clone())
+                .chain((0..m.ncols()).map(|c| num(m[(r, c)], decimals))),
+        );
     }
     t.render()
 }

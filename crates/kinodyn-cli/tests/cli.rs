@@ -5,7 +5,11 @@ use std::path::Path;
 use std::process::{Command, Output};
 
 fn kinodyn_in(dir: &Path, args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_kinodyn")).args(args).current_dir(dir).output().expect("binary runs")
+    Command::new(env!("CARGO_BIN_EXE_kinodyn"))
+        .args(args)
+        .current_dir(dir)
+        .output()
+        .expect("binary runs")
 }
 
 fn kinodyn(args: &[&str]) -> Output {
@@ -32,10 +36,19 @@ fn fails(args: &[&str], code: i32, message: &str) -> String {
     let err = stderr(&o);
     assert_eq!(o.status.code(), Some(code), "{args:?}: {err}");
     assert!(err.starts_with("error: "), "{args:?}: {err}");
-    assert!(err.contains(message), "{args:?}: expected `{message}` in\n{err}");
-    assert!(!err.contains("panicked") && !err.contains("stack backtrace"), "{err}");
+    assert!(
+        err.contains(message),
+        "{args:?}: expected `{message}` in\n{err}"
+    );
+    assert!(
+        !err.contains("panicked") && !err.contains("stack backtrace"),
+        "{err}"
+    );
     let lines: Vec<&str> = err.lines().collect();
-    assert!(lines.len() == 1 || (lines.len() == 2 && lines[1].starts_with("hint: ")), "{err}");
+    assert!(
+        lines.len() == 1 || (lines.len() == 2 && lines[1].starts_with("hint: ")),
+        "{err}"
+    );
     err
 }
 
@@ -49,7 +62,12 @@ fn tmpdir(name: &str) -> std::path::PathBuf {
 #[test]
 fn fk_json_at_the_report_initial_pose() {
     let v = json(&["fk", "--q", "800mm,0,90deg,100mm", "--json"]);
-    let want = [[0.0, 1.0, 0.0, 0.4], [0.0, 0.0, 1.0, -0.1577], [1.0, 0.0, 0.0, 1.05], [0.0, 0.0, 0.0, 1.0]];
+    let want = [
+        [0.0, 1.0, 0.0, 0.4],
+        [0.0, 0.0, 1.0, -0.1577],
+        [1.0, 0.0, 0.0, 1.05],
+        [0.0, 0.0, 0.0, 1.0],
+    ];
     for r in 0..4 {
         for c in 0..4 {
             let got = v["T"][r][c].as_f64().expect("number");
@@ -57,7 +75,10 @@ fn fk_json_at_the_report_initial_pose() {
         }
     }
     assert!((v["angle_axis"]["angle"].as_f64().unwrap().to_degrees() - 120.0).abs() < 1e-12);
-    assert_eq!(v["task"]["phi"].as_f64().unwrap(), std::f64::consts::FRAC_PI_2);
+    assert_eq!(
+        v["task"]["phi"].as_f64().unwrap(),
+        std::f64::consts::FRAC_PI_2
+    );
     assert!((v["task"]["y"].as_f64().unwrap() + 0.1577).abs() < 1e-15);
     for key in ["position", "rotation", "quaternion", "rpy", "links"] {
         assert!(!v[key].is_null(), "missing {key}");
@@ -71,8 +92,14 @@ fn fk_table_is_in_mm_and_deg_and_says_so() {
     assert!(o.status.success());
     let s = stdout(&o);
     assert!(s.contains("in mm"), "{s}");
-    assert!(s.contains("400.0000") && s.contains("-157.7000") && s.contains("1050.0000"), "{s}");
-    assert!(s.contains("angle-axis") && s.contains("120.0000 deg"), "{s}");
+    assert!(
+        s.contains("400.0000") && s.contains("-157.7000") && s.contains("1050.0000"),
+        "{s}"
+    );
+    assert!(
+        s.contains("angle-axis") && s.contains("120.0000 deg"),
+        "{s}"
+    );
     assert!(s.contains("phi 90.0000 deg"), "{s}");
     assert!(!s.contains("-0.000"), "no negative zeros: {s}");
     let si = stdout(&kinodyn(&["fk", "--q", "800mm,0,90deg,100mm", "--si"]));
@@ -82,7 +109,10 @@ fn fk_table_is_in_mm_and_deg_and_says_so() {
 #[test]
 fn jacobian_json_has_geometric_task_and_measures() {
     let v = json(&["jacobian", "--q", "800mm,30deg,90deg,100mm", "--json"]);
-    assert_eq!(v["rows"], serde_json::json!(["vx", "vy", "vz", "wx", "wy", "wz"]));
+    assert_eq!(
+        v["rows"],
+        serde_json::json!(["vx", "vy", "vz", "wx", "wy", "wz"])
+    );
     assert_eq!(v["geometric"].as_array().unwrap().len(), 6);
     assert_eq!(v["task_rows"], serde_json::json!(["phi", "x", "y", "z"]));
     // eq 16: the y row is (0, 0, 0, +1)
@@ -93,15 +123,32 @@ fn jacobian_json_has_geometric_task_and_measures() {
     // at theta2 = 0 the rail SCARA is singular
     let v = json(&["jacobian", "--q", "800mm,0,90deg,100mm", "--json"]);
     assert_eq!(v["measures"]["singular"], Value::Bool(true));
-    assert!(v["measures"]["condition_number"].is_null() || v["measures"]["condition_number"].as_f64().unwrap() > 1e12);
+    assert!(
+        v["measures"]["condition_number"].is_null()
+            || v["measures"]["condition_number"].as_f64().unwrap() > 1e12
+    );
 }
 
 #[test]
 fn ik_report_target_gives_the_initial_pose() {
-    let v = json(&["ik", "--task", "x=400mm,y=-157.7mm,z=1050mm,phi=90deg", "--json"]);
+    let v = json(&[
+        "ik",
+        "--task",
+        "x=400mm,y=-157.7mm,z=1050mm,phi=90deg",
+        "--json",
+    ]);
     let sols = v["solutions"].as_array().expect("solutions");
-    assert_eq!(sols.len(), 1, "the two branches coincide at theta2 = 0: {v}");
-    let q: Vec<f64> = sols[0]["q"].as_array().unwrap().iter().map(|x| x.as_f64().unwrap()).collect();
+    assert_eq!(
+        sols.len(),
+        1,
+        "the two branches coincide at theta2 = 0: {v}"
+    );
+    let q: Vec<f64> = sols[0]["q"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|x| x.as_f64().unwrap())
+        .collect();
     let want = [0.8, 0.0, std::f64::consts::FRAC_PI_2, 0.1];
     for (a, b) in q.iter().zip(want) {
         assert!((a - b).abs() < 1e-12, "{q:?}");
@@ -112,11 +159,21 @@ fn ik_report_target_gives_the_initial_pose() {
 
 #[test]
 fn ik_two_branches_round_trip_through_fk() {
-    let v = json(&["ik", "--task", "x=500mm,y=-200mm,z=900mm,phi=30deg", "--json"]);
+    let v = json(&[
+        "ik",
+        "--task",
+        "x=500mm,y=-200mm,z=900mm,phi=30deg",
+        "--json",
+    ]);
     let sols = v["solutions"].as_array().expect("solutions");
     assert_eq!(sols.len(), 2, "{v}");
     for s in sols {
-        let q: Vec<String> = s["q"].as_array().unwrap().iter().map(|x| format!("{}", x.as_f64().unwrap())).collect();
+        let q: Vec<String> = s["q"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|x| format!("{}", x.as_f64().unwrap()))
+            .collect();
         let f = json(&["fk", "--q", &q.join(","), "--json"]);
         assert!((f["task"]["x"].as_f64().unwrap() - 0.5).abs() < 1e-12);
         assert!((f["task"]["z"].as_f64().unwrap() - 0.9).abs() < 1e-12);
@@ -126,22 +183,38 @@ fn ik_two_branches_round_trip_through_fk() {
 
 #[test]
 fn ik_out_of_reach_exits_1_with_the_distance() {
-    let err = fails(&["ik", "--task", "x=1000mm,y=0,z=0,phi=0"], 1, "out of reach by");
+    let err = fails(
+        &["ik", "--task", "x=1000mm,y=0,z=0,phi=0"],
+        1,
+        "out of reach by",
+    );
     // |x - a3 cos phi| - a2 = 1.0 - 0.25 - 0.4 = 0.35 m
     assert!(err.contains("0.35"), "{err}");
 }
 
 #[test]
 fn bad_inputs_exit_2_with_one_clear_line() {
-    fails(&["fk", "--q", "800mm,0,90deg"], 2, "expected 4 joint values (b1, theta2, theta3, b4), got 3");
+    fails(
+        &["fk", "--q", "800mm,0,90deg"],
+        2,
+        "expected 4 joint values (b1, theta2, theta3, b4), got 3",
+    );
     fails(&["fk", "--q", "800mmm,0,90deg,100mm"], 2, "mmm");
     fails(&["fk", "--q", "800mm,0,90mm,100mm"], 2, "theta3");
     fails(&["fk", "--q", "800mm,0,nan,100mm"], 2, "finite");
     fails(&["fk", "--robot", "scar", "--q", "0,0,0,0"], 2, "scara");
     fails(&["ik", "--task", "x=400mm,y=0,z=1m"], 2, "phi");
     fails(&["ik", "--task", "x=400mm,y=0,z=1m,phi=0,w=3"], 2, "w");
-    fails(&["jacobian", "--q", "0,0,0,0", "--link", "9"], 2, "--link 9 does not exist");
-    fails(&["ik", "--pose", "0.4,0,1,0,0,0", "--mask", "x,q"], 2, "unknown component `q`");
+    fails(
+        &["jacobian", "--q", "0,0,0,0", "--link", "9"],
+        2,
+        "--link 9 does not exist",
+    );
+    fails(
+        &["ik", "--pose", "0.4,0,1,0,0,0", "--mask", "x,q"],
+        2,
+        "unknown component `q`",
+    );
 }
 
 #[test]
@@ -154,7 +227,10 @@ fn model_write_never_overwrites_without_force() {
     let first = std::fs::read_to_string(&file).unwrap();
     std::fs::write(&file, "# the user's own edits\n").unwrap();
     fails(&["model", "--robot", "scara", "--write", f], 2, "exists");
-    assert_eq!(std::fs::read_to_string(&file).unwrap(), "# the user's own edits\n");
+    assert_eq!(
+        std::fs::read_to_string(&file).unwrap(),
+        "# the user's own edits\n"
+    );
     let o = kinodyn(&["model", "--robot", "scara", "--write", f, "--force"]);
     assert!(o.status.success());
     assert_eq!(std::fs::read_to_string(&file).unwrap(), first);
@@ -187,12 +263,26 @@ fn model_shows_the_dh_table() {
 fn help_examples_work_as_printed() {
     let dir = tmpdir("help");
     let mut ran = 0;
-    for sub in [None, Some("robots"), Some("model"), Some("fk"), Some("jacobian"), Some("ik")] {
+    for sub in [
+        None,
+        Some("robots"),
+        Some("model"),
+        Some("fk"),
+        Some("jacobian"),
+        Some("ik"),
+    ] {
         let args: Vec<&str> = sub.into_iter().chain(["--help"]).collect();
         let help = stdout(&kinodyn(&args));
         assert!(help.contains("Example"), "{args:?} has no example:\n{help}");
-        assert!(help.to_lowercase().contains("unit") || sub == Some("robots"), "{args:?} says nothing of units");
-        for line in help.lines().map(str::trim).filter(|l| l.starts_with("kinodyn ")) {
+        assert!(
+            help.to_lowercase().contains("unit") || sub == Some("robots"),
+            "{args:?} says nothing of units"
+        );
+        for line in help
+            .lines()
+            .map(str::trim)
+            .filter(|l| l.starts_with("kinodyn "))
+        {
             let words: Vec<&str> = line.split_whitespace().skip(1).collect();
             let o = kinodyn_in(&dir, &words);
             assert!(o.status.success(), "`{line}` failed: {}", stderr(&o));
@@ -204,7 +294,11 @@ fn help_examples_work_as_printed() {
 
 #[test]
 fn joint_values_outside_the_limits_are_refused_unless_asked() {
-    fails(&["fk", "--q", "2m,0,0,0"], 2, "joint 1 (b1) = 2 is outside its limits [-0.2, 1.5]");
+    fails(
+        &["fk", "--q", "2m,0,0,0"],
+        2,
+        "joint 1 (b1) = 2 is outside its limits [-0.2, 1.5]",
+    );
     let o = kinodyn(&["fk", "--q", "2m,0,0,0", "--ignore-limits"]);
     assert!(o.status.success());
 }

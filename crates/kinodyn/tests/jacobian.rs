@@ -2,10 +2,14 @@
 //! differences of FK on random robots (step 1e-6, tolerance 1e-6 relative).
 
 use crate::support::{random_dh_robot, random_pose, random_q, rng, scara};
-use kinodyn::kinematics::{fk, jacobian_measures, link_jacobian, task_coordinates, task_jacobian, tool_jacobian};
+use kinodyn::kinematics::{
+    fk, jacobian_measures, link_jacobian, task_coordinates, task_jacobian, tool_jacobian,
+};
 use kinodyn::math::{DMat, Vec3, wrap_angle};
 use kinodyn::model::dh::DhConvention;
-use kinodyn::{AngleAxis, Data, Joint, JointKind, Limits, Link, Model, ModelParts, ReferenceFrame, Se3};
+use kinodyn::{
+    AngleAxis, Data, Joint, JointKind, Limits, Link, Model, ModelParts, ReferenceFrame, Se3,
+};
 use rand::Rng;
 use std::f64::consts::{FRAC_PI_2, PI};
 
@@ -27,7 +31,9 @@ fn fd_jacobian(model: &Model, q: &[f64], frame: impl Fn(&Data) -> Se3) -> DMat {
         fk(model, &mut d, &qm);
         let tm = frame(&d);
         let v = (tp.translation - tm.translation) / (2.0 * H);
-        let w = AngleAxis::from_rotation(&(tp.rotation * tm.rotation.transpose())).rotation_vector() / (2.0 * H);
+        let w = AngleAxis::from_rotation(&(tp.rotation * tm.rotation.transpose()))
+            .rotation_vector()
+            / (2.0 * H);
         for r in 0..3 {
             j[(r, c)] = v[r];
             j[(r + 3, c)] = w[r];
@@ -39,7 +45,10 @@ fn fd_jacobian(model: &Model, q: &[f64], frame: impl Fn(&Data) -> Se3) -> DMat {
 fn assert_close(a: &DMat, b: &DMat, what: &str) {
     let scale = b.abs().max().max(1.0);
     let err = (a - b).abs().max();
-    assert!(err < 1e-6 * scale, "{what}: error {err:.3e}\n{a}\nvs finite differences\n{b}");
+    assert!(
+        err < 1e-6 * scale,
+        "{what}: error {err:.3e}\n{a}\nvs finite differences\n{b}"
+    );
 }
 
 #[test]
@@ -49,17 +58,39 @@ fn eq16_corrected_task_jacobian() {
     let mut d = Data::new(&m);
     let mut r = rng(3);
     for _ in 0..200 {
-        let q = [r.random_range(-0.2..1.5), r.random_range(-PI..PI), r.random_range(-PI..PI), r.random_range(-0.1..0.2)];
+        let q = [
+            r.random_range(-0.2..1.5),
+            r.random_range(-PI..PI),
+            r.random_range(-PI..PI),
+            r.random_range(-0.1..0.2),
+        ];
         let j = task_jacobian(&m, &mut d, &q).expect("task").clone();
-        let (s2, c2, s23, c23) = (q[1].sin(), q[1].cos(), (q[1] + q[2]).sin(), (q[1] + q[2]).cos());
+        let (s2, c2, s23, c23) = (
+            q[1].sin(),
+            q[1].cos(),
+            (q[1] + q[2]).sin(),
+            (q[1] + q[2]).cos(),
+        );
         let want = DMat::from_row_slice(
             4,
             4,
             &[
-                0.0, 1.0, 1.0, 0.0, //
-                0.0, -0.4 * s2 - 0.25 * s23, -0.25 * s23, 0.0, //
-                0.0, 0.0, 0.0, 1.0, //
-                1.0, 0.4 * c2 + 0.25 * c23, 0.25 * c23, 0.0,
+                0.0,
+                1.0,
+                1.0,
+                0.0, //
+                0.0,
+                -0.4 * s2 - 0.25 * s23,
+                -0.25 * s23,
+                0.0, //
+                0.0,
+                0.0,
+                0.0,
+                1.0, //
+                1.0,
+                0.4 * c2 + 0.25 * c23,
+                0.25 * c23,
+                0.0,
             ],
         );
         assert!((&j - &want).abs().max() < 1e-14, "{j} vs {want}");
@@ -68,19 +99,32 @@ fn eq16_corrected_task_jacobian() {
 
 #[test]
 fn scara_jacobians_match_pinocchio_oracle() {
-    let o: serde_json::Value =
-        serde_json::from_str(include_str!("fixtures/scara_pinocchio.json")).expect("fixture parses");
+    let o: serde_json::Value = serde_json::from_str(include_str!("fixtures/scara_pinocchio.json"))
+        .expect("fixture parses");
     let m = scara();
     let mut d = Data::new(&m);
     for case in o["kinematics"].as_array().expect("cases") {
-        let q: Vec<f64> = case["q"].as_array().unwrap().iter().map(|x| x.as_f64().unwrap()).collect();
-        for (key, frame) in [("J_tool_local_world_aligned", ReferenceFrame::World), ("J_tool_local", ReferenceFrame::Local)] {
+        let q: Vec<f64> = case["q"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|x| x.as_f64().unwrap())
+            .collect();
+        for (key, frame) in [
+            ("J_tool_local_world_aligned", ReferenceFrame::World),
+            ("J_tool_local", ReferenceFrame::Local),
+        ] {
             let j = tool_jacobian(&m, &mut d, &q, frame).clone();
             let want = &case[key];
             for r in 0..6 {
                 for c in 0..4 {
                     let w = want[r][c].as_f64().unwrap();
-                    assert!((j[(r, c)] - w).abs() < 1e-12, "{} {key}[{r}][{c}]: {} vs {w}", case["name"], j[(r, c)]);
+                    assert!(
+                        (j[(r, c)] - w).abs() < 1e-12,
+                        "{} {key}[{r}][{c}]: {} vs {w}",
+                        case["name"],
+                        j[(r, c)]
+                    );
                 }
             }
         }
@@ -91,7 +135,11 @@ fn scara_jacobians_match_pinocchio_oracle() {
 fn geometric_jacobians_match_finite_differences_on_random_robots() {
     let mut r = rng(21);
     for case in 0..300 {
-        let conv = if case % 2 == 0 { DhConvention::Standard } else { DhConvention::Modified };
+        let conv = if case % 2 == 0 {
+            DhConvention::Standard
+        } else {
+            DhConvention::Modified
+        };
         let n = r.random_range(1..=7);
         let m = random_dh_robot(&mut r, n, conv);
         let mut d = Data::new(&m);
@@ -125,7 +173,10 @@ fn geometric_jacobians_match_finite_differences_on_random_robots() {
 fn task_jacobian_matches_finite_differences() {
     let mut r = rng(8);
     for _ in 0..200 {
-        let mut table = kinodyn::model::library::scara().dh_table().expect("dh").clone();
+        let mut table = kinodyn::model::library::scara()
+            .dh_table()
+            .expect("dh")
+            .clone();
         table.rows[1].a = r.random_range(0.1..0.8);
         table.rows[2].a = r.random_range(0.1..0.8);
         table.rows[1].d = r.random_range(-0.5..0.5);
@@ -155,7 +206,11 @@ fn task_jacobian_matches_finite_differences() {
             let tp = task_coordinates(&m, &mut d, &qp).expect("task").clone();
             let tm = task_coordinates(&m, &mut d, &qm).expect("task").clone();
             for k in 0..4 {
-                let diff = if k == 0 { wrap_angle(tp[k] - tm[k]) } else { tp[k] - tm[k] };
+                let diff = if k == 0 {
+                    wrap_angle(tp[k] - tm[k])
+                } else {
+                    tp[k] - tm[k]
+                };
                 fd[(k, c)] = diff / (2.0 * H);
             }
         }
@@ -178,13 +233,41 @@ fn tree_jacobian_has_zero_columns_off_the_support_path() {
         limits: Limits::default(),
     };
     let joints = vec![
-        joint("j1", None, Vec3::new(0.0, 0.0, 1.0), JointKind::Revolute, &mut r),
-        joint("j2", Some(0), Vec3::new(1.0, 1.0, 0.0), JointKind::Revolute, &mut r),
-        joint("j3", Some(0), Vec3::new(0.2, -1.0, 0.3), JointKind::Prismatic, &mut r),
-        joint("j4", Some(2), Vec3::new(1.0, 0.0, 0.0), JointKind::Revolute, &mut r),
+        joint(
+            "j1",
+            None,
+            Vec3::new(0.0, 0.0, 1.0),
+            JointKind::Revolute,
+            &mut r,
+        ),
+        joint(
+            "j2",
+            Some(0),
+            Vec3::new(1.0, 1.0, 0.0),
+            JointKind::Revolute,
+            &mut r,
+        ),
+        joint(
+            "j3",
+            Some(0),
+            Vec3::new(0.2, -1.0, 0.3),
+            JointKind::Prismatic,
+            &mut r,
+        ),
+        joint(
+            "j4",
+            Some(2),
+            Vec3::new(1.0, 0.0, 0.0),
+            JointKind::Revolute,
+            &mut r,
+        ),
     ];
     let links = (1..=4)
-        .map(|i| Link { name: format!("l{i}"), t_joint_link: random_pose(&mut r), inertial: None })
+        .map(|i| Link {
+            name: format!("l{i}"),
+            t_joint_link: random_pose(&mut r),
+            inertial: None,
+        })
         .collect();
     let parts = ModelParts {
         name: "tree".into(),
@@ -203,11 +286,23 @@ fn tree_jacobian_has_zero_columns_off_the_support_path() {
     let mut d = Data::new(&m);
     let q = random_q(&mut r, &m);
     let j = tool_jacobian(&m, &mut d, &q, ReferenceFrame::World).clone();
-    assert!(j.column(1).iter().all(|x| *x == 0.0), "j2 does not move the tool");
+    assert!(
+        j.column(1).iter().all(|x| *x == 0.0),
+        "j2 does not move the tool"
+    );
     assert_close(&j, &fd_jacobian(&m, &q, |d| d.t_world_tool), "tree tool");
     let j1 = link_jacobian(&m, &mut d, &q, 1, ReferenceFrame::World).clone();
-    assert!(j1.column(2).iter().chain(j1.column(3).iter()).all(|x| *x == 0.0));
-    assert_close(&j1, &fd_jacobian(&m, &q, |d| d.t_world_link[1]), "tree link 2");
+    assert!(
+        j1.column(2)
+            .iter()
+            .chain(j1.column(3).iter())
+            .all(|x| *x == 0.0)
+    );
+    assert_close(
+        &j1,
+        &fd_jacobian(&m, &q, |d| d.t_world_link[1]),
+        "tree link 2",
+    );
 }
 
 /// The rail SCARA's task Jacobian (eq 16) has det = a2 sin(theta2) up to sign:
@@ -227,15 +322,28 @@ fn measures_flag_the_scara_singularity() {
     }
     let mut r = rng(4);
     for _ in 0..100 {
-        let q = [r.random_range(-0.2..1.5), r.random_range(-PI..PI), r.random_range(-PI..PI), r.random_range(-0.1..0.2)];
+        let q = [
+            r.random_range(-0.2..1.5),
+            r.random_range(-PI..PI),
+            r.random_range(-PI..PI),
+            r.random_range(-0.1..0.2),
+        ];
         let j = task_jacobian(&m, &mut d, &q).expect("task").clone();
         let s = jacobian_measures(&j, 1e-9);
         let det = s.determinant.expect("square");
-        assert!((det.abs() - 0.4 * q[1].sin().abs()).abs() < 1e-14, "{det} at {q:?}");
+        assert!(
+            (det.abs() - 0.4 * q[1].sin().abs()).abs() < 1e-14,
+            "{det} at {q:?}"
+        );
         assert!((s.manipulability - det.abs()).abs() < 1e-12);
-        assert_eq!(s.singular, s.min_singular_value <= 1e-9 * s.max_singular_value.max(1.0));
+        assert_eq!(
+            s.singular,
+            s.min_singular_value <= 1e-9 * s.max_singular_value.max(1.0)
+        );
     }
     // the stretched elbow (theta3 = 0) is regular when theta2 is not 0 or pi
-    let j = task_jacobian(&m, &mut d, &[0.5, 0.7, 0.0, 0.05]).expect("task").clone();
+    let j = task_jacobian(&m, &mut d, &[0.5, 0.7, 0.0, 0.05])
+        .expect("task")
+        .clone();
     assert!(!jacobian_measures(&j, 1e-9).singular);
 }

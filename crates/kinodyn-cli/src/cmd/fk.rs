@@ -40,16 +40,27 @@ pub fn run(args: &FkArgs) -> anyhow::Result<()> {
             })).collect::<Vec<_>>(),
         });
         if let (Some(ts), Some(task)) = (model.task_space(), &task) {
-            let obj: serde_json::Map<String, Value> =
-                ts.coords.iter().zip(task.iter()).map(|(e, v)| (e.name.clone(), json!(v + 0.0))).collect();
+            let obj: serde_json::Map<String, Value> = ts
+                .coords
+                .iter()
+                .zip(task.iter())
+                .map(|(e, v)| (e.name.clone(), json!(v + 0.0)))
+                .collect();
             v["task"] = Value::Object(obj);
         }
         return print_json(&v);
     }
     let d = Display::new(args.out.si);
     let mut s = String::new();
-    s += &format!("{} at q = ({})\n\n", header(&model), joint_list(&model, q.as_slice(), &d));
-    s += &format!("Tool pose T = t_base_tool (rotation | translation in {}):\n", d.length_unit);
+    s += &format!(
+        "{} at q = ({})\n\n",
+        header(&model),
+        joint_list(&model, q.as_slice(), &d)
+    );
+    s += &format!(
+        "Tool pose T = t_base_tool (rotation | translation in {}):\n",
+        d.length_unit
+    );
     s += &pose_block(&t, &d);
     s += "\n";
     let u = d.angle_unit();
@@ -76,7 +87,13 @@ pub fn run(args: &FkArgs) -> anyhow::Result<()> {
     ]);
     tab.row([
         "quaternion".to_string(),
-        format!("w {}  x {}  y {}  z {}", num(quat.w, 6), num(quat.x, 6), num(quat.y, 6), num(quat.z, 6)),
+        format!(
+            "w {}  x {}  y {}  z {}",
+            num(quat.w, 6),
+            num(quat.x, 6),
+            num(quat.y, 6),
+            num(quat.z, 6)
+        ),
     ]);
     tab.row([
         "rpy".to_string(),
@@ -103,7 +120,10 @@ pub fn run(args: &FkArgs) -> anyhow::Result<()> {
         tab.row(["task".to_string(), parts.join("  ")]);
     }
     s += &tab.render();
-    s += &format!("\nLink frames in the base frame (position in {}, rpy in {u}):\n", d.length_unit);
+    s += &format!(
+        "\nLink frames in the base frame (position in {}, rpy in {u}):\n",
+        d.length_unit
+    );
     let mut lt = Table::new(["link", "x", "y", "z", "roll", "pitch", "yaw"]);
     for (l, tl) in model.links().iter().zip(&data.t_world_link) {
         let r = Rpy::from_rotation(&tl.rotation);
@@ -123,13 +143,21 @@ pub fn run(args: &FkArgs) -> anyhow::Result<()> {
 
 /// `scara (4 joints, standard D-H)`.
 pub fn header(model: &Model) -> String {
-    let conv = model.dh_table().map_or("kinematic tree".to_string(), |t| format!("{} D-H", t.convention.as_str()));
+    let conv = model.dh_table().map_or("kinematic tree".to_string(), |t| {
+        format!("{} D-H", t.convention.as_str())
+    });
     format!("{} ({} joints, {conv})", model.name(), model.dof())
 }
 
 /// `b1 800 mm, theta2 0 deg, ...`.
 pub fn joint_list(model: &Model, q: &[f64], d: &Display) -> String {
-    model.joints().iter().zip(q).map(|(j, v)| format!("{} {}", j.name, d.joint_text(j.kind, *v))).collect::<Vec<_>>().join(", ")
+    model
+        .joints()
+        .iter()
+        .zip(q)
+        .map(|(j, v)| format!("{} {}", j.name, d.joint_text(j.kind, *v)))
+        .collect::<Vec<_>>()
+        .join(", ")
 }
 
 /// The 3 x 4 block `[R | p]` of a pose, aligned.
@@ -144,7 +172,17 @@ pub fn pose_block(t: &Se3, d: &Display) -> String {
             num(d.length(t.translation[r]), 4),
         ]);
     }
-    tab.row([String::new(), num(0.0, 6), num(0.0, 6), num(0.0, 6), num(1.0, 4)]);
+    tab.row([
+        String::new(),
+        num(0.0, 6),
+        num(0.0, 6),
+        num(0.0, 6),
+        num(1.0, 4),
+    ]);
     // drop the empty header and its rule
-    tab.render().lines().skip(2).map(|l| format!("{l}\n")).collect()
+    tab.render()
+        .lines()
+        .skip(2)
+        .map(|l| format!("{l}\n"))
+        .collect()
 }

@@ -13,10 +13,9 @@ fn parse_mask(text: &str) -> anyhow::Result<[bool; 6]> {
     const NAMES: [&str; 6] = ["x", "y", "z", "rx", "ry", "rz"];
     let mut mask = [false; 6];
     for part in text.split(',').map(str::trim).filter(|p| !p.is_empty()) {
-        let k = NAMES
-            .iter()
-            .position(|n| *n == part)
-            .with_context(|| format!("--mask: unknown component `{part}` (use a subset of x,y,z,rx,ry,rz)"))?;
+        let k = NAMES.iter().position(|n| *n == part).with_context(|| {
+            format!("--mask: unknown component `{part}` (use a subset of x,y,z,rx,ry,rz)")
+        })?;
         mask[k] = true;
     }
     if !mask.iter().any(|m| *m) {
@@ -28,12 +27,17 @@ fn parse_mask(text: &str) -> anyhow::Result<[bool; 6]> {
 pub fn run(args: &IkArgs) -> anyhow::Result<()> {
     let model = load_robot(&args.robot.robot)?;
     let target = match (&args.task, &args.pose) {
-        (Some(t), _) => IkTarget::Task(kinodyn::io::parse_task_target(t, &model).context("--task")?),
+        (Some(t), _) => {
+            IkTarget::Task(kinodyn::io::parse_task_target(t, &model).context("--task")?)
+        }
         (None, Some(p)) => IkTarget::Pose(kinodyn::io::parse_pose(p).context("--pose")?),
         (None, None) => anyhow::bail!("give a target with --task or --pose"),
     };
     if !(args.tolerance.is_finite() && args.tolerance > 0.0) {
-        anyhow::bail!("--tolerance must be a finite number > 0, got {}", args.tolerance);
+        anyhow::bail!(
+            "--tolerance must be a finite number > 0, got {}",
+            args.tolerance
+        );
     }
     if args.restarts == 0 {
         anyhow::bail!("--restarts must be at least 1");
@@ -76,19 +80,36 @@ pub fn run(args: &IkArgs) -> anyhow::Result<()> {
     let mut s = format!("{}: {} solution(s)\n\n", header(&model), solutions.len());
     let mut t = Table::new(
         std::iter::once("branch".to_string())
-            .chain(model.joints().iter().map(|j| format!("{} ({})", j.name, d.joint_unit(j.kind))))
+            .chain(
+                model
+                    .joints()
+                    .iter()
+                    .map(|j| format!("{} ({})", j.name, d.joint_unit(j.kind))),
+            )
             .chain(["residual".to_string(), "in limits".to_string()]),
     );
     for sol in &solutions {
         t.row(
             std::iter::once(sol.branch.clone().unwrap_or_else(|| "numeric".into()))
-                .chain(model.joints().iter().zip(sol.q.iter()).map(|(j, v)| num(d.joint(j.kind, *v), 4)))
-                .chain([sci(sol.residual), if sol.within_limits { "yes" } else { "NO" }.to_string()]),
+                .chain(
+                    model
+                        .joints()
+                        .iter()
+                        .zip(sol.q.iter())
+                        .map(|(j, v)| num(d.joint(j.kind, *v), 4)),
+                )
+                .chain([
+                    sci(sol.residual),
+                    if sol.within_limits { "yes" } else { "NO" }.to_string(),
+                ]),
         );
     }
     s += &t.render();
     if let Some(best) = solutions.first() {
-        s += &format!("\nfirst solution: q = ({})\n", joint_list(&model, best.q.as_slice(), &d));
+        s += &format!(
+            "\nfirst solution: q = ({})\n",
+            joint_list(&model, best.q.as_slice(), &d)
+        );
     }
     s += "residual: norm of the task (or masked pose) error of FK(q) against the target, SI (m, rad)\n";
     print(&s)

@@ -4,7 +4,9 @@ use super::fk::{header, joint_list};
 use super::{load_robot, parse_q};
 use crate::cli::{FrameArg, JacobianArgs};
 use crate::output::{Display, json_matrix, matrix_table, num, print, print_json, sci};
-use kinodyn::kinematics::{JacobianMeasures, jacobian_measures, link_jacobian, task_jacobian, tool_jacobian};
+use kinodyn::kinematics::{
+    JacobianMeasures, jacobian_measures, link_jacobian, task_jacobian, tool_jacobian,
+};
 use kinodyn::{Data, ReferenceFrame};
 use serde_json::json;
 
@@ -15,11 +17,17 @@ pub fn run(args: &JacobianArgs) -> anyhow::Result<()> {
     let q = parse_q(&model, &args.q)?;
     super::check_q(&model, q.as_slice(), args.ignore_limits)?;
     if !(args.tolerance.is_finite() && args.tolerance >= 0.0) {
-        anyhow::bail!("--tolerance must be a finite number >= 0, got {}", args.tolerance);
+        anyhow::bail!(
+            "--tolerance must be a finite number >= 0, got {}",
+            args.tolerance
+        );
     }
     let link = match args.link {
         Some(n) if n == 0 || n > model.dof() => {
-            anyhow::bail!("--link {n} does not exist: links are numbered 1 to {}", model.dof())
+            anyhow::bail!(
+                "--link {n} does not exist: links are numbered 1 to {}",
+                model.dof()
+            )
         }
         Some(n) => Some(n - 1),
         None => None,
@@ -64,7 +72,11 @@ pub fn run(args: &JacobianArgs) -> anyhow::Result<()> {
     }
     let d = Display::new(args.out.si);
     let rows: Vec<String> = ROWS.iter().map(|s| s.to_string()).collect();
-    let mut s = format!("{} at q = ({})\n", header(&model), joint_list(&model, q.as_slice(), &d));
+    let mut s = format!(
+        "{} at q = ({})\n",
+        header(&model),
+        joint_list(&model, q.as_slice(), &d)
+    );
     s += "Jacobians are in SI: linear rows in m/s and angular rows in rad/s, per m/s or rad/s of each joint.\n\n";
     if matches!(args.frame, FrameArg::Base | FrameArg::Both) {
         s += &format!("Geometric Jacobian of the {target}, base axes at its origin:\n");
@@ -89,7 +101,9 @@ pub fn run(args: &JacobianArgs) -> anyhow::Result<()> {
     s += &format!("  manipulability    {}\n", sci(measures.manipulability));
     s += &format!(
         "  condition number  {}\n",
-        measures.condition_number.map_or("infinite (rank-deficient)".to_string(), |c| num(c, 6))
+        measures
+            .condition_number
+            .map_or("infinite (rank-deficient)".to_string(), |c| num(c, 6))
     );
     s += &format!(
         "  singular values   min {}  max {}\n",

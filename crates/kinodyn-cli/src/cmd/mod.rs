@@ -32,7 +32,11 @@ pub fn parse_q(model: &kinodyn::Model, text: &str) -> anyhow::Result<kinodyn::ma
 
 /// Checks `q` (finite, and inside the position limits unless `ignore_limits`).
 pub fn check_q(model: &kinodyn::Model, q: &[f64], ignore_limits: bool) -> anyhow::Result<()> {
-    if ignore_limits { model.check_q(q)? } else { model.check_q_limits(q)? }
+    if ignore_limits {
+        model.check_q(q)?
+    } else {
+        model.check_q_limits(q)?
+    }
     Ok(())
 }
 

@@ -12,7 +12,12 @@ pub fn run(args: &ModelArgs) -> anyhow::Result<()> {
     let model = load_robot(&args.robot.robot)?;
     if let Some(path) = &args.write {
         kinodyn::io::write_model_file(&model, path, args.force)?;
-        return print(&format!("wrote {} ({}) to {}\n", model.name(), header(&model), path.display()));
+        return print(&format!(
+            "wrote {} ({}) to {}\n",
+            model.name(),
+            header(&model),
+            path.display()
+        ));
     }
     if args.out.json {
         return print_json(&model_json(&model));
@@ -32,7 +37,8 @@ pub fn run(args: &ModelArgs) -> anyhow::Result<()> {
             table.convention.as_str(),
             match table.convention {
                 kinodyn::DhConvention::Standard => "T_i = Rz(theta_i) Tz(d_i) Tx(a_i) Rx(alpha_i)",
-                kinodyn::DhConvention::Modified => "T_i = Rx(alpha_i-1) Tx(a_i-1) Rz(theta_i) Tz(d_i)",
+                kinodyn::DhConvention::Modified =>
+                    "T_i = Rx(alpha_i-1) Tx(a_i-1) Rz(theta_i) Tz(d_i)",
             }
         );
         let mut t = Table::new([
@@ -47,7 +53,11 @@ pub fn run(args: &ModelArgs) -> anyhow::Result<()> {
         for (i, r) in table.rows.iter().enumerate() {
             let var = |offset: f64, shown: f64| {
                 let q = if r.flip { "-q" } else { "q" };
-                if offset == 0.0 { q.to_string() } else { format!("{q} + {}", num(shown, 4)) }
+                if offset == 0.0 {
+                    q.to_string()
+                } else {
+                    format!("{q} + {}", num(shown, 4))
+                }
             };
             let (dcol, tcol) = match r.kind {
                 JointKind::Prismatic => (var(r.d, d.length(r.d)), num(d.angle(r.theta), 4)),
@@ -66,31 +76,52 @@ pub fn run(args: &ModelArgs) -> anyhow::Result<()> {
         s += &t.render();
     }
     s += "\nJoints (limits on the user's variable):\n";
-    let mut t = Table::new(["i", "joint", "type", "parent", "flip", "offset", "min", "max", "velocity", "effort"]);
+    let mut t = Table::new([
+        "i", "joint", "type", "parent", "flip", "offset", "min", "max", "velocity", "effort",
+    ]);
     for (i, j) in model.joints().iter().enumerate() {
         let u = d.joint_unit(j.kind);
-        let (lo, hi) = j.limits.position.map_or(("-".into(), "-".into()), |(a, b)| {
-            (format!("{} {u}", num(d.joint(j.kind, a), 4)), format!("{} {u}", num(d.joint(j.kind, b), 4)))
-        });
+        let (lo, hi) = j
+            .limits
+            .position
+            .map_or(("-".into(), "-".into()), |(a, b)| {
+                (
+                    format!("{} {u}", num(d.joint(j.kind, a), 4)),
+                    format!("{} {u}", num(d.joint(j.kind, b), 4)),
+                )
+            });
         let vel_unit = format!("{u}/s");
         t.row([
             (i + 1).to_string(),
             j.name.clone(),
             j.kind.as_str().to_string(),
-            j.parent.map_or("base".to_string(), |p| model.joints()[p].name.clone()),
+            j.parent
+                .map_or("base".to_string(), |p| model.joints()[p].name.clone()),
             if j.flip { "yes" } else { "no" }.to_string(),
             format!("{} {u}", num(d.joint(j.kind, j.offset), 4)),
             lo,
             hi,
-            j.limits.velocity.map_or("-".into(), |v| format!("{} {vel_unit}", num(d.joint(j.kind, v), 4))),
+            j.limits.velocity.map_or("-".into(), |v| {
+                format!("{} {vel_unit}", num(d.joint(j.kind, v), 4))
+            }),
             j.limits.effort.map_or("-".into(), |v| {
-                format!("{} {}", num(v, 4), if j.kind == JointKind::Revolute { "N m" } else { "N" })
+                format!(
+                    "{} {}",
+                    num(v, 4),
+                    if j.kind == JointKind::Revolute {
+                        "N m"
+                    } else {
+                        "N"
+                    }
+                )
             }),
         ]);
     }
     s += &t.render();
     s += "\nLink inertias (SI: kg, m, kg m^2; centre of mass and inertia about it, in the link frame):\n";
-    let mut t = Table::new(["i", "link", "mass", "com x", "com y", "com z", "Ixx", "Iyy", "Izz", "Ixy", "Ixz", "Iyz"]);
+    let mut t = Table::new([
+        "i", "link", "mass", "com x", "com y", "com z", "Ixx", "Iyy", "Izz", "Ixy", "Ixz", "Iyz",
+    ]);
     for (i, l) in model.links().iter().enumerate() {
         match &l.inertial {
             Some(inr) => {
@@ -115,8 +146,16 @@ pub fn run(args: &ModelArgs) -> anyhow::Result<()> {
     }
     s += &t.render();
     let g = model.gravity();
-    s += &format!("\nGravity (world frame): ({}, {}, {}) m/s^2\n", num(g.x, 4), num(g.y, 4), num(g.z, 4));
-    s += &format!("Base transform t_world_base: {}\n", pose_line(model.t_world_base(), &d));
+    s += &format!(
+        "\nGravity (world frame): ({}, {}, {}) m/s^2\n",
+        num(g.x, 4),
+        num(g.y, 4),
+        num(g.z, 4)
+    );
+    s += &format!(
+        "Base transform t_world_base: {}\n",
+        pose_line(model.t_world_base(), &d)
+    );
     s += &format!(
         "Tool transform t_flange_tool: {} (flange = link {} frame)\n",
         pose_line(model.t_flange_tool(), &d),
@@ -127,9 +166,17 @@ pub fn run(args: &ModelArgs) -> anyhow::Result<()> {
             .coords
             .iter()
             .map(|e| match &e.coord {
-                TaskCoord::Position(k) => format!("{} (tool {} position)", e.name, ["x", "y", "z"][*k]),
+                TaskCoord::Position(k) => {
+                    format!("{} (tool {} position)", e.name, ["x", "y", "z"][*k])
+                }
                 TaskCoord::Angle { axis, .. } => {
-                    format!("{} (angle about ({}, {}, {}))", e.name, num(axis.x, 3), num(axis.y, 3), num(axis.z, 3))
+                    format!(
+                        "{} (angle about ({}, {}, {}))",
+                        e.name,
+                        num(axis.x, 3),
+                        num(axis.y, 3),
+                        num(axis.z, 3)
+                    )
                 }
             })
             .collect();

@@ -22,7 +22,15 @@ pub fn run(args: &RobotsArgs) -> anyhow::Result<()> {
     }
     let mut t = Table::new(["name", "dof", "convention", "description"]);
     for (n, dof, conv, s, _) in &rows {
-        t.row([n.to_string(), dof.to_string(), conv.to_string(), s.to_string()]);
+        t.row([
+            n.to_string(),
+            dof.to_string(),
+            conv.to_string(),
+            s.to_string(),
+        ]);
     }
-    print(&(t.render() + "\nUse one with --robot NAME, or give a model file: --robot path/to/robot.toml\n"))
+    print(
+        &(t.render()
+            + "\nUse one with --robot NAME, or give a model file: --robot path/to/robot.toml\n"),
+    )
 }
