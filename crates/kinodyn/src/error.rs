@@ -74,6 +74,15 @@ pub enum Error {
         /// Which condition fails.
         msg: String,
     },
+    /// An IK pose target whose orientation no configuration can reach (e.g. a
+    /// tilt of the SCARA's tool, which only turns about its revolute axes).
+    #[error("target orientation is out of reach by {angle:.6} rad: {msg}")]
+    UnreachableOrientation {
+        /// Angle between the target orientation and the nearest reachable one, rad.
+        angle: f64,
+        /// Which condition fails.
+        msg: String,
+    },
     /// Solutions exist but none is inside the joint limits.
     #[error("no inverse-kinematics solution within the joint limits: {msg}")]
     NoSolutionWithinLimits {

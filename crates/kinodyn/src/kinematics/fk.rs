@@ -43,14 +43,14 @@ pub fn fk<'a>(model: &Model, data: &'a mut Data, q: &[f64]) -> &'a Se3 {
             Some(p) => data.t_world_link[p],
             None => base,
         };
-        let t_world_joint = &t_world_parent * &joint.t_parent_joint;
+        let t_world_joint = t_world_parent * joint.t_parent_joint;
         let motion = joint_motion(joint.kind, &joint.axis, joint.motion_value(q[i]));
-        let t_world_body = &t_world_joint * &motion;
+        let t_world_body = t_world_joint * motion;
         data.axis_world[i] = t_world_joint.rotation * joint.axis;
-        data.t_world_link[i] = &t_world_body * &link.t_joint_link;
+        data.t_world_link[i] = t_world_body * link.t_joint_link;
         data.t_world_body[i] = t_world_body;
     }
-    data.t_world_tool = &data.t_world_link[model.tool_link()] * model.t_flange_tool();
+    data.t_world_tool = data.t_world_link[model.tool_link()] * *model.t_flange_tool();
     &data.t_world_tool
 }
 

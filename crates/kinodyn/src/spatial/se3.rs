@@ -109,8 +109,12 @@ impl Se3 {
 
 impl std::ops::Mul for Se3 {
     type Output = Se3;
+    /// `t_a_c = t_a_b * t_b_c`.
     fn mul(self, rhs: Se3) -> Se3 {
-        &self * &rhs
+        Se3 {
+            rotation: self.rotation * rhs.rotation,
+            translation: self.rotation * rhs.translation + self.translation,
+        }
     }
 }
 
@@ -118,10 +122,7 @@ impl std::ops::Mul<&Se3> for &Se3 {
     type Output = Se3;
     /// `t_a_c = t_a_b * t_b_c`.
     fn mul(self, rhs: &Se3) -> Se3 {
-        Se3 {
-            rotation: self.rotation * rhs.rotation,
-            translation: self.rotation * rhs.translation + self.translation,
-        }
+        *self * *rhs
     }
 }
 

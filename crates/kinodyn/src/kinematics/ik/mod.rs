@@ -1,1 +1,358 @@
-//! Inverse kinematics (placeholder until the solvers land).
+//! Inverse kinematics: joint vectors that put the tool at a target.
+//!
+//! Two solvers behind one dispatcher, [`solve`]:
+//! - [`scara_ik`]: the closed form of the rail-mounted SCARA (the seed
+//!   report's eqs 11-14), every branch, for models whose D-H table has the
+//!   SCARA's structure;
+//! - [`numeric_ik`]: damped least squares / Levenberg–Marquardt for any
+//!   chain (Buss, "Introduction to inverse kinematics with Jacobian
+//!   transpose, pseudoinverse and damped least squares methods", 2004;
+//!   Nakamura & Hanafusa, "Inverse kinematic solutions with singularity
+//!   robustness for robot manipulator control", 1986; Sugihara, "Solvability-
+//!   unconcerned inverse kinematics by the Levenberg–Marquardt method", 2011),
+//!   with seeded restarts that collect the distinct solutions.
+//!
+//! A target is either a tool pose in the world ([`IkTarget::Pose`]) or the
+//! model's task coordinates ([`IkTarget::Task`], e.g. the SCARA's
+//! `(phi, x, y, z)`). Every solution carries its honest residual (recomputed
+//! by forward kinematics) and whether it is inside the joint limits.
+
+mod numeric;
+mod scara;
+
+pub use numeric::numeric_ik;
+pub use scara::{scara_applies, scara_ik};
+
+use crate::data::Data;
+use crate::error::{Error, Result};
+use crate::math::{DVec, Vec3, wrap_angle};
+use crate::model::{JointKind, Model};
+use crate::spatial::{AngleAxis, Se3};
+
+use super::fk::{fk, task_coordinates};
+
+/// One inverse-kinematics solution.
+#[derive(Clone, Debug, PartialEq)]
+pub struct IkSolution {
+    /// Joint vector (the user's variables, SI), revolute angles in `(-pi, pi]`
+    /// unless a joint's limits need another turn of `2 pi`.
+    pub q: DVec,
+    /// Name of the closed-form branch (e.g. `elbow+`), `None` for numeric solutions.
+    pub branch: Option<String>,
+    /// Norm of the error left at `q`, recomputed by forward kinematics: the
+    /// masked pose error `[p_target - p; log(R_target R^T)]` (m, rad) for a
+    /// pose target, `task(q) - target` (angles wrapped) for a task target.
+    pub residual: f64,
+    /// `q` is inside every joint's position limits.
+    pub within_limits: bool,
+    /// Solver iterations spent (0 for the closed form).
+    pub iterations: usize,
+}
+
+/// What the tool should reach.
+#[derive(Clone, Debug, PartialEq)]
+pub enum IkTarget {
+    /// The tool pose in the world frame, `t_world_tool`.
+    Pose(Se3),
+    /// The model's task coordinates, in the model's task order (SI).
+    Task(DVec),
+}
+
+/// Which solver [`solve`] uses.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum IkMethod {
+    /// The closed form when the model has one (the SCARA, full pose or task
+    /// target), else the numeric solver.
+    #[default]
+    Auto,
+    /// The closed form; an error when the model has none.
+    Analytic,
+    /// The numeric solver, for any chain.
+    Numeric,
+}
+
+/// Settings of the solvers. `IkOptions::default()` suits most uses.
+#[derive(Clone, Debug, PartialEq)]
+pub struct IkOptions {
+    /// Residual below which a numeric solution counts as converged (default `1e-10`).
+    pub tolerance: f64,
+    /// Iteration cap per start of the numeric solver (default 100).
+    pub max_iterations: usize,
+    /// Starts after the first one (default 8): the sequence is `initial` (if
+    /// given), `model.neutral_q()`, then seeded random configurations; the
+    /// solver tries the first `1 + restarts` of it.
+    pub restarts: usize,
+    /// Seed of the random starts (ChaCha8), so results are reproducible.
+    pub seed: u64,
+    /// Keep the numeric iterates inside the joint limits, and make [`solve`]
+    /// drop solutions outside them (default `true`).
+    pub respect_limits: bool,
+    /// Rows of the pose error used, in the order `vx vy vz wx wy wz` (default
+    /// all). Ignored for task targets.
+    pub mask: [bool; 6],
+    /// Initial guess of the numeric solver.
+    pub initial: Option<DVec>,
+    /// Two solutions are the same when no joint differs by more than this
+    /// (rad or m; angles compared modulo `2 pi`; default `1e-6`).
+    pub distinct_tolerance: f64,
+}
+
+impl Default for IkOptions {
+    fn default() -> Self {
+        IkOptions {
+            tolerance: 1e-10,
+            max_iterations: 100,
+            restarts: 8,
+            seed: 0,
+            respect_limits: true,
+            mask: [true; 6],
+            initial: None,
+            distinct_tolerance: 1e-6,
+        }
+    }
+}
+
+/// Inverse kinematics of `target` with `method`: the solutions sorted by
+/// residual (all closed-form branches, or the distinct numeric ones).
+///
+/// With `options.respect_limits`, solutions outside the joint limits are
+/// dropped, and [`Error::NoSolutionWithinLimits`] (naming which solution
+/// breaks which limit) is returned when none is left. Other errors:
+/// [`Error::OutOfReach`] / [`Error::UnreachableOrientation`] from the closed
+/// form, [`Error::IkNotConverged`] from the numeric solver,
+/// [`Error::Unsupported`] when `Analytic` is asked of a model without a
+/// closed form, [`Error::InvalidArgument`] for malformed targets or options.
+pub fn solve(
+    model: &Model,
+    target: &IkTarget,
+    method: IkMethod,
+    options: &IkOptions,
+) -> Result<Vec<IkSolution>> {
+    check_target(model, target)?;
+    check_options(model, options)?;
+    let analytic = match method {
+        IkMethod::Analytic => true,
+        IkMethod::Numeric => false,
+        IkMethod::Auto => scara_applies(model).is_ok() && analytic_target_ok(target, options),
+    };
+    let mut solutions = if analytic {
+        scara::scara_solve(model, target, options)?
+    } else {
+        numeric_ik(model, target, options)?
+    };
+    if options.respect_limits {
+        let broken: Vec<String> = solutions
+            .iter()
+            .filter(|s| !s.within_limits)
+            .map(|s| limit_report(model, s))
+            .collect();
+        solutions.retain(|s| s.within_limits);
+        if solutions.is_empty() {
+            return Err(Error::NoSolutionWithinLimits {
+                msg: broken.join("; "),
+            });
+        }
+    }
+    solutions.sort_by(|a, b| a.residual.total_cmp(&b.residual));
+    Ok(solutions)
+}
+
+/// The closed form needs all six pose rows (or a task target).
+fn analytic_target_ok(target: &IkTarget, options: &IkOptions) -> bool {
+    matches!(target, IkTarget::Task(_)) || options.mask.iter().all(|m| *m)
+}
+
+/// Sizes and finiteness of a target.
+pub(crate) fn check_target(model: &Model, target: &IkTarget) -> Result<()> {
+    match target {
+        IkTarget::Pose(t) => {
+            if !t
+                .translation
+                .iter()
+                .chain(t.rotation.iter())
+                .all(|v| v.is_finite())
+            {
+                return Err(Error::InvalidArgument(
+                    "IK target pose has a non-finite entry".into(),
+                ));
+            }
+            let err = (t.rotation.transpose() * t.rotation - crate::math::Mat3::identity())
+                .abs()
+                .max();
+            if err > 1e-6 || t.rotation.determinant() <= 0.0 {
+                return Err(Error::InvalidArgument(format!(
+                    "IK target rotation is not a proper rotation (|R^T R - I| = {err:.2e})"
+                )));
+            }
+        }
+        IkTarget::Task(x) => {
+            let task = model.task_space().ok_or_else(|| {
+                Error::Unsupported(format!(
+                    "model `{}` declares no task space; give the target as a tool pose",
+                    model.name()
+                ))
+            })?;
+            if x.len() != task.len() {
+                let names: Vec<&str> = task.coords.iter().map(|e| e.name.as_str()).collect();
+                return Err(Error::InvalidArgument(format!(
+                    "expected {} task coordinates ({}), got {}",
+                    task.len(),
+                    names.join(", "),
+                    x.len()
+                )));
+            }
+            if let Some((k, v)) = x.iter().enumerate().find(|(_, v)| !v.is_finite()) {
+                return Err(Error::NotFinite {
+                    what: format!("task coordinate `{}`", task.coords[k].name),
+                    value: *v,
+                });
+            }
+        }
+    }
+    Ok(())
+}
+
+/// Option sanity.
+pub(crate) fn check_options(model: &Model, options: &IkOptions) -> Result<()> {
+    if !(options.tolerance.is_finite() && options.tolerance > 0.0) {
+        return Err(Error::InvalidArgument(format!(
+            "IK tolerance must be > 0, got {}",
+            options.tolerance
+        )));
+    }
+    if !(options.distinct_tolerance.is_finite() && options.distinct_tolerance >= 0.0) {
+        return Err(Error::InvalidArgument(format!(
+            "IK distinct_tolerance must be >= 0, got {}",
+            options.distinct_tolerance
+        )));
+    }
+    if !options.mask.iter().any(|m| *m) {
+        return Err(Error::InvalidArgument(
+            "IK mask selects no rows of the pose error".into(),
+        ));
+    }
+    if let Some(q0) = &options.initial {
+        model.check_q(q0.as_slice())?;
+    }
+    Ok(())
+}
+
+/// `q` inside every joint's position limits.
+pub(crate) fn within_limits(model: &Model, q: &[f64]) -> bool {
+    model.joints().iter().zip(q).all(|(j, v)| {
+        j.limits
+            .position
+            .is_none_or(|(lo, hi)| *v >= lo && *v <= hi)
+    })
+}
+
+/// Wraps revolute angles to `(-pi, pi]`; a limited joint whose wrapped
+/// angle is outside its limits gets the turn `+-2 pi` that fits, if one does.
+pub(crate) fn normalize_q(model: &Model, q: &mut DVec) {
+    use std::f64::consts::TAU;
+    for (j, v) in model.joints().iter().zip(q.iter_mut()) {
+        if j.kind != JointKind::Revolute {
+            continue;
+        }
+        let w = wrap_angle(*v);
+        *v = match j.limits.position {
+            Some((lo, hi)) if !(lo..=hi).contains(&w) => {
+                [w + TAU, w - TAU, w + 2.0 * TAU, w - 2.0 * TAU]
+                    .into_iter()
+                    .find(|c| (lo..=hi).contains(c))
+                    .unwrap_or(w)
+            }
+            _ => w,
+        };
+    }
+}
+
+/// The largest joint difference of two joint vectors, angles modulo `2 pi`.
+pub(crate) fn joint_distance(model: &Model, a: &DVec, b: &DVec) -> f64 {
+    model
+        .joints()
+        .iter()
+        .zip(a.iter().zip(b.iter()))
+        .map(|(j, (x, y))| match j.kind {
+            JointKind::Revolute => wrap_angle(x - y).abs(),
+            JointKind::Prismatic => (x - y).abs(),
+        })
+        .fold(0.0, f64::max)
+}
+
+/// The full pose error `[p_target - p; log(R_target R^T)]` (rows `vx .. wz`)
+/// of the tool pose `t` against `target`.
+pub(crate) fn pose_error(target: &Se3, t: &Se3) -> [f64; 6] {
+    let dp: Vec3 = target.translation - t.translation;
+    let dw =
+        AngleAxis::from_rotation(&(target.rotation * t.rotation.transpose())).rotation_vector();
+    [dp.x, dp.y, dp.z, dw.x, dw.y, dw.z]
+}
+
+/// Norm of the target error at `q` (masked pose error, or wrapped task error). Runs FK.
+pub(crate) fn residual_at(
+    model: &Model,
+    data: &mut Data,
+    q: &[f64],
+    target: &IkTarget,
+    mask: &[bool; 6],
+) -> Result<f64> {
+    match target {
+        IkTarget::Pose(t_target) => {
+            let t = *fk(model, data, q);
+            let e = pose_error(t_target, &t);
+            Ok(e.iter()
+                .zip(mask)
+                .filter(|(_, m)| **m)
+                .map(|(v, _)| v * v)
+                .sum::<f64>()
+                .sqrt())
+        }
+        IkTarget::Task(x) => {
+            let task = task_coordinates(model, data, q)?;
+            Ok(task_error_norm(model, task, x))
+        }
+    }
+}
+
+/// `|task - target|` with angle coordinates wrapped to `(-pi, pi]`.
+pub(crate) fn task_error_norm(model: &Model, task: &DVec, target: &DVec) -> f64 {
+    let Some(space) = model.task_space() else {
+        return f64::INFINITY;
+    };
+    (0..task.len())
+        .map(|k| {
+            let d = target[k] - task[k];
+            if space.is_angle(k) { wrap_angle(d) } else { d }
+        })
+        .map(|d| d * d)
+        .sum::<f64>()
+        .sqrt()
+}
+
+/// "branch elbow+: joint 2 (theta2) = 3.2 outside [-1, 1]" for each broken limit of `s`.
+fn limit_report(model: &Model, s: &IkSolution) -> String {
+    let who = match &s.branch {
+        Some(b) => format!("branch {b}"),
+        None => "solution".to_string(),
+    };
+    let broken: Vec<String> = model
+        .joints()
+        .iter()
+        .zip(s.q.iter())
+        .enumerate()
+        .filter_map(|(i, (j, v))| {
+            let (lo, hi) = j.limits.position?;
+            (*v < lo || *v > hi).then(|| {
+                format!(
+                    "joint {} ({}) = {:.6} {} is outside [{lo}, {hi}]",
+                    i + 1,
+                    j.name,
+                    v,
+                    j.kind.si_unit()
+                )
+            })
+        })
+        .collect();
+    format!("{who}: {}", broken.join(", "))
+}

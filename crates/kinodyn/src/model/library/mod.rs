@@ -2,6 +2,8 @@
 
 mod scara;
 
+pub use scara::scara_task_space;
+
 use super::Model;
 
 /// A built-in model: its name, a one-line description and a constructor.
