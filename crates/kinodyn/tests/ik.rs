@@ -393,6 +393,26 @@ fn numeric_task_target_finds_both_scara_branches() {
 }
 
 #[test]
+fn numeric_at_the_singular_report_target_gives_one_accurate_solution() {
+    // The stretched arm is a singularity (two branches merge): convergence is
+    // only linear there, and the polish must still land on one solution.
+    let model = scara();
+    let target = IkTarget::Task(DVec::from_column_slice(&[FRAC_PI_2, 0.4, -0.1577, 1.05]));
+    let opts = IkOptions {
+        restarts: 16,
+        ..IkOptions::default()
+    };
+    let sols = solve(&model, &target, IkMethod::Numeric, &opts).expect("converges");
+    assert_eq!(sols.len(), 1, "{sols:?}");
+    let expected = [0.8, 0.0, FRAC_PI_2, 0.1];
+    assert!(
+        joint_distance(&model, sols[0].q.as_slice(), &expected) < 1e-7,
+        "{:?}",
+        sols[0].q
+    );
+}
+
+#[test]
 fn numeric_respects_limits_and_masks() {
     // The SCARA's pose target by the numeric solver stays within its limits.
     let model = scara();

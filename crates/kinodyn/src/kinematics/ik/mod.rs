@@ -122,6 +122,22 @@ impl Default for IkOptions {
 /// form, [`Error::IkNotConverged`] from the numeric solver,
 /// [`Error::Unsupported`] when `Analytic` is asked of a model without a
 /// closed form, [`Error::InvalidArgument`] for malformed targets or options.
+///
+/// ```
+/// use kinodyn::kinematics::ik::{solve, IkMethod, IkOptions, IkTarget};
+/// use kinodyn::{Data, kinematics::fk};
+/// let model = kinodyn::model::library::scara();
+/// let mut data = Data::new(&model);
+/// let target = *fk(&model, &mut data, &[0.6, 0.9, -1.2, 0.05]);
+/// for method in [IkMethod::Auto, IkMethod::Numeric] {
+///     let sols = solve(&model, &IkTarget::Pose(target), method, &IkOptions::default())?;
+///     for s in &sols {
+///         assert!(s.residual < 1e-10 && s.within_limits);
+///         assert!(fk(&model, &mut data, s.q.as_slice()).max_abs_diff(&target) < 1e-9);
+///     }
+/// }
+/// # Ok::<(), kinodyn::Error>(())
+/// ```
 pub fn solve(
     model: &Model,
     target: &IkTarget,

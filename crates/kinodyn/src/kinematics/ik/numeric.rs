@@ -46,6 +46,8 @@ const MU_START: f64 = 0.5;
 /// Floor and ceiling of the damping scale; above the ceiling a start is stuck.
 const MU_MIN: f64 = 1e-9;
 const MU_MAX: f64 = 1e12;
+/// After convergence, polishing continues while a step cuts the error at least this much.
+const POLISH_RATIO: f64 = 0.5;
 /// Singular values below this fraction of the largest are treated as zero.
 const RCOND: f64 = 1e-12;
 
@@ -231,8 +233,8 @@ impl Solver<'_> {
     }
 
     /// One start: iterates from `q0` until the error is below the tolerance,
-    /// then takes one more (polishing) step if it lowers the error; returns
-    /// the last accepted iterate, its error norm and the number of
+    /// then polishes (undamped steps while each at least halves the error);
+    /// returns the last accepted iterate, its error norm and the number of
     /// iterations (accepted and rejected trials, the polish included).
     fn run(&mut self, q0: DVec) -> Result<(DVec, f64, usize)> {
         let mut q = q0;
@@ -257,12 +259,22 @@ impl Solver<'_> {
             self.project(&mut q_try);
             let err_try = self.error(&q_try, &mut e_try)?;
             if converged {
-                // One Gauss–Newton polish past the tolerance, kept only if it helps.
-                if err_try < err {
-                    q = q_try;
-                    err = err_try;
+                // Polish past the tolerance while Gauss–Newton still pays: one
+                // step at a regular root (quadratic convergence), more at a
+                // singular one, where convergence is only linear and a
+                // residual below the tolerance leaves q off by ~sqrt(tolerance).
+                if err_try >= err {
+                    break (q, err, iterations);
                 }
-                break (q, err, iterations);
+                let gain = err_try / err;
+                q = q_try;
+                err = err_try;
+                if gain > POLISH_RATIO {
+                    break (q, err, iterations);
+                }
+                std::mem::swap(&mut e, &mut e_try);
+                self.jacobian(&q)?;
+                continue;
             }
             if err_try < err {
                 q = q_try;

@@ -161,6 +161,17 @@ pub fn scara_applies(model: &Model) -> Result<()> {
 /// Errors: [`Error::Unsupported`] when the model is not the SCARA (see
 /// [`scara_applies`]), [`Error::InvalidArgument`] for a wrong length,
 /// [`Error::OutOfReach`] when `|x - a3 cos phi| > |a2|`.
+///
+/// ```
+/// use kinodyn::kinematics::ik::scara_ik;
+/// let model = kinodyn::model::library::scara();
+/// // The report's target: phi = 90 deg, x = 400 mm, y = -157.7 mm, z = 1050 mm.
+/// let sols = scara_ik(&model, &[std::f64::consts::FRAC_PI_2, 0.4, -0.1577, 1.05])?;
+/// assert_eq!(sols.len(), 1); // the arm is stretched: one branch
+/// let q = &sols[0].q; // (b1, theta2, theta3, b4) = (0.8 m, 0, 90 deg, 0.1 m)
+/// assert!((q[0] - 0.8).abs() < 1e-12 && q[1].abs() < 1e-12 && (q[3] - 0.1).abs() < 1e-12);
+/// # Ok::<(), kinodyn::Error>(())
+/// ```
 pub fn scara_ik(model: &Model, task: &[f64]) -> Result<Vec<IkSolution>> {
     let p = scara_params(model)?;
     if task.len() != 4 {
