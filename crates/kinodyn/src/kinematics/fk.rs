@@ -58,7 +58,11 @@ pub fn fk<'a>(model: &Model, data: &'a mut Data, q: &[f64]) -> &'a Se3 {
 pub fn task_value(coord: &TaskCoord, t_world_tool: &Se3) -> f64 {
     match coord {
         TaskCoord::Position(k) => t_world_tool.translation[*k],
-        TaskCoord::Angle { axis, reference, tool_axis } => {
+        TaskCoord::Angle {
+            axis,
+            reference,
+            tool_axis,
+        } => {
             let a = t_world_tool.rotation * tool_axis;
             axis.dot(&reference.cross(&a)).atan2(reference.dot(&a))
         }
@@ -72,9 +76,9 @@ pub fn task_value(coord: &TaskCoord, t_world_tool: &Se3) -> f64 {
 /// # Panics
 /// If `q.len() != model.dof()`.
 pub fn task_coordinates<'a>(model: &Model, data: &'a mut Data, q: &[f64]) -> Result<&'a DVec> {
-    let task = model
-        .task_space()
-        .ok_or_else(|| Error::Unsupported(format!("model `{}` declares no task space", model.name())))?;
+    let task = model.task_space().ok_or_else(|| {
+        Error::Unsupported(format!("model `{}` declares no task space", model.name()))
+    })?;
     fk(model, data, q);
     for (k, e) in task.coords.iter().enumerate() {
         data.task[k] = task_value(&e.coord, &data.t_world_tool);

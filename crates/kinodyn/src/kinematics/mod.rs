@@ -6,7 +6,9 @@ pub mod jacobian;
 
 pub use fk::{fk, task_coordinates};
 pub use ik::{IkMethod, IkOptions, IkSolution, IkTarget, numeric_ik, scara_ik, solve};
-pub use jacobian::{JacobianMeasures, jacobian_measures, link_jacobian, task_jacobian, tool_jacobian};
+pub use jacobian::{
+    JacobianMeasures, jacobian_measures, link_jacobian, task_jacobian, tool_jacobian,
+};
 
 /// The frame a velocity or Jacobian is expressed in. Both are taken at the
 /// origin of the frame of interest (the tool point, or a link frame's origin).
