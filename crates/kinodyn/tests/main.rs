@@ -4,5 +4,6 @@
 mod support;
 
 mod fk;
+mod ik;
 mod jacobian;
 mod model;
