@@ -183,7 +183,7 @@ pub struct IkArgs {
     /// Initial guess for the numeric solver, one value per joint.
     #[arg(long, value_name = "Q", allow_hyphen_values = true)]
     pub initial: Option<String>,
-    /// Number of starts of the numeric solver (the initial guess, the mid-range posture, then random).
+    /// Random restarts of the numeric solver after its first start (the --initial guess, else the mid-range posture).
     #[arg(long, default_value_t = 8)]
     pub restarts: usize,
     /// Seed of the random restarts.

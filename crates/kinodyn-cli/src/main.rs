@@ -34,7 +34,8 @@ fn exit_code(err: &anyhow::Error) -> u8 {
         Some(
             kinodyn::Error::OutOfReach { .. }
             | kinodyn::Error::NoSolutionWithinLimits { .. }
-            | kinodyn::Error::IkNotConverged { .. },
+            | kinodyn::Error::IkNotConverged { .. }
+            | kinodyn::Error::UnreachableOrientation { .. },
         ) => 1,
         _ => 2,
     }

@@ -39,9 +39,6 @@ pub fn run(args: &IkArgs) -> anyhow::Result<()> {
             args.tolerance
         );
     }
-    if args.restarts == 0 {
-        anyhow::bail!("--restarts must be at least 1");
-    }
     let mut options = IkOptions {
         tolerance: args.tolerance,
         restarts: args.restarts,
