@@ -1,5 +1,8 @@
 //! kinodyn's integration tests: one binary, one module per area.
+#![allow(clippy::unwrap_used, clippy::expect_used, clippy::print_stdout)]
 
 mod support;
 
 mod fk;
+mod io_values;
+mod model_file;

@@ -96,3 +96,135 @@ pub fn random_q(rng: &mut impl Rng, model: &Model) -> Vec<f64> {
 pub fn scara() -> Model {
     kinodyn::model::library::scara()
 }
+
+/// Random limits for a joint of `kind` (each part present or not).
+pub fn random_limits(rng: &mut impl Rng, kind: JointKind) -> Limits {
+    let scale = if kind == JointKind::Revolute { PI } else { 0.5 };
+    let position = rng.random_bool(0.6).then(|| {
+        let a = rng.random_range(-1.0..0.0) * scale;
+        (a, a + rng.random_range(0.0..2.0) * scale)
+    });
+    Limits {
+        position,
+        velocity: rng.random_bool(0.5).then(|| rng.random_range(0.1..10.0)),
+        effort: rng.random_bool(0.5).then(|| rng.random_range(0.1..100.0)),
+    }
+}
+
+/// A random unit vector.
+pub fn random_unit(rng: &mut impl Rng) -> Vec3 {
+    Vec3::new(rng.random_range(-1.0..1.0), rng.random_range(-1.0..1.0), rng.random_range(-1.0..1.0)).normalize()
+}
+
+/// A random task space: some positions (possibly renamed) and an angle.
+pub fn random_task_space(rng: &mut impl Rng) -> kinodyn::model::TaskSpace {
+    use kinodyn::model::{TaskCoord, TaskEntry, TaskSpace};
+    let mut coords = Vec::new();
+    for (k, name) in ["x", "y", "z"].iter().enumerate() {
+        if rng.random_bool(0.7) {
+            let name = if rng.random_bool(0.2) { format!("p {name}") } else { name.to_string() };
+            coords.push(TaskEntry { name, coord: TaskCoord::Position(k) });
+        }
+    }
+    let axis = random_unit(rng);
+    let reference = axis.cross(&random_unit(rng)).normalize();
+    coords.insert(
+        rng.random_range(0..=coords.len()),
+        TaskEntry { name: "phi".into(), coord: TaskCoord::Angle { axis, reference, tool_axis: random_unit(rng) } },
+    );
+    TaskSpace { coords }
+}
+
+/// A random pose with a "nice" rotation (multiples of 90 deg, rpy-exact) or none.
+pub fn random_nice_pose(rng: &mut impl Rng) -> kinodyn::Se3 {
+    let q = [0.0, PI / 2.0, -PI / 2.0, PI];
+    let rpy = kinodyn::Rpy {
+        roll: q[rng.random_range(0..4)],
+        pitch: q[rng.random_range(0..3)],
+        yaw: q[rng.random_range(0..4)],
+    };
+    let mm = |rng: &mut dyn rand::RngCore| f64::from(rng.random_range(-500i32..500)) / 1000.0;
+    kinodyn::Se3::new(rpy.to_rotation(), Vec3::new(mm(rng), mm(rng), mm(rng)))
+}
+
+/// A random D-H robot with limits, some link-frame inertias missing, random
+/// description, base, tool and task space.
+pub fn random_full_dh_robot(rng: &mut impl Rng, n: usize, convention: DhConvention) -> Model {
+    let mut table = random_dh_table(rng, n, convention);
+    for r in &mut table.rows {
+        r.limits = random_limits(rng, r.kind);
+        if rng.random_bool(0.2) {
+            r.inertial = None;
+        }
+        if rng.random_bool(0.3) {
+            r.a = f64::from(rng.random_range(-600i32..600)) / 1000.0;
+        }
+    }
+    let pose = |rng: &mut ChaCha8Rng| match rng.random_range(0..3) {
+        0 => kinodyn::Se3::identity(),
+        1 => random_nice_pose(rng),
+        _ => random_pose(rng),
+    };
+    let mut r = ChaCha8Rng::seed_from_u64(rng.random());
+    let extras = DhExtras {
+        name: format!("random dh {n}"),
+        description: "a \"random\" robot\nsecond line".into(),
+        source: if r.random_bool(0.5) { "tests/support.rs".into() } else { String::new() },
+        gravity: Vec3::new(r.random_range(-10.0..10.0), r.random_range(-10.0..10.0), r.random_range(-10.0..10.0)),
+        t_world_base: pose(&mut r),
+        t_flange_tool: pose(&mut r),
+        task: r.random_bool(0.5).then(|| random_task_space(&mut r)),
+    };
+    table.to_model(extras).expect("random robots are valid")
+}
+
+/// A random general-form tree model: branches, arbitrary unit axes, random
+/// placements and link frames, flips, offsets, limits, inertias.
+pub fn random_tree_robot(rng: &mut impl Rng, n: usize) -> Model {
+    use kinodyn::{Joint, Link, ModelParts};
+    let mut joints = Vec::new();
+    let mut links = Vec::new();
+    for i in 0..n {
+        let kind = if rng.random_bool(0.3) { JointKind::Prismatic } else { JointKind::Revolute };
+        let parent = if i == 0 || rng.random_bool(0.15) { None } else { Some(rng.random_range(0..i)) };
+        let axis = match rng.random_range(0..4) {
+            0 => Vec3::z(),
+            1 => -Vec3::y(),
+            _ => random_unit(rng),
+        };
+        let t_parent_joint = match rng.random_range(0..3) {
+            0 => kinodyn::Se3::identity(),
+            1 => random_nice_pose(rng),
+            _ => random_pose(rng),
+        };
+        let t_joint_link = if rng.random_bool(0.5) { kinodyn::Se3::identity() } else { random_pose(rng) };
+        joints.push(Joint {
+            name: format!("j{}", i + 1),
+            kind,
+            parent,
+            t_parent_joint,
+            axis,
+            flip: rng.random_bool(0.3),
+            offset: if rng.random_bool(0.5) { 0.0 } else { rng.random_range(-1.0..1.0) },
+            limits: random_limits(rng, kind),
+        });
+        links.push(Link {
+            name: format!("link-{}", i + 1),
+            t_joint_link,
+            inertial: rng.random_bool(0.8).then(|| random_inertial(rng)),
+        });
+    }
+    let parts = ModelParts {
+        name: format!("tree{n}"),
+        description: String::new(),
+        source: String::new(),
+        joints,
+        links,
+        gravity: Vec3::new(0.0, 0.0, -9.81),
+        t_world_base: random_pose(rng),
+        t_flange_tool: random_nice_pose(rng),
+        tool_link: rng.random_range(0..n),
+        task: rng.random_bool(0.5).then(|| random_task_space(rng)),
+    };
+    Model::from_parts(parts).expect("random tree robots are valid")
+}

@@ -1,0 +1,930 @@
+//! The TOML model format (documented in `docs/model-format.md`): reading with
+//! precise errors (file, line, key path, nearest valid key), and lossless
+//! writing (`parse_model_str(&model_to_toml(&m))` equals `m`).
+//!
+//! Two forms: with a `[dh]` table, the `[[joints]]` are D-H rows (standard or
+//! modified) and the model is built by [`DhTable::to_model`]; without it, each
+//! joint is placed explicitly in its parent's link frame (the general tree
+//! form, like URDF) and the model is built by [`Model::from_parts`].
+
+use crate::error::{Error, Result};
+use crate::math::{Mat3, Vec3};
+use crate::model::dh::DhExtras;
+use crate::model::{
+    DhConvention, DhRow, DhTable, Inertial, Joint, JointKind, Limits, Link, Model, ModelParts, TaskCoord, TaskEntry,
+    TaskSpace,
+};
+use crate::spatial::{Rpy, Se3};
+use crate::units::{self, Dimension};
+use std::fmt::Write as _;
+use std::ops::Range;
+use std::path::Path;
+use toml::Spanned;
+use toml::de::{DeArray, DeTable, DeValue};
+
+type Val<'i> = Spanned<DeValue<'i>>;
+
+const ROOT_KEYS: &[&str] =
+    &["name", "description", "source", "gravity", "base", "tool", "tool_link", "dh", "joints", "task_space"];
+const DH_KEYS: &[&str] = &["convention"];
+const DH_JOINT_KEYS: &[&str] =
+    &["name", "link", "type", "a", "alpha", "d", "theta", "offset", "flip", "limits", "inertial"];
+const TREE_JOINT_KEYS: &[&str] =
+    &["name", "link", "type", "parent", "origin", "axis", "link_frame", "offset", "flip", "limits", "inertial"];
+const POSE_KEYS: &[&str] = &["xyz", "rpy", "rotation"];
+const LIMIT_KEYS: &[&str] = &["position", "velocity", "effort"];
+const INERTIAL_KEYS: &[&str] = &["mass", "com", "inertia", "frame"];
+const INERTIA_KEYS: &[&str] = &["xx", "yy", "zz", "xy", "xz", "yz", "yx", "zx", "zy"];
+const ANGLE_COORD_KEYS: &[&str] = &["type", "axis", "reference", "tool_axis"];
+const POSITION_COORD_KEYS: &[&str] = &["type", "axis"];
+
+/// The text being read, for error positions.
+struct Ctx<'a> {
+    file: &'a str,
+    text: &'a str,
+}
+
+impl Ctx<'_> {
+    fn line(&self, span: &Range<usize>) -> usize {
+        let end = span.start.min(self.text.len());
+        self.text.as_bytes()[..end].iter().filter(|&&b| b == b'\n').count() + 1
+    }
+    fn err(&self, span: Option<&Range<usize>>, msg: impl Into<String>) -> Error {
+        Error::Parse { file: self.file.to_string(), line: span.map(|s| self.line(s)), msg: msg.into() }
+    }
+}
+
+/// A table of the document with its key path (`joints[2].inertial`).
+struct Tab<'a, 'i> {
+    ctx: &'a Ctx<'a>,
+    path: String,
+    map: &'a DeTable<'i>,
+    span: Option<Range<usize>>,
+}
+
+fn quantity_msg(e: Error) -> String {
+    match e {
+        Error::Quantity { msg, .. } => msg,
+        other => other.to_string(),
+    }
+}
+
+impl<'a, 'i> Tab<'a, 'i> {
+    fn key_path(&self, key: &str) -> String {
+        if self.path.is_empty() { key.to_string() } else { format!("{}.{key}", self.path) }
+    }
+
+    fn where_(&self) -> String {
+        if self.path.is_empty() { "at the top level".to_string() } else { format!("in {}", self.path) }
+    }
+
+    /// Rejects keys outside `allowed`; `hint` may explain a known misplaced key.
+    fn check_keys(&self, allowed: &[&str], hint: impl Fn(&str) -> Option<String>) -> Result<()> {
+        for (k, _) in self.map.iter() {
+            let key: &str = k.get_ref();
+            if allowed.contains(&key) {
+                continue;
+            }
+            let extra = match hint(key) {
+                Some(h) => format!("; {h}"),
+                None => match units::nearest(key, allowed.iter().copied()) {
+                    Some(s) => format!("; did you mean \"{s}\"?"),
+                    None => format!(" (accepted: {})", allowed.join(", ")),
+                },
+            };
+            return Err(self.ctx.err(Some(&k.span()), format!("unknown key \"{key}\" {}{extra}", self.where_())));
+        }
+        Ok(())
+    }
+
+    fn get(&self, key: &str) -> Option<&'a Val<'i>> {
+        self.map.get(key)
+    }
+
+    fn missing(&self, key: &str, what: &str) -> Error {
+        let prefix = if self.path.is_empty() { String::new() } else { format!("{}: ", self.path) };
+        self.ctx.err(self.span.as_ref(), format!("{prefix}missing required key \"{key}\" ({what})"))
+    }
+
+    fn wrong_type(&self, key: &str, v: &Val<'i>, expected: &str) -> Error {
+        self.ctx.err(
+            Some(&v.span()),
+            format!("{}: expected {expected}, found {}", self.key_path(key), v.get_ref().type_str()),
+        )
+    }
+
+    fn string(&self, key: &str) -> Result<Option<String>> {
+        match self.get(key) {
+            None => Ok(None),
+            Some(v) => match v.get_ref() {
+                DeValue::String(s) => Ok(Some(s.to_string())),
+                _ => Err(self.wrong_type(key, v, "a string")),
+            },
+        }
+    }
+
+    fn req_string(&self, key: &str, what: &str) -> Result<String> {
+        self.string(key)?.ok_or_else(|| self.missing(key, what))
+    }
+
+    fn bool(&self, key: &str) -> Result<Option<bool>> {
+        match self.get(key) {
+            None => Ok(None),
+            Some(v) => match v.get_ref() {
+                DeValue::Boolean(b) => Ok(Some(*b)),
+                _ => Err(self.wrong_type(key, v, "true or false")),
+            },
+        }
+    }
+
+    fn quantity(&self, key: &str, dim: Dimension) -> Result<Option<f64>> {
+        self.get(key).map(|v| quantity(self.ctx, &self.key_path(key), v, dim)).transpose()
+    }
+
+    fn array(&self, key: &str) -> Result<Option<&'a DeArray<'i>>> {
+        match self.get(key) {
+            None => Ok(None),
+            Some(v) => match v.get_ref() {
+                DeValue::Array(a) => Ok(Some(a)),
+                _ => Err(self.wrong_type(key, v, "an array")),
+            },
+        }
+    }
+
+    fn vec3(&self, key: &str, dim: Dimension) -> Result<Option<Vec3>> {
+        match self.get(key) {
+            None => Ok(None),
+            Some(v) => vec3(self.ctx, &self.key_path(key), v, dim).map(Some),
+        }
+    }
+
+    fn req_vec3(&self, key: &str, dim: Dimension, what: &str) -> Result<Vec3> {
+        self.vec3(key, dim)?.ok_or_else(|| self.missing(key, what))
+    }
+
+    fn table(&self, key: &str) -> Result<Option<Tab<'a, 'i>>> {
+        match self.get(key) {
+            None => Ok(None),
+            Some(v) => match v.get_ref() {
+                DeValue::Table(t) => {
+                    Ok(Some(Tab { ctx: self.ctx, path: self.key_path(key), map: t, span: Some(v.span()) }))
+                }
+                _ => Err(self.wrong_type(key, v, "a table")),
+            },
+        }
+    }
+
+    /// A transform `{ xyz = [...], rpy = [...] }` or `{ xyz, rotation = [[..], [..], [..]] }`.
+    fn pose(&self, key: &str) -> Result<Option<Se3>> {
+        let Some(t) = self.table(key)? else { return Ok(None) };
+        t.check_keys(POSE_KEYS, |_| None)?;
+        let xyz = t.vec3("xyz", Dimension::Length)?.unwrap_or_else(Vec3::zeros);
+        let rpy = t.vec3("rpy", Dimension::Angle)?;
+        let rotation = match (rpy, t.get("rotation")) {
+            (Some(_), Some(v)) => {
+                return Err(self.ctx.err(
+                    Some(&v.span()),
+                    format!("{}: give either rpy or rotation, not both", t.path),
+                ));
+            }
+            (Some(a), None) => Rpy { roll: a.x, pitch: a.y, yaw: a.z }.to_rotation(),
+            (None, Some(v)) => {
+                let rows_path = t.key_path("rotation");
+                let bad = || self.ctx.err(Some(&v.span()), format!("{rows_path}: expected 3 rows of 3 numbers"));
+                let DeValue::Array(rows) = v.get_ref() else { return Err(bad()) };
+                if rows.len() != 3 {
+                    return Err(bad());
+                }
+                let mut m = Mat3::zeros();
+                for (i, row) in rows.iter().enumerate() {
+                    let r = vec3(self.ctx, &format!("{rows_path}[{}]", i + 1), row, Dimension::Dimensionless)?;
+                    for j in 0..3 {
+                        m[(i, j)] = r[j];
+                    }
+                }
+                m
+            }
+            (None, None) => Mat3::identity(),
+        };
+        Ok(Some(Se3::new(rotation, xyz)))
+    }
+}
+
+/// A number (bare = SI) or a string with units.
+fn quantity(ctx: &Ctx, path: &str, v: &Val, dim: Dimension) -> Result<f64> {
+    let text: String = match v.get_ref() {
+        DeValue::String(s) => s.to_string(),
+        DeValue::Float(f) => f.as_str().replace('_', ""),
+        DeValue::Integer(i) if i.radix() == 10 => i.as_str().replace('_', ""),
+        DeValue::Integer(i) => match i64::from_str_radix(i.as_str(), i.radix()) {
+            Ok(n) => format_int(n),
+            Err(_) => return Err(ctx.err(Some(&v.span()), format!("{path}: integer out of range"))),
+        },
+        other => {
+            return Err(ctx.err(
+                Some(&v.span()),
+                format!(
+                    "{path}: expected {} (a number, or a string with a unit such as \"{}\"), found {}",
+                    dim.name(),
+                    match dim {
+                        Dimension::Angle => "90 deg",
+                        _ => "800 mm",
+                    },
+                    other.type_str()
+                ),
+            ));
+        }
+    };
+    units::parse(&text, dim).map_err(|e| ctx.err(Some(&v.span()), format!("{path}: {}", quantity_msg(e))))
+}
+
+fn format_int(n: i64) -> String {
+    n.to_string()
+}
+
+fn vec3(ctx: &Ctx, path: &str, v: &Val, dim: Dimension) -> Result<Vec3> {
+    let DeValue::Array(a) = v.get_ref() else {
+        return Err(ctx.err(
+            Some(&v.span()),
+            format!("{path}: expected an array of 3 values ({}), found {}", dim.name(), v.get_ref().type_str()),
+        ));
+    };
+    if a.len() != 3 {
+        return Err(ctx.err(Some(&v.span()), format!("{path}: expected 3 values, found {}", a.len())));
+    }
+    let mut out = Vec3::zeros();
+    for (k, item) in a.iter().enumerate() {
+        out[k] = quantity(ctx, &format!("{path}[{}]", k + 1), item, dim)?;
+    }
+    Ok(out)
+}
+
+fn joint_dim(kind: JointKind) -> Dimension {
+    crate::io::values::joint_dimension(kind)
+}
+
+fn rate_dims(kind: JointKind) -> (Dimension, Dimension) {
+    match kind {
+        JointKind::Revolute => (Dimension::AngularVelocity, Dimension::Torque),
+        JointKind::Prismatic => (Dimension::LinearVelocity, Dimension::Force),
+    }
+}
+
+/// The common part of a `[[joints]]` entry.
+struct JointCommon {
+    name: String,
+    link: String,
+    kind: JointKind,
+    flip: bool,
+    offset: f64,
+    limits: Limits,
+    inertial: Option<Inertial>,
+}
+
+fn joint_kind(t: &Tab) -> Result<JointKind> {
+    let v = t.get("type").ok_or_else(|| t.missing("type", "\"revolute\" or \"prismatic\""))?;
+    let s = t.req_string("type", "\"revolute\" or \"prismatic\"")?;
+    match s.as_str() {
+        "revolute" => Ok(JointKind::Revolute),
+        "prismatic" => Ok(JointKind::Prismatic),
+        other => {
+            let hint = units::nearest(other, ["revolute", "prismatic"])
+                .map(|h| format!("; did you mean \"{h}\"?"))
+                .unwrap_or_default();
+            Err(t.ctx.err(
+                Some(&v.span()),
+                format!("{}: expected \"revolute\" or \"prismatic\", found \"{other}\"{hint}", t.key_path("type")),
+            ))
+        }
+    }
+}
+
+fn limits(t: &Tab, kind: JointKind) -> Result<Limits> {
+    let Some(l) = t.table("limits")? else { return Ok(Limits::default()) };
+    l.check_keys(LIMIT_KEYS, |_| None)?;
+    let position = match l.array("position")? {
+        None => None,
+        Some(a) => {
+            let path = l.key_path("position");
+            if a.len() != 2 {
+                let v = l.get("position").map(|v| v.span());
+                return Err(t.ctx.err(v.as_ref(), format!("{path}: expected [min, max], found {} values", a.len())));
+            }
+            let lo = quantity(t.ctx, &format!("{path}[1]"), &a[0], joint_dim(kind))?;
+            let hi = quantity(t.ctx, &format!("{path}[2]"), &a[1], joint_dim(kind))?;
+            Some((lo, hi))
+        }
+    };
+    let (vel, eff) = rate_dims(kind);
+    Ok(Limits { position, velocity: l.quantity("velocity", vel)?, effort: l.quantity("effort", eff)? })
+}
+
+fn inertial(t: &Tab) -> Result<Option<Inertial>> {
+    let Some(it) = t.table("inertial")? else { return Ok(None) };
+    it.check_keys(INERTIAL_KEYS, |_| None)?;
+    let mass = it.quantity("mass", Dimension::Mass)?.ok_or_else(|| it.missing("mass", "kg"))?;
+    let com = it.req_vec3("com", Dimension::Length, "centre of mass [x, y, z]")?;
+    let tensor = it.table("inertia")?.ok_or_else(|| it.missing("inertia", "{ xx, yy, zz, xy, xz, yz }"))?;
+    tensor.check_keys(INERTIA_KEYS, |_| None)?;
+    let q = |k: &str| tensor.quantity(k, Dimension::Inertia);
+    let req = |k: &str| q(k)?.ok_or_else(|| tensor.missing(k, "kg m^2"));
+    let (xx, yy, zz) = (req("xx")?, req("yy")?, req("zz")?);
+    let xy = q("xy")?.unwrap_or(0.0);
+    let xz = q("xz")?.unwrap_or(0.0);
+    let yz = q("yz")?.unwrap_or(0.0);
+    let yx = q("yx")?.unwrap_or(xy);
+    let zx = q("zx")?.unwrap_or(xz);
+    let zy = q("zy")?.unwrap_or(yz);
+    let inertia = Mat3::new(xx, xy, xz, yx, yy, yz, zx, zy, zz);
+    Ok(Some(match it.pose("frame")? {
+        Some(t_link_c) => Inertial::from_frame(mass, com, inertia, &t_link_c),
+        None => Inertial { mass, com, inertia },
+    }))
+}
+
+fn joint_common(t: &Tab, index: usize) -> Result<JointCommon> {
+    let name = t.req_string("name", "the joint's name")?;
+    let kind = joint_kind(t)?;
+    Ok(JointCommon {
+        name,
+        link: t.string("link")?.unwrap_or_else(|| format!("link{}", index + 1)),
+        kind,
+        flip: t.bool("flip")?.unwrap_or(false),
+        offset: t.quantity("offset", joint_dim(kind))?.unwrap_or(0.0),
+        limits: limits(t, kind)?,
+        inertial: inertial(t)?,
+    })
+}
+
+fn dh_joint(t: &Tab, index: usize) -> Result<DhRow> {
+    t.check_keys(DH_JOINT_KEYS, |k| match k {
+        "parent" | "origin" | "axis" | "link_frame" => Some(format!(
+            "\"{k}\" belongs to the general form (a file without [dh]); a D-H joint is placed by a, alpha, d and theta"
+        )),
+        _ => None,
+    })?;
+    let c = joint_common(t, index)?;
+    let (var, constant) = match c.kind {
+        JointKind::Revolute => ("theta", "d"),
+        JointKind::Prismatic => ("d", "theta"),
+    };
+    if let Some(v) = t.get(var) {
+        return Err(t.ctx.err(
+            Some(&v.span()),
+            format!(
+                "{}: {var} is the variable of a {} joint; give its constant part as offset (and {constant} for the fixed column)",
+                t.key_path(var),
+                c.kind.as_str()
+            ),
+        ));
+    }
+    let fixed = t.quantity(constant, if constant == "d" { Dimension::Length } else { Dimension::Angle })?.unwrap_or(0.0);
+    let (d, theta) = match c.kind {
+        JointKind::Revolute => (fixed, c.offset),
+        JointKind::Prismatic => (c.offset, fixed),
+    };
+    Ok(DhRow {
+        joint_name: c.name,
+        link_name: c.link,
+        kind: c.kind,
+        a: t.quantity("a", Dimension::Length)?.unwrap_or(0.0),
+        alpha: t.quantity("alpha", Dimension::Angle)?.unwrap_or(0.0),
+        d,
+        theta,
+        flip: c.flip,
+        limits: c.limits,
+        inertial: c.inertial,
+    })
+}
+
+fn tree_joint(t: &Tab, index: usize, earlier: &[Joint]) -> Result<(Joint, Link)> {
+    t.check_keys(TREE_JOINT_KEYS, |k| match k {
+        "a" | "alpha" | "d" | "theta" => {
+            Some(format!("\"{k}\" is a D-H parameter and needs a [dh] table with the convention"))
+        }
+        _ => None,
+    })?;
+    let c = joint_common(t, index)?;
+    let parent = match t.string("parent")? {
+        None => None,
+        Some(p) => match earlier.iter().position(|j| j.name == p) {
+            Some(i) => Some(i),
+            None => {
+                let span = t.get("parent").map(|v| v.span());
+                let names: Vec<&str> = earlier.iter().map(|j| j.name.as_str()).collect();
+                let hint = units::nearest(&p, names.iter().copied())
+                    .map(|h| format!("; did you mean \"{h}\"?"))
+                    .unwrap_or_default();
+                return Err(t.ctx.err(
+                    span.as_ref(),
+                    format!(
+                        "{}: no earlier joint is called \"{p}\"{hint} (a parent must be listed before its children; omit parent for a joint on the base)",
+                        t.key_path("parent")
+                    ),
+                ));
+            }
+        },
+    };
+    let axis = t.req_vec3("axis", Dimension::Dimensionless, "the unit joint axis [x, y, z] in the joint frame")?;
+    let joint = Joint {
+        name: c.name,
+        kind: c.kind,
+        parent,
+        t_parent_joint: t.pose("origin")?.unwrap_or_else(Se3::identity),
+        axis,
+        flip: c.flip,
+        offset: c.offset,
+        limits: c.limits,
+    };
+    let link = Link { name: c.link, t_joint_link: t.pose("link_frame")?.unwrap_or_else(Se3::identity), inertial: c.inertial };
+    Ok((joint, link))
+}
+
+fn task_space(root: &Tab) -> Result<Option<TaskSpace>> {
+    let Some(ts) = root.table("task_space")? else { return Ok(None) };
+    let coords = ts.array("coords")?.ok_or_else(|| ts.missing("coords", "the ordered coordinate names"))?;
+    let mut names = Vec::new();
+    for (k, v) in coords.iter().enumerate() {
+        match v.get_ref() {
+            DeValue::String(s) if s.as_ref() == "coords" => {
+                return Err(ts.ctx.err(Some(&v.span()), "task_space.coords: a coordinate cannot be called \"coords\""));
+            }
+            DeValue::String(s) => names.push(s.to_string()),
+            other => {
+                return Err(ts.ctx.err(
+                    Some(&v.span()),
+                    format!("task_space.coords[{}]: expected a string, found {}", k + 1, other.type_str()),
+                ));
+            }
+        }
+    }
+    let mut allowed: Vec<&str> = vec!["coords"];
+    allowed.extend(names.iter().map(String::as_str));
+    ts.check_keys(&allowed, |_| None)?;
+    let mut entries = Vec::new();
+    for name in &names {
+        let coord = match ts.table(name)? {
+            None => match name.as_str() {
+                "x" => TaskCoord::Position(0),
+                "y" => TaskCoord::Position(1),
+                "z" => TaskCoord::Position(2),
+                _ => {
+                    return Err(ts.ctx.err(
+                        ts.span.as_ref(),
+                        format!(
+                            "task_space: coordinate \"{name}\" needs a [task_space.{name}] table with type = \"angle\" or \"position\" (only x, y, z default to positions)"
+                        ),
+                    ));
+                }
+            },
+            Some(c) => {
+                let ty = c.req_string("type", "\"angle\" or \"position\"")?;
+                match ty.as_str() {
+                    "angle" => {
+                        c.check_keys(ANGLE_COORD_KEYS, |_| None)?;
+                        let d = Dimension::Dimensionless;
+                        TaskCoord::Angle {
+                            axis: c.req_vec3("axis", d, "the world rotation axis")?,
+                            reference: c.req_vec3("reference", d, "the world zero direction")?,
+                            tool_axis: c.req_vec3("tool_axis", d, "the tool axis that turns")?,
+                        }
+                    }
+                    "position" => {
+                        c.check_keys(POSITION_COORD_KEYS, |_| None)?;
+                        let axis = c.req_string("axis", "\"x\", \"y\" or \"z\"")?;
+                        match axis.as_str() {
+                            "x" => TaskCoord::Position(0),
+                            "y" => TaskCoord::Position(1),
+                            "z" => TaskCoord::Position(2),
+                            other => {
+                                let span = c.get("axis").map(|v| v.span());
+                                return Err(c.ctx.err(
+                                    span.as_ref(),
+                                    format!("{}: expected \"x\", \"y\" or \"z\", found \"{other}\"", c.key_path("axis")),
+                                ));
+                            }
+                        }
+                    }
+                    other => {
+                        let span = c.get("type").map(|v| v.span());
+                        return Err(c.ctx.err(
+                            span.as_ref(),
+                            format!("{}: expected \"angle\" or \"position\", found \"{other}\"", c.key_path("type")),
+                        ));
+                    }
+                }
+            }
+        };
+        entries.push(TaskEntry { name: name.clone(), coord });
+    }
+    Ok(Some(TaskSpace { coords: entries }))
+}
+
+/// Parses a model file's text; `file_name` is used in error messages.
+///
+/// Errors: [`Error::Parse`] with the file and line for TOML syntax errors,
+/// unknown keys (with the nearest valid key), missing required keys, values of
+/// the wrong type or unit (naming the key path, e.g. `joints[2].a`; array
+/// entries are numbered from 1); [`Error::InvalidModel`] from model
+/// validation, unchanged.
+pub fn parse_model_str(text: &str, file_name: &str) -> Result<Model> {
+    let ctx = Ctx { file: file_name, text };
+    let doc = DeTable::parse(text).map_err(|e| {
+        let line = e.span().map(|s| ctx.line(&s));
+        Error::Parse { file: file_name.to_string(), line, msg: e.message().trim().to_string() }
+    })?;
+    let root = Tab { ctx: &ctx, path: String::new(), map: doc.get_ref(), span: None };
+    root.check_keys(ROOT_KEYS, |_| None)?;
+    let name = root.req_string("name", "the model's name")?;
+    let description = root.string("description")?.unwrap_or_default();
+    let source = root.string("source")?.unwrap_or_default();
+    let gravity = root.vec3("gravity", Dimension::Acceleration)?.unwrap_or(Vec3::new(0.0, 0.0, -9.81));
+    let base = root.pose("base")?.unwrap_or_else(Se3::identity);
+    let tool = root.pose("tool")?.unwrap_or_else(Se3::identity);
+    let tool_link = root.string("tool_link")?;
+    let task = task_space(&root)?;
+    let convention = match root.table("dh")? {
+        None => None,
+        Some(dh) => {
+            dh.check_keys(DH_KEYS, |_| None)?;
+            let c = dh.req_string("convention", "\"standard\" or \"modified\"")?;
+            Some(match c.as_str() {
+                "standard" => DhConvention::Standard,
+                "modified" => DhConvention::Modified,
+                other => {
+                    let span = dh.get("convention").map(|v| v.span());
+                    let hint = units::nearest(other, ["standard", "modified"])
+                        .map(|h| format!("; did you mean \"{h}\"?"))
+                        .unwrap_or_default();
+                    return Err(ctx.err(
+                        span.as_ref(),
+                        format!("dh.convention: expected \"standard\" or \"modified\", found \"{other}\"{hint}"),
+                    ));
+                }
+            })
+        }
+    };
+    let joints_val = root.get("joints").ok_or_else(|| root.missing("joints", "one [[joints]] entry per joint"))?;
+    let DeValue::Array(joint_vals) = joints_val.get_ref() else {
+        return Err(root.wrong_type("joints", joints_val, "[[joints]] entries"));
+    };
+    let mut tabs = Vec::with_capacity(joint_vals.len());
+    for (i, v) in joint_vals.iter().enumerate() {
+        let path = format!("joints[{}]", i + 1);
+        let DeValue::Table(t) = v.get_ref() else {
+            return Err(ctx.err(Some(&v.span()), format!("{path}: expected a table, found {}", v.get_ref().type_str())));
+        };
+        tabs.push(Tab { ctx: &ctx, path, map: t, span: Some(v.span()) });
+    }
+    match convention {
+        Some(convention) => {
+            let rows = tabs.iter().enumerate().map(|(i, t)| dh_joint(t, i)).collect::<Result<Vec<_>>>()?;
+            if let (Some(tl), Some(last)) = (&tool_link, rows.last()) {
+                if *tl != last.link_name {
+                    let span = root.get("tool_link").map(|v| v.span());
+                    return Err(ctx.err(
+                        span.as_ref(),
+                        format!(
+                            "tool_link: a D-H model carries its tool on the last link (\"{}\"), not \"{tl}\"",
+                            last.link_name
+                        ),
+                    ));
+                }
+            }
+            let extras = DhExtras { name, description, source, gravity, t_world_base: base, t_flange_tool: tool, task };
+            DhTable { convention, rows }.to_model(extras)
+        }
+        None => {
+            let mut joints: Vec<Joint> = Vec::with_capacity(tabs.len());
+            let mut links = Vec::with_capacity(tabs.len());
+            for (i, t) in tabs.iter().enumerate() {
+                let (j, l) = tree_joint(t, i, &joints)?;
+                joints.push(j);
+                links.push(l);
+            }
+            let tool_index = match &tool_link {
+                None => links.len().saturating_sub(1),
+                Some(tl) => match links.iter().position(|l: &Link| l.name == *tl) {
+                    Some(i) => i,
+                    None => {
+                        let span = root.get("tool_link").map(|v| v.span());
+                        let names: Vec<&str> = links.iter().map(|l| l.name.as_str()).collect();
+                        let hint = units::nearest(tl, names.iter().copied())
+                            .map(|h| format!("; did you mean \"{h}\"?"))
+                            .unwrap_or_default();
+                        return Err(ctx.err(
+                            span.as_ref(),
+                            format!("tool_link: no link is called \"{tl}\"{hint} (links: {})", names.join(", ")),
+                        ));
+                    }
+                },
+            };
+            Model::from_parts(ModelParts {
+                name,
+                description,
+                source,
+                joints,
+                links,
+                gravity,
+                t_world_base: base,
+                t_flange_tool: tool,
+                tool_link: tool_index,
+                task,
+            })
+        }
+    }
+}
+
+/// Reads and parses a model file (see [`parse_model_str`]); I/O failures are [`Error::Io`].
+pub fn read_model_file(path: &Path) -> Result<Model> {
+    let text = std::fs::read_to_string(path)
+        .map_err(|source| Error::Io { path: path.display().to_string(), source })?;
+    parse_model_str(&text, &path.display().to_string())
+}
+
+// ---------------------------------------------------------------- writing
+
+/// A TOML basic string.
+fn toml_str(s: &str) -> String {
+    let mut out = String::with_capacity(s.len() + 2);
+    out.push('"');
+    for c in s.chars() {
+        match c {
+            '"' => out.push_str("\\\""),
+            '\\' => out.push_str("\\\\"),
+            '\n' => out.push_str("\\n"),
+            '\t' => out.push_str("\\t"),
+            '\r' => out.push_str("\\r"),
+            c if c.is_control() => {
+                let _ = write!(out, "\\u{:04X}", c as u32);
+            }
+            c => out.push(c),
+        }
+    }
+    out.push('"');
+    out
+}
+
+/// A TOML key: bare when possible, quoted otherwise.
+fn toml_key(s: &str) -> String {
+    if !s.is_empty() && s.chars().all(|c| c.is_ascii_alphanumeric() || c == '_' || c == '-') {
+        s.to_string()
+    } else {
+        toml_str(s)
+    }
+}
+
+/// A quantity as TOML: a bare float for SI text, a string when it carries a unit.
+fn qv(text: String) -> String {
+    if text.parse::<f64>().is_ok() { text } else { toml_str(&text) }
+}
+
+fn q(value: f64, dim: Dimension) -> String {
+    qv(units::format_quantity(value + 0.0, dim))
+}
+
+/// Several values of one dimension: all with the unit (zeros as `"0 mm"`)
+/// when every non-zero one has an exact unit form, else all bare SI.
+fn q_array(values: &[f64], dim: Dimension) -> String {
+    let values: Vec<f64> = values.iter().map(|v| v + 0.0).collect();
+    let texts: Vec<String> = values.iter().map(|&v| units::format_quantity(v, dim)).collect();
+    let unit = match dim {
+        Dimension::Length => Some(" mm"),
+        Dimension::Angle => Some(" deg"),
+        _ => None,
+    };
+    let with_units = unit.is_some_and(|u| {
+        texts.iter().zip(&values).all(|(t, v)| t.ends_with(u) || *v == 0.0) && texts.iter().any(|t| t.ends_with(u))
+    });
+    let items: Vec<String> = if with_units {
+        let u = unit.unwrap_or_default();
+        texts
+            .iter()
+            .zip(&values)
+            .map(|(t, v)| if t.ends_with(u) { toml_str(t) } else { toml_str(&format!("{}{u}", zero_text(*v))) })
+            .collect()
+    } else {
+        values.iter().map(|&v| si(v)).collect()
+    };
+    format!("[{}]", items.join(", "))
+}
+
+fn zero_text(v: f64) -> &'static str {
+    if v.is_sign_negative() { "-0" } else { "0" }
+}
+
+/// Shortest round-trip SI text; `-0.0` is written as `0.0` (they compare equal).
+fn si(v: f64) -> String {
+    units::format_si(v + 0.0)
+}
+
+fn vec_si(v: &Vec3) -> String {
+    format!("[{}, {}, {}]", si(v.x), si(v.y), si(v.z))
+}
+
+fn pose_inline(t: &Se3) -> String {
+    let xyz = q_array(t.translation.as_slice(), Dimension::Length);
+    if t.rotation == Mat3::identity() {
+        return format!("{{ xyz = {xyz} }}");
+    }
+    let rpy = Rpy::from_rotation(&t.rotation);
+    if rpy.to_rotation() == t.rotation {
+        return format!("{{ xyz = {xyz}, rpy = {} }}", q_array(&rpy.to_array(), Dimension::Angle));
+    }
+    let r = &t.rotation;
+    let rows: Vec<String> = (0..3)
+        .map(|i| {
+            format!(
+                "[{}, {}, {}]",
+                si(r[(i, 0)]),
+                si(r[(i, 1)]),
+                si(r[(i, 2)])
+            )
+        })
+        .collect();
+    format!("{{ xyz = {xyz}, rotation = [{}] }}", rows.join(", "))
+}
+
+fn limits_inline(l: &Limits, kind: JointKind) -> Option<String> {
+    let mut parts = Vec::new();
+    if let Some((lo, hi)) = l.position {
+        parts.push(format!("position = {}", q_array(&[lo, hi], joint_dim(kind))));
+    }
+    if let Some(v) = l.velocity {
+        parts.push(format!("velocity = {}", si(v)));
+    }
+    if let Some(e) = l.effort {
+        parts.push(format!("effort = {}", si(e)));
+    }
+    if parts.is_empty() { None } else { Some(format!("{{ {} }}", parts.join(", "))) }
+}
+
+fn write_inertial(out: &mut String, i: &Inertial) {
+    let m = &i.inertia;
+    let mut t = format!(
+        "xx = {}, yy = {}, zz = {}, xy = {}, xz = {}, yz = {}",
+        si(m[(0, 0)]),
+        si(m[(1, 1)]),
+        si(m[(2, 2)]),
+        si(m[(0, 1)]),
+        si(m[(0, 2)]),
+        si(m[(1, 2)])
+    );
+    // Only a numerically asymmetric tensor needs its lower triangle.
+    for (key, lower, upper) in [("yx", (1, 0), (0, 1)), ("zx", (2, 0), (0, 2)), ("zy", (2, 1), (1, 2))] {
+        if m[lower] != m[upper] {
+            let _ = write!(t, ", {key} = {}", si(m[lower]));
+        }
+    }
+    let _ = writeln!(out, "\n[joints.inertial]");
+    let _ = writeln!(out, "mass = {}", si(i.mass));
+    let _ = writeln!(out, "com = {}", q_array(i.com.as_slice(), Dimension::Length));
+    let _ = writeln!(out, "inertia = {{ {t} }}");
+}
+
+fn write_joint_tail(out: &mut String, flip: bool, offset: f64, limits: &Limits, kind: JointKind) {
+    if offset != 0.0 {
+        let _ = writeln!(out, "offset = {}", q(offset, joint_dim(kind)));
+    }
+    if flip {
+        let _ = writeln!(out, "flip = true");
+    }
+    if let Some(l) = limits_inline(limits, kind) {
+        let _ = writeln!(out, "limits = {l}");
+    }
+}
+
+/// Writes `model` in the TOML model format, losslessly:
+/// `parse_model_str(&model_to_toml(&m), ..)` equals `m` (including its D-H
+/// table). Lengths are written in mm and angles in deg where that text parses
+/// back bit for bit, other values as shortest round-trip SI numbers;
+/// rotations as `rpy` where that is exact, else as a `rotation` matrix.
+pub fn model_to_toml(model: &Model) -> String {
+    let p = model.parts();
+    let mut out = String::new();
+    let _ = writeln!(out, "# {}: kinodyn model file (format: docs/model-format.md).", p.name.replace('\n', " "));
+    let _ = writeln!(out, "# Bare numbers are SI (m, rad, kg, kg m^2, m/s^2, m/s, rad/s, N, N m); strings carry units.");
+    let _ = writeln!(out, "name = {}", toml_str(&p.name));
+    if !p.description.is_empty() {
+        let _ = writeln!(out, "description = {}", toml_str(&p.description));
+    }
+    if !p.source.is_empty() {
+        let _ = writeln!(out, "source = {}", toml_str(&p.source));
+    }
+    let _ = writeln!(out, "gravity = {}", vec_si(&p.gravity));
+    if p.t_world_base != Se3::identity() {
+        let _ = writeln!(out, "base = {}", pose_inline(&p.t_world_base));
+    }
+    if p.t_flange_tool != Se3::identity() {
+        let _ = writeln!(out, "tool = {}", pose_inline(&p.t_flange_tool));
+    }
+    match model.dh_table() {
+        Some(dh) => {
+            let _ = writeln!(out, "\n[dh]\nconvention = \"{}\"", dh.convention.as_str());
+            for r in &dh.rows {
+                let _ = writeln!(out, "\n[[joints]]");
+                let _ = writeln!(out, "name = {}", toml_str(&r.joint_name));
+                let _ = writeln!(out, "link = {}", toml_str(&r.link_name));
+                let _ = writeln!(out, "type = \"{}\"", r.kind.as_str());
+                let _ = writeln!(out, "a = {}", q(r.a, Dimension::Length));
+                let _ = writeln!(out, "alpha = {}", q(r.alpha, Dimension::Angle));
+                match r.kind {
+                    JointKind::Revolute => {
+                        let _ = writeln!(out, "d = {}", q(r.d, Dimension::Length));
+                    }
+                    JointKind::Prismatic => {
+                        let _ = writeln!(out, "theta = {}", q(r.theta, Dimension::Angle));
+                    }
+                }
+                write_joint_tail(&mut out, r.flip, r.offset(), &r.limits, r.kind);
+                if let Some(i) = &r.inertial {
+                    write_inertial(&mut out, i);
+                }
+            }
+        }
+        None => {
+            if p.tool_link + 1 != p.links.len() {
+                // Top-level keys must precede the first table; insert it here.
+                let _ = writeln!(out, "tool_link = {}", toml_str(&p.links[p.tool_link].name));
+            }
+            for (j, l) in p.joints.iter().zip(&p.links) {
+                let _ = writeln!(out, "\n[[joints]]");
+                let _ = writeln!(out, "name = {}", toml_str(&j.name));
+                let _ = writeln!(out, "link = {}", toml_str(&l.name));
+                let _ = writeln!(out, "type = \"{}\"", j.kind.as_str());
+                if let Some(parent) = j.parent {
+                    let _ = writeln!(out, "parent = {}", toml_str(&p.joints[parent].name));
+                }
+                if j.t_parent_joint != Se3::identity() {
+                    let _ = writeln!(out, "origin = {}", pose_inline(&j.t_parent_joint));
+                }
+                let _ = writeln!(out, "axis = {}", vec_si(&j.axis));
+                if l.t_joint_link != Se3::identity() {
+                    let _ = writeln!(out, "link_frame = {}", pose_inline(&l.t_joint_link));
+                }
+                write_joint_tail(&mut out, j.flip, j.offset, &j.limits, j.kind);
+                if let Some(i) = &l.inertial {
+                    write_inertial(&mut out, i);
+                }
+            }
+        }
+    }
+    if let Some(task) = &p.task {
+        let names: Vec<String> = task.coords.iter().map(|e| toml_str(&e.name)).collect();
+        let _ = writeln!(out, "\n[task_space]\ncoords = [{}]", names.join(", "));
+        for e in &task.coords {
+            match &e.coord {
+                TaskCoord::Position(k) if ["x", "y", "z"].get(*k) == Some(&e.name.as_str()) => {}
+                TaskCoord::Position(k) => {
+                    let axis = ["x", "y", "z"].get(*k).copied().unwrap_or("x");
+                    let _ = writeln!(
+                        out,
+                        "\n[task_space.{}]\ntype = \"position\"\naxis = \"{axis}\"",
+                        toml_key(&e.name)
+                    );
+                }
+                TaskCoord::Angle { axis, reference, tool_axis } => {
+                    let _ = writeln!(
+                        out,
+                        "\n[task_space.{}]\ntype = \"angle\"\naxis = {}\nreference = {}\ntool_axis = {}",
+                        toml_key(&e.name),
+                        vec_si(axis),
+                        vec_si(reference),
+                        vec_si(tool_axis)
+                    );
+                }
+            }
+        }
+    }
+    out
+}
+
+/// Writes `model` to `path` ([`model_to_toml`]). Refuses to replace an
+/// existing file unless `overwrite`; writes a temporary file in the same
+/// directory first and moves it into place, so a reader never sees half a file.
+pub fn write_model_file(model: &Model, path: &Path, overwrite: bool) -> Result<()> {
+    let io_err = |source| Error::Io { path: path.display().to_string(), source };
+    if !overwrite && path.exists() {
+        return Err(io_err(std::io::Error::new(
+            std::io::ErrorKind::AlreadyExists,
+            "file exists; pass overwrite to replace it",
+        )));
+    }
+    let file_name = path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_else(|| "model".into());
+    let dir = path.parent().filter(|d| !d.as_os_str().is_empty()).unwrap_or_else(|| Path::new("."));
+    let tmp = dir.join(format!(".{file_name}.{}.tmp", std::process::id()));
+    let text = model_to_toml(model);
+    std::fs::write(&tmp, text).map_err(|source| Error::Io { path: tmp.display().to_string(), source })?;
+    let moved = if overwrite {
+        std::fs::rename(&tmp, path)
+    } else {
+        // A hard link does not replace a file that appeared meanwhile.
+        std::fs::hard_link(&tmp, path).or_else(|e| match e.kind() {
+            std::io::ErrorKind::AlreadyExists => Err(e),
+            _ if !path.exists() => std::fs::rename(&tmp, path),
+            _ => Err(e),
+        })
+    };
+    let _ = std::fs::remove_file(&tmp);
+    moved.map_err(io_err)
+}
