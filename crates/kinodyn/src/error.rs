@@ -113,6 +113,9 @@ pub enum Error {
 impl Error {
     /// Shorthand for [`Error::InvalidModel`].
     pub fn model(location: impl Into<String>, msg: impl Into<String>) -> Self {
-        Error::InvalidModel { location: location.into(), msg: msg.into() }
+        Error::InvalidModel {
+            location: location.into(),
+            msg: msg.into(),
+        }
     }
 }

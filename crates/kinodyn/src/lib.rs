@@ -13,7 +13,9 @@ pub mod units;
 pub use data::Data;
 pub use error::{Error, Result};
 pub use kinematics::ReferenceFrame;
-pub use model::{DhConvention, DhTable, Inertial, Joint, JointKind, Limits, Link, Model, ModelParts};
+pub use model::{
+    DhConvention, DhTable, Inertial, Joint, JointKind, Limits, Link, Model, ModelParts,
+};
 pub use spatial::{AngleAxis, Quaternion, Rpy, Se3};
 
 /// The names most programs need: `use kinodyn::prelude::*;`.

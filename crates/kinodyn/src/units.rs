@@ -87,7 +87,11 @@ impl Dimension {
 
     /// The unit symbols accepted for this dimension, as printed in messages.
     pub fn accepted_units(self) -> Vec<&'static str> {
-        UNITS.iter().filter(|u| u.dim == self).map(|u| u.symbol).collect()
+        UNITS
+            .iter()
+            .filter(|u| u.dim == self)
+            .map(|u| u.symbol)
+            .collect()
     }
 }
 
@@ -113,8 +117,18 @@ struct UnitDef {
     scale: Scale,
 }
 
-const fn u(symbol: &'static str, keys: &'static [&'static str], dim: Dimension, scale: Scale) -> UnitDef {
-    UnitDef { symbol, keys, dim, scale }
+const fn u(
+    symbol: &'static str,
+    keys: &'static [&'static str],
+    dim: Dimension,
+    scale: Scale,
+) -> UnitDef {
+    UnitDef {
+        symbol,
+        keys,
+        dim,
+        scale,
+    }
 }
 
 use Dimension as D;
@@ -233,13 +247,29 @@ impl Decimal {
             }
         }
         let trimmed = digits.trim_start_matches('0');
-        let digits = if trimmed.is_empty() { "0".to_string() } else { trimmed.to_string() };
-        Some((Decimal { neg, digits, exp: exp - frac_len }, i))
+        let digits = if trimmed.is_empty() {
+            "0".to_string()
+        } else {
+            trimmed.to_string()
+        };
+        Some((
+            Decimal {
+                neg,
+                digits,
+                exp: exp - frac_len,
+            },
+            i,
+        ))
     }
 
     /// The correctly rounded double of `self * 10^shift`.
     fn to_f64_shifted(&self, shift: i64) -> f64 {
-        let text = format!("{}{}e{}", if self.neg { "-" } else { "" }, self.digits, self.exp + shift);
+        let text = format!(
+            "{}{}e{}",
+            if self.neg { "-" } else { "" },
+            self.digits,
+            self.exp + shift
+        );
         // The text is digits and an exponent; Rust's parser accepts it.
         text.parse::<f64>().unwrap_or(f64::NAN)
     }
@@ -286,7 +316,10 @@ impl Decimal {
 }
 
 fn qerr(input: &str, msg: String) -> Error {
-    Error::Quantity { input: input.to_string(), msg }
+    Error::Quantity {
+        input: input.to_string(),
+        msg,
+    }
 }
 
 /// Parses a quantity of dimension `dim` into SI units.
@@ -320,7 +353,14 @@ pub fn parse(input: &str, dim: Dimension) -> Result<f64> {
         return Err(qerr(input, format!("\"{text}\" is not finite")));
     }
     let Some((dec, used)) = Decimal::scan(text) else {
-        return Err(qerr(input, format!("\"{text}\" is not a number (expected {} such as \"{}\")", dim.name(), example(dim))));
+        return Err(qerr(
+            input,
+            format!(
+                "\"{text}\" is not a number (expected {} such as \"{}\")",
+                dim.name(),
+                example(dim)
+            ),
+        ));
     };
     let unit = text[used..].trim();
     let value = if unit.is_empty() {
@@ -330,7 +370,14 @@ pub fn parse(input: &str, dim: Dimension) -> Result<f64> {
             return Err(qerr(input, unknown_unit_msg(unit, dim)));
         };
         if def.dim != dim {
-            return Err(qerr(input, format!("\"{text}\" is {}, but {} is expected", def.dim.name(), dim.name())));
+            return Err(qerr(
+                input,
+                format!(
+                    "\"{text}\" is {}, but {} is expected",
+                    def.dim.name(),
+                    dim.name()
+                ),
+            ));
         }
         match def.scale {
             Pow10(k) => dec.to_f64_shifted(i64::from(k)),
@@ -366,8 +413,11 @@ fn unknown_unit_msg(unit: &str, dim: Dimension) -> String {
     if accepted.is_empty() {
         return format!("unknown unit \"{unit}\": {} takes no unit", dim.name());
     }
-    let keys: Vec<&str> =
-        UNITS.iter().filter(|u| u.dim == dim).flat_map(|u| u.keys.iter().copied().chain([u.symbol])).collect();
+    let keys: Vec<&str> = UNITS
+        .iter()
+        .filter(|u| u.dim == dim)
+        .flat_map(|u| u.keys.iter().copied().chain([u.symbol]))
+        .collect();
     let hint = match nearest(unit, keys.iter().copied()) {
         Some(s) => {
             let sym = find_unit(s).map(|d| d.symbol).unwrap_or(s);
@@ -375,7 +425,11 @@ fn unknown_unit_msg(unit: &str, dim: Dimension) -> String {
         }
         None => String::new(),
     };
-    format!("unknown unit \"{unit}\" for {}{hint} (accepted: {})", dim.name(), accepted.join(", "))
+    format!(
+        "unknown unit \"{unit}\" for {}{hint} (accepted: {})",
+        dim.name(),
+        accepted.join(", ")
+    )
 }
 
 /// Levenshtein distance between two strings, by characters.
@@ -421,7 +475,10 @@ pub fn format_si(value: f64) -> String {
 pub fn format_length(value: f64) -> String {
     if value != 0.0 && value.is_finite() {
         if let Some(d) = Decimal::of_f64(value) {
-            let mm = Decimal { exp: d.exp + 3, ..d };
+            let mm = Decimal {
+                exp: d.exp + 3,
+                ..d
+            };
             if let Some(plain) = mm.to_plain(16) {
                 let text = format!("{plain} mm");
                 if parse(&text, Dimension::Length).ok().map(f64::to_bits) == Some(value.to_bits()) {
@@ -498,7 +555,11 @@ mod tests {
         // Multiplying by 0.001 would not be exact for every value.
         for s in ["0.1", "257.7", "123.456", "-0.3", "0.00007", "999.999"] {
             let want: f64 = format!("{s}e-3").parse().unwrap();
-            assert_eq!(p(&format!("{s} mm"), D::Length).to_bits(), want.to_bits(), "{s}");
+            assert_eq!(
+                p(&format!("{s} mm"), D::Length).to_bits(),
+                want.to_bits(),
+                "{s}"
+            );
         }
     }
 
@@ -521,7 +582,13 @@ mod tests {
         assert_eq!(p("4 kg", D::Mass), 4.0);
         assert_eq!(p("150 g", D::Mass), 0.15);
         assert_eq!(p("2 t", D::Mass), 2000.0);
-        for s in ["0.0167 kg m^2", "0.0167 kg*m^2", "0.0167 kg·m²", "0.0167 kg m2", "0.0167kgm^2"] {
+        for s in [
+            "0.0167 kg m^2",
+            "0.0167 kg*m^2",
+            "0.0167 kg·m²",
+            "0.0167 kg m2",
+            "0.0167kgm^2",
+        ] {
             assert_eq!(p(s, D::Inertia), 0.0167, "{s}");
         }
         assert_eq!(p("504 kg mm^2", D::Inertia), 5.04e-4);
@@ -551,7 +618,10 @@ mod tests {
     fn errors_say_what_is_wrong() {
         assert_eq!(msg("", D::Length), "empty; expected a length");
         assert_eq!(msg("   ", D::Angle), "empty; expected an angle");
-        assert!(msg("abc", D::Length).starts_with("\"abc\" is not a number (expected a length such as \"800 mm\")"));
+        assert!(
+            msg("abc", D::Length)
+                .starts_with("\"abc\" is not a number (expected a length such as \"800 mm\")")
+        );
         assert!(msg("mm", D::Length).contains("is not a number"));
         assert_eq!(msg("nan", D::Length), "\"nan\" is not finite");
         assert_eq!(msg("-inf mm", D::Length), "\"-inf mm\" is not finite");
@@ -565,13 +635,31 @@ mod tests {
             msg("3 furlong", D::Length),
             "unknown unit \"furlong\" for a length (accepted: m, mm, cm, km, um, in, ft)"
         );
-        assert_eq!(msg("800 mm", D::Angle), "\"800 mm\" is a length, but an angle is expected");
-        assert_eq!(msg("90 deg", D::Length), "\"90 deg\" is an angle, but a length is expected");
-        assert_eq!(msg("4 kg", D::Inertia), "\"4 kg\" is a mass, but a moment of inertia is expected");
-        assert_eq!(msg("2 mm", D::Dimensionless), "\"2 mm\" is a length, but a plain number is expected");
-        assert_eq!(msg("2 xy", D::Dimensionless), "unknown unit \"xy\": a plain number takes no unit");
+        assert_eq!(
+            msg("800 mm", D::Angle),
+            "\"800 mm\" is a length, but an angle is expected"
+        );
+        assert_eq!(
+            msg("90 deg", D::Length),
+            "\"90 deg\" is an angle, but a length is expected"
+        );
+        assert_eq!(
+            msg("4 kg", D::Inertia),
+            "\"4 kg\" is a mass, but a moment of inertia is expected"
+        );
+        assert_eq!(
+            msg("2 mm", D::Dimensionless),
+            "\"2 mm\" is a length, but a plain number is expected"
+        );
+        assert_eq!(
+            msg("2 xy", D::Dimensionless),
+            "unknown unit \"xy\": a plain number takes no unit"
+        );
         let e = parse("800 mm", D::Angle).unwrap_err().to_string();
-        assert_eq!(e, "cannot read `800 mm`: \"800 mm\" is a length, but an angle is expected");
+        assert_eq!(
+            e,
+            "cannot read `800 mm`: \"800 mm\" is a length, but an angle is expected"
+        );
     }
 
     #[test]

@@ -1,8 +1,8 @@
 //! Command-line values against models loaded from files.
 
+use kinodyn::Data;
 use kinodyn::io::{load_robot, parse_joint_vector, parse_task_target};
 use kinodyn::kinematics::fk;
-use kinodyn::Data;
 use std::f64::consts::FRAC_PI_2;
 
 #[test]

@@ -9,12 +9,15 @@ use kinodyn::{Error, Inertial, Model, Rpy, Se3};
 use std::path::PathBuf;
 
 fn workspace_file(rel: &str) -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../..").join(rel)
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("../..")
+        .join(rel)
 }
 
 fn round_trip(m: &Model) {
     let text = model_to_toml(m);
-    let back = parse_model_str(&text, "<round trip>").unwrap_or_else(|e| panic!("{e}\n---\n{text}"));
+    let back =
+        parse_model_str(&text, "<round trip>").unwrap_or_else(|e| panic!("{e}\n---\n{text}"));
     assert_eq!(&back, m, "round trip changed the model:\n{text}");
     assert_eq!(back.dh_table(), m.dh_table());
     // Writing again gives the same text.
@@ -69,7 +72,11 @@ fn hand_written_scara_file_equals_the_builtin() {
 fn random_dh_models_round_trip() {
     let mut r = rng(11);
     for k in 0..300 {
-        let conv = if k % 2 == 0 { DhConvention::Standard } else { DhConvention::Modified };
+        let conv = if k % 2 == 0 {
+            DhConvention::Standard
+        } else {
+            DhConvention::Modified
+        };
         let n = 1 + k % 7;
         round_trip(&support::random_full_dh_robot(&mut r, n, conv));
         round_trip(&support::random_dh_robot(&mut r, n, conv));
@@ -115,19 +122,34 @@ fn minimal_dh_file_uses_defaults() {
     let dh = m.dh_table().unwrap();
     assert_eq!(dh.rows[0].a, 0.3);
     assert_eq!(dh.rows[1].alpha, std::f64::consts::FRAC_PI_2);
-    assert_eq!(m.links()[1].inertial.unwrap().com, Vec3::new(0.0, 0.0, -0.05));
+    assert_eq!(
+        m.links()[1].inertial.unwrap().com,
+        Vec3::new(0.0, 0.0, -0.05)
+    );
     assert!(m.task_space().is_none());
 }
 
 #[test]
 fn offsets_go_into_the_variable_column() {
     let text = MINIMAL_DH
-        .replace("a = \"300 mm\"", "a = \"300 mm\"\nd = 0.1\noffset = \"90 deg\"")
-        .replace("alpha = \"90 deg\"", "alpha = \"90 deg\"\ntheta = \"-90 deg\"\noffset = \"20 mm\"\nflip = true");
+        .replace(
+            "a = \"300 mm\"",
+            "a = \"300 mm\"\nd = 0.1\noffset = \"90 deg\"",
+        )
+        .replace(
+            "alpha = \"90 deg\"",
+            "alpha = \"90 deg\"\ntheta = \"-90 deg\"\noffset = \"20 mm\"\nflip = true",
+        );
     let m = parse_model_str(&text, "t.toml").unwrap();
     let rows = &m.dh_table().unwrap().rows;
-    assert_eq!((rows[0].d, rows[0].theta), (0.1, std::f64::consts::FRAC_PI_2));
-    assert_eq!((rows[1].d, rows[1].theta, rows[1].flip), (0.02, -std::f64::consts::FRAC_PI_2, true));
+    assert_eq!(
+        (rows[0].d, rows[0].theta),
+        (0.1, std::f64::consts::FRAC_PI_2)
+    );
+    assert_eq!(
+        (rows[1].d, rows[1].theta, rows[1].flip),
+        (0.02, -std::f64::consts::FRAC_PI_2, true)
+    );
     assert_eq!(m.joints()[0].offset, std::f64::consts::FRAC_PI_2);
 }
 
@@ -139,7 +161,15 @@ fn inertial_frame_is_converted_to_the_link_frame() {
     );
     let m = parse_model_str(&text, "t.toml").unwrap();
     let i_c = Mat3::new(0.1, 0.01, 0.0, 0.01, 0.2, 0.0, 0.0, 0.0, 0.15);
-    let t = Se3::new(Rpy { roll: 0.0, pitch: 0.0, yaw: std::f64::consts::FRAC_PI_2 }.to_rotation(), Vec3::new(0.01, 0.0, 0.0));
+    let t = Se3::new(
+        Rpy {
+            roll: 0.0,
+            pitch: 0.0,
+            yaw: std::f64::consts::FRAC_PI_2,
+        }
+        .to_rotation(),
+        Vec3::new(0.01, 0.0, 0.0),
+    );
     let want = Inertial::from_frame(2.0, Vec3::new(0.0, 0.0, -0.05), i_c, &t);
     assert_eq!(m.links()[1].inertial.unwrap(), want);
     assert_eq!(want.com, Vec3::new(0.01, 0.0, -0.05));
@@ -181,10 +211,27 @@ limits = { position = ["-90 deg", "90 deg"], velocity = "180 deg/s", effort = "3
     assert_eq!(m.joints()[1].limits.velocity, Some(0.5));
     assert_eq!(m.joints()[1].limits.effort, Some(2000.0));
     assert_eq!(m.joints()[2].limits.velocity, Some(std::f64::consts::PI));
-    assert_eq!(m.joints()[1].t_parent_joint.translation, Vec3::new(0.0, 0.1, 0.0));
-    assert_eq!(m.joints()[1].t_parent_joint.rotation, Rpy { roll: std::f64::consts::FRAC_PI_2, pitch: 0.0, yaw: 0.0 }.to_rotation());
-    assert_eq!(m.joints()[2].t_parent_joint.rotation, Se3::rot_x(std::f64::consts::FRAC_PI_2).rotation);
-    assert_eq!(m.links()[2].t_joint_link.translation, Vec3::new(0.05, 0.0, 0.0));
+    assert_eq!(
+        m.joints()[1].t_parent_joint.translation,
+        Vec3::new(0.0, 0.1, 0.0)
+    );
+    assert_eq!(
+        m.joints()[1].t_parent_joint.rotation,
+        Rpy {
+            roll: std::f64::consts::FRAC_PI_2,
+            pitch: 0.0,
+            yaw: 0.0
+        }
+        .to_rotation()
+    );
+    assert_eq!(
+        m.joints()[2].t_parent_joint.rotation,
+        Se3::rot_x(std::f64::consts::FRAC_PI_2).rotation
+    );
+    assert_eq!(
+        m.links()[2].t_joint_link.translation,
+        Vec3::new(0.05, 0.0, 0.0)
+    );
     assert_eq!(m.links()[2].name, "link3");
     round_trip(&m);
 }
@@ -194,7 +241,9 @@ fn syntax_errors_have_file_and_line() {
     let (line, msg) = parse_err("name = \"x\"\n\n[dh\nconvention = 1\n");
     assert_eq!(line, Some(3));
     assert!(!msg.is_empty());
-    let e = parse_model_str("name = \"x\"\nname = \"y\"\n", "f.toml").unwrap_err().to_string();
+    let e = parse_model_str("name = \"x\"\nname = \"y\"\n", "f.toml")
+        .unwrap_err()
+        .to_string();
     assert!(e.starts_with("f.toml:2: "), "{e}");
 }
 
@@ -202,10 +251,19 @@ fn syntax_errors_have_file_and_line() {
 fn unknown_keys_are_rejected_with_a_suggestion_and_line() {
     let text = MINIMAL_DH.replace("mass = \"2 kg\"", "maas = \"2 kg\"");
     let (line, msg) = parse_err(&text);
-    assert_eq!(msg, "unknown key \"maas\" in joints[2].inertial; did you mean \"mass\"?");
-    assert_eq!(line, Some(text.lines().position(|l| l.starts_with("maas")).unwrap() + 1));
+    assert_eq!(
+        msg,
+        "unknown key \"maas\" in joints[2].inertial; did you mean \"mass\"?"
+    );
+    assert_eq!(
+        line,
+        Some(text.lines().position(|l| l.starts_with("maas")).unwrap() + 1)
+    );
     let (line, msg) = parse_err(&format!("nmae = 1\n{MINIMAL_DH}"));
-    assert_eq!(msg, "unknown key \"nmae\" at the top level; did you mean \"name\"?");
+    assert_eq!(
+        msg,
+        "unknown key \"nmae\" at the top level; did you mean \"name\"?"
+    );
     assert_eq!(line, Some(1));
     let (_, msg) = parse_err(&MINIMAL_DH.replace("a = \"300 mm\"", "zzzzzz = 1"));
     assert_eq!(
@@ -213,78 +271,168 @@ fn unknown_keys_are_rejected_with_a_suggestion_and_line() {
         "unknown key \"zzzzzz\" in joints[1] (accepted: name, link, type, a, alpha, d, theta, offset, flip, limits, inertial)"
     );
     let (_, msg) = parse_err(&MINIMAL_DH.replace("a = \"300 mm\"", "axis = [0, 0, 1]"));
-    assert!(msg.starts_with("unknown key \"axis\" in joints[1]; \"axis\" belongs to the general form"), "{msg}");
+    assert!(
+        msg.starts_with("unknown key \"axis\" in joints[1]; \"axis\" belongs to the general form"),
+        "{msg}"
+    );
     let tree = "name = \"t\"\n[[joints]]\nname = \"j\"\ntype = \"revolute\"\naxis = [0, 0, 1]\nalpha = 0\n";
     let (line, msg) = parse_err(tree);
-    assert_eq!(msg, "unknown key \"alpha\" in joints[1]; \"alpha\" is a D-H parameter and needs a [dh] table with the convention");
+    assert_eq!(
+        msg,
+        "unknown key \"alpha\" in joints[1]; \"alpha\" is a D-H parameter and needs a [dh] table with the convention"
+    );
     assert_eq!(line, Some(6));
     let (_, msg) = parse_err(&MINIMAL_DH.replace("xx = 0.1,", "xx = 0.1, xq = 0,"));
-    assert_eq!(msg, "unknown key \"xq\" in joints[2].inertial.inertia; did you mean \"xx\"?");
-    let (_, msg) = parse_err(&format!("base = {{ xyz = [0, 0, 0], rp = [0, 0, 0] }}\n{MINIMAL_DH}"));
+    assert_eq!(
+        msg,
+        "unknown key \"xq\" in joints[2].inertial.inertia; did you mean \"xx\"?"
+    );
+    let (_, msg) = parse_err(&format!(
+        "base = {{ xyz = [0, 0, 0], rp = [0, 0, 0] }}\n{MINIMAL_DH}"
+    ));
     assert_eq!(msg, "unknown key \"rp\" in base; did you mean \"rpy\"?");
-    let (_, msg) = parse_err(&MINIMAL_DH.replace("a = \"300 mm\"", "limits = { positon = [0, 1] }"));
-    assert_eq!(msg, "unknown key \"positon\" in joints[1].limits; did you mean \"position\"?");
-    let (_, msg) = parse_err(&MINIMAL_DH.replace("convention = \"standard\"", "convention = \"standard\"\nconvension = 1"));
-    assert_eq!(msg, "unknown key \"convension\" in dh; did you mean \"convention\"?");
+    let (_, msg) =
+        parse_err(&MINIMAL_DH.replace("a = \"300 mm\"", "limits = { positon = [0, 1] }"));
+    assert_eq!(
+        msg,
+        "unknown key \"positon\" in joints[1].limits; did you mean \"position\"?"
+    );
+    let (_, msg) = parse_err(&MINIMAL_DH.replace(
+        "convention = \"standard\"",
+        "convention = \"standard\"\nconvension = 1",
+    ));
+    assert_eq!(
+        msg,
+        "unknown key \"convension\" in dh; did you mean \"convention\"?"
+    );
 }
 
 #[test]
 fn missing_required_keys() {
     let (line, msg) = parse_err(&MINIMAL_DH.replace("name = \"two\"", ""));
-    assert_eq!((line, msg.as_str()), (None, "missing required key \"name\" (the model's name)"));
+    assert_eq!(
+        (line, msg.as_str()),
+        (None, "missing required key \"name\" (the model's name)")
+    );
     let (line, msg) = parse_err(&MINIMAL_DH.replace("type = \"prismatic\"", ""));
-    assert_eq!(msg, "joints[2]: missing required key \"type\" (\"revolute\" or \"prismatic\")");
+    assert_eq!(
+        msg,
+        "joints[2]: missing required key \"type\" (\"revolute\" or \"prismatic\")"
+    );
     assert!(line.is_some());
     let (_, msg) = parse_err(&MINIMAL_DH.replace("name = \"q1\"", ""));
-    assert_eq!(msg, "joints[1]: missing required key \"name\" (the joint's name)");
+    assert_eq!(
+        msg,
+        "joints[1]: missing required key \"name\" (the joint's name)"
+    );
     let (_, msg) = parse_err(&MINIMAL_DH.replace("convention = \"standard\"", ""));
-    assert_eq!(msg, "dh: missing required key \"convention\" (\"standard\" or \"modified\")");
+    assert_eq!(
+        msg,
+        "dh: missing required key \"convention\" (\"standard\" or \"modified\")"
+    );
     let (_, msg) = parse_err(&MINIMAL_DH.replace("mass = \"2 kg\"", ""));
-    assert_eq!(msg, "joints[2].inertial: missing required key \"mass\" (kg)");
+    assert_eq!(
+        msg,
+        "joints[2].inertial: missing required key \"mass\" (kg)"
+    );
     let (_, msg) = parse_err(&MINIMAL_DH.replace("com = [0, 0, \"-50 mm\"]", ""));
-    assert_eq!(msg, "joints[2].inertial: missing required key \"com\" (centre of mass [x, y, z])");
+    assert_eq!(
+        msg,
+        "joints[2].inertial: missing required key \"com\" (centre of mass [x, y, z])"
+    );
     let (_, msg) = parse_err(&MINIMAL_DH.replace("xx = 0.1, ", ""));
-    assert_eq!(msg, "joints[2].inertial.inertia: missing required key \"xx\" (kg m^2)");
+    assert_eq!(
+        msg,
+        "joints[2].inertial.inertia: missing required key \"xx\" (kg m^2)"
+    );
     let (_, msg) = parse_err("name = \"x\"\n");
-    assert_eq!(msg, "missing required key \"joints\" (one [[joints]] entry per joint)");
+    assert_eq!(
+        msg,
+        "missing required key \"joints\" (one [[joints]] entry per joint)"
+    );
     let (_, msg) = parse_err("name = \"t\"\n[[joints]]\nname = \"j\"\ntype = \"revolute\"\n");
-    assert_eq!(msg, "joints[1]: missing required key \"axis\" (the unit joint axis [x, y, z] in the joint frame)");
+    assert_eq!(
+        msg,
+        "joints[1]: missing required key \"axis\" (the unit joint axis [x, y, z] in the joint frame)"
+    );
 }
 
 #[test]
 fn wrong_units_and_types_name_the_key() {
     let (line, msg) = parse_err(&MINIMAL_DH.replace("a = \"300 mm\"", "a = \"90 deg\""));
-    assert_eq!(msg, "joints[1].a: \"90 deg\" is an angle, but a length is expected");
+    assert_eq!(
+        msg,
+        "joints[1].a: \"90 deg\" is an angle, but a length is expected"
+    );
     assert_eq!(line, Some(8));
     let (_, msg) = parse_err(&MINIMAL_DH.replace("alpha = \"90 deg\"", "alpha = \"90 mm\""));
-    assert_eq!(msg, "joints[2].alpha: \"90 mm\" is a length, but an angle is expected");
+    assert_eq!(
+        msg,
+        "joints[2].alpha: \"90 mm\" is a length, but an angle is expected"
+    );
     let (_, msg) = parse_err(&MINIMAL_DH.replace("\"-50 mm\"", "\"-50 mmm\""));
-    assert!(msg.starts_with("joints[2].inertial.com[3]: unknown unit \"mmm\" for a length; did you mean \"mm\"?"), "{msg}");
+    assert!(
+        msg.starts_with(
+            "joints[2].inertial.com[3]: unknown unit \"mmm\" for a length; did you mean \"mm\"?"
+        ),
+        "{msg}"
+    );
     let (_, msg) = parse_err(&MINIMAL_DH.replace("zz = 0.05", "zz = \"0.05 kg\""));
-    assert_eq!(msg, "joints[2].inertial.inertia.zz: \"0.05 kg\" is a mass, but a moment of inertia is expected");
+    assert_eq!(
+        msg,
+        "joints[2].inertial.inertia.zz: \"0.05 kg\" is a mass, but a moment of inertia is expected"
+    );
     let (_, msg) = parse_err(&MINIMAL_DH.replace("a = \"300 mm\"", "a = true"));
-    assert_eq!(msg, "joints[1].a: expected a length (a number, or a string with a unit such as \"800 mm\"), found boolean");
+    assert_eq!(
+        msg,
+        "joints[1].a: expected a length (a number, or a string with a unit such as \"800 mm\"), found boolean"
+    );
     let (_, msg) = parse_err(&MINIMAL_DH.replace("a = \"300 mm\"", "a = nan"));
     assert_eq!(msg, "joints[1].a: \"nan\" is not finite");
     let (_, msg) = parse_err(&MINIMAL_DH.replace("a = \"300 mm\"", "flip = \"yes\""));
     assert_eq!(msg, "joints[1].flip: expected true or false, found string");
     let (_, msg) = parse_err(&MINIMAL_DH.replace("type = \"revolute\"", "type = \"revolut\""));
-    assert_eq!(msg, "joints[1].type: expected \"revolute\" or \"prismatic\", found \"revolut\"; did you mean \"revolute\"?");
-    let (_, msg) = parse_err(&MINIMAL_DH.replace("convention = \"standard\"", "convention = \"standart\""));
-    assert_eq!(msg, "dh.convention: expected \"standard\" or \"modified\", found \"standart\"; did you mean \"standard\"?");
+    assert_eq!(
+        msg,
+        "joints[1].type: expected \"revolute\" or \"prismatic\", found \"revolut\"; did you mean \"revolute\"?"
+    );
+    let (_, msg) =
+        parse_err(&MINIMAL_DH.replace("convention = \"standard\"", "convention = \"standart\""));
+    assert_eq!(
+        msg,
+        "dh.convention: expected \"standard\" or \"modified\", found \"standart\"; did you mean \"standard\"?"
+    );
     let (_, msg) = parse_err(&MINIMAL_DH.replace("com = [0, 0, \"-50 mm\"]", "com = [0, 0]"));
     assert_eq!(msg, "joints[2].inertial.com: expected 3 values, found 2");
     let (_, msg) = parse_err(&MINIMAL_DH.replace("a = \"300 mm\"", "limits = { position = [0] }"));
-    assert_eq!(msg, "joints[1].limits.position: expected [min, max], found 1 values");
-    let (_, msg) = parse_err(&MINIMAL_DH.replace("a = \"300 mm\"", "limits = { position = [0, \"1 mm\"] }"));
-    assert_eq!(msg, "joints[1].limits.position[2]: \"1 mm\" is a length, but an angle is expected");
-    let (_, msg) = parse_err(&MINIMAL_DH.replace("a = \"300 mm\"", "limits = { velocity = \"1 m/s\" }"));
-    assert_eq!(msg, "joints[1].limits.velocity: \"1 m/s\" is a linear velocity, but an angular velocity is expected");
+    assert_eq!(
+        msg,
+        "joints[1].limits.position: expected [min, max], found 1 values"
+    );
+    let (_, msg) =
+        parse_err(&MINIMAL_DH.replace("a = \"300 mm\"", "limits = { position = [0, \"1 mm\"] }"));
+    assert_eq!(
+        msg,
+        "joints[1].limits.position[2]: \"1 mm\" is a length, but an angle is expected"
+    );
+    let (_, msg) =
+        parse_err(&MINIMAL_DH.replace("a = \"300 mm\"", "limits = { velocity = \"1 m/s\" }"));
+    assert_eq!(
+        msg,
+        "joints[1].limits.velocity: \"1 m/s\" is a linear velocity, but an angular velocity is expected"
+    );
     let (_, msg) = parse_err(&format!("gravity = [0, 0, \"-9.81 m/s\"]\n{MINIMAL_DH}"));
-    assert_eq!(msg, "gravity[3]: \"-9.81 m/s\" is a linear velocity, but an acceleration is expected");
-    let (_, msg) = parse_err(&format!("base = {{ rpy = [0, 0, 0], rotation = [[1, 0, 0], [0, 1, 0], [0, 0, 1]] }}\n{MINIMAL_DH}"));
+    assert_eq!(
+        msg,
+        "gravity[3]: \"-9.81 m/s\" is a linear velocity, but an acceleration is expected"
+    );
+    let (_, msg) = parse_err(&format!(
+        "base = {{ rpy = [0, 0, 0], rotation = [[1, 0, 0], [0, 1, 0], [0, 0, 1]] }}\n{MINIMAL_DH}"
+    ));
     assert_eq!(msg, "base: give either rpy or rotation, not both");
-    let (_, msg) = parse_err(&format!("tool = {{ rotation = [[1, 0, 0], [0, 1, 0]] }}\n{MINIMAL_DH}"));
+    let (_, msg) = parse_err(&format!(
+        "tool = {{ rotation = [[1, 0, 0], [0, 1, 0]] }}\n{MINIMAL_DH}"
+    ));
     assert_eq!(msg, "tool.rotation: expected 3 rows of 3 numbers");
     let (_, msg) = parse_err("name = \"x\"\njoints = 3\n");
     assert_eq!(msg, "joints: expected [[joints]] entries, found integer");
@@ -314,10 +462,18 @@ fn tree_references_are_checked() {
         "joints[2].parent: no earlier joint is called \"wiast\"; did you mean \"waist\"? (a parent must be listed before its children; omit parent for a joint on the base)"
     );
     assert_eq!(line, Some(10));
-    let (_, msg) = parse_err(&base.replace("name = \"t\"\n", "name = \"t\"\ntool_link = \"lnk1\"\n"));
-    assert_eq!(msg, "tool_link: no link is called \"lnk1\"; did you mean \"link1\"? (links: link1, link2)");
-    let (_, msg) = parse_err(&MINIMAL_DH.replace("name = \"two\"", "name = \"two\"\ntool_link = \"link1\""));
-    assert_eq!(msg, "tool_link: a D-H model carries its tool on the last link (\"link2\"), not \"link1\"");
+    let (_, msg) =
+        parse_err(&base.replace("name = \"t\"\n", "name = \"t\"\ntool_link = \"lnk1\"\n"));
+    assert_eq!(
+        msg,
+        "tool_link: no link is called \"lnk1\"; did you mean \"link1\"? (links: link1, link2)"
+    );
+    let (_, msg) =
+        parse_err(&MINIMAL_DH.replace("name = \"two\"", "name = \"two\"\ntool_link = \"link1\""));
+    assert_eq!(
+        msg,
+        "tool_link: a D-H model carries its tool on the last link (\"link2\"), not \"link1\""
+    );
 }
 
 #[test]
@@ -330,32 +486,76 @@ fn task_space_errors() {
         msg,
         "task_space: coordinate \"w\" needs a [task_space.w] table with type = \"angle\" or \"position\" (only x, y, z default to positions)"
     );
-    let (_, msg) = parse_err(&with("[task_space]\ncoords = [\"x\", \"phi\"]\n[task_space.ph]\ntype = \"angle\"\n"));
-    assert_eq!(msg, "unknown key \"ph\" in task_space; did you mean \"phi\"?");
-    let (_, msg) = parse_err(&with("[task_space]\ncoords = [\"phi\"]\n[task_space.phi]\ntype = \"angle\"\naxis = [0, 0, 1]\n"));
-    assert_eq!(msg, "task_space.phi: missing required key \"reference\" (the world zero direction)");
-    let (_, msg) = parse_err(&with("[task_space]\ncoords = [\"phi\"]\n[task_space.phi]\ntype = \"angel\"\n"));
-    assert_eq!(msg, "task_space.phi.type: expected \"angle\" or \"position\", found \"angel\"");
-    let (_, msg) = parse_err(&with("[task_space]\ncoords = [\"h\"]\n[task_space.h]\ntype = \"position\"\naxis = \"w\"\n"));
-    assert_eq!(msg, "task_space.h.axis: expected \"x\", \"y\" or \"z\", found \"w\"");
+    let (_, msg) = parse_err(&with(
+        "[task_space]\ncoords = [\"x\", \"phi\"]\n[task_space.ph]\ntype = \"angle\"\n",
+    ));
+    assert_eq!(
+        msg,
+        "unknown key \"ph\" in task_space; did you mean \"phi\"?"
+    );
+    let (_, msg) = parse_err(&with(
+        "[task_space]\ncoords = [\"phi\"]\n[task_space.phi]\ntype = \"angle\"\naxis = [0, 0, 1]\n",
+    ));
+    assert_eq!(
+        msg,
+        "task_space.phi: missing required key \"reference\" (the world zero direction)"
+    );
+    let (_, msg) = parse_err(&with(
+        "[task_space]\ncoords = [\"phi\"]\n[task_space.phi]\ntype = \"angel\"\n",
+    ));
+    assert_eq!(
+        msg,
+        "task_space.phi.type: expected \"angle\" or \"position\", found \"angel\""
+    );
+    let (_, msg) = parse_err(&with(
+        "[task_space]\ncoords = [\"h\"]\n[task_space.h]\ntype = \"position\"\naxis = \"w\"\n",
+    ));
+    assert_eq!(
+        msg,
+        "task_space.h.axis: expected \"x\", \"y\" or \"z\", found \"w\""
+    );
     let (_, msg) = parse_err(&with("[task_space]\n"));
-    assert_eq!(msg, "task_space: missing required key \"coords\" (the ordered coordinate names)");
+    assert_eq!(
+        msg,
+        "task_space: missing required key \"coords\" (the ordered coordinate names)"
+    );
     let (_, msg) = parse_err(&with("[task_space]\ncoords = [\"x\", 3]\n"));
-    assert_eq!(msg, "task_space.coords[2]: expected a string, found integer");
+    assert_eq!(
+        msg,
+        "task_space.coords[2]: expected a string, found integer"
+    );
     // Validation errors pass through: a duplicate name.
-    let e = parse_model_str(&with("[task_space]\ncoords = [\"x\", \"x\"]\n"), "t.toml").unwrap_err();
+    let e =
+        parse_model_str(&with("[task_space]\ncoords = [\"x\", \"x\"]\n"), "t.toml").unwrap_err();
     assert!(matches!(e, Error::InvalidModel { .. }), "{e}");
-    assert_eq!(e.to_string(), "invalid model: task coordinate `x`: name is used twice");
+    assert_eq!(
+        e.to_string(),
+        "invalid model: task coordinate `x`: name is used twice"
+    );
 }
 
 #[test]
 fn validation_errors_pass_through() {
-    let e = parse_model_str(&MINIMAL_DH.replace("mass = \"2 kg\"", "mass = \"-2 kg\""), "t.toml").unwrap_err();
-    assert_eq!(e.to_string(), "invalid model: link 2 (link2): mass must be > 0 kg, got -2");
+    let e = parse_model_str(
+        &MINIMAL_DH.replace("mass = \"2 kg\"", "mass = \"-2 kg\""),
+        "t.toml",
+    )
+    .unwrap_err();
+    assert_eq!(
+        e.to_string(),
+        "invalid model: link 2 (link2): mass must be > 0 kg, got -2"
+    );
     let tree = "name = \"t\"\n[[joints]]\nname = \"j\"\ntype = \"revolute\"\naxis = [0, 0, 2]\n";
     let e = parse_model_str(tree, "t.toml").unwrap_err();
-    assert_eq!(e.to_string(), "invalid model: joint 1 (j): axis must be a unit vector, its norm is 2");
-    let e = parse_model_str(&MINIMAL_DH.replace("name = \"q2\"", "name = \"q1\""), "t.toml").unwrap_err();
+    assert_eq!(
+        e.to_string(),
+        "invalid model: joint 1 (j): axis must be a unit vector, its norm is 2"
+    );
+    let e = parse_model_str(
+        &MINIMAL_DH.replace("name = \"q2\"", "name = \"q1\""),
+        "t.toml",
+    )
+    .unwrap_err();
     assert!(matches!(e, Error::InvalidModel { .. }), "{e}");
 }
 
@@ -369,13 +569,22 @@ fn write_model_file_refuses_to_overwrite() {
     write_model_file(&m, &path, false).unwrap();
     assert_eq!(read_model_file(&path).unwrap(), m);
     let e = write_model_file(&m, &path, false).unwrap_err();
-    assert!(matches!(&e, Error::Io { source, .. } if source.kind() == std::io::ErrorKind::AlreadyExists), "{e}");
-    assert!(e.to_string().ends_with("file exists; pass overwrite to replace it"));
+    assert!(
+        matches!(&e, Error::Io { source, .. } if source.kind() == std::io::ErrorKind::AlreadyExists),
+        "{e}"
+    );
+    assert!(
+        e.to_string()
+            .ends_with("file exists; pass overwrite to replace it")
+    );
     let other = support::random_full_dh_robot(&mut rng(5), 3, DhConvention::Modified);
     write_model_file(&other, &path, true).unwrap();
     assert_eq!(read_model_file(&path).unwrap(), other);
     // No temporary files are left behind.
-    let names: Vec<_> = std::fs::read_dir(&dir).unwrap().map(|e| e.unwrap().file_name()).collect();
+    let names: Vec<_> = std::fs::read_dir(&dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name())
+        .collect();
     assert_eq!(names.len(), 1, "{names:?}");
     let e = read_model_file(&dir.join("missing.toml")).unwrap_err();
     assert!(matches!(e, Error::Io { .. }));

@@ -16,15 +16,26 @@ pub fn rng(seed: u64) -> ChaCha8Rng {
 /// A random physically valid inertial (principal moments of a box, rotated).
 pub fn random_inertial(rng: &mut impl Rng) -> Inertial {
     let m = rng.random_range(0.1..5.0);
-    let (a, b, c): (f64, f64, f64) =
-        (rng.random_range(0.02..0.5), rng.random_range(0.02..0.5), rng.random_range(0.02..0.5));
+    let (a, b, c): (f64, f64, f64) = (
+        rng.random_range(0.02..0.5),
+        rng.random_range(0.02..0.5),
+        rng.random_range(0.02..0.5),
+    );
     let d = Vec3::new(b * b + c * c, a * a + c * c, a * a + b * b) * (m / 12.0);
-    let axis = Vec3::new(rng.random_range(-1.0..1.0), rng.random_range(-1.0..1.0), rng.random_range(-1.0..1.0))
-        .normalize();
+    let axis = Vec3::new(
+        rng.random_range(-1.0..1.0),
+        rng.random_range(-1.0..1.0),
+        rng.random_range(-1.0..1.0),
+    )
+    .normalize();
     let r = kinodyn::spatial::rotation_about(&axis, rng.random_range(-PI..PI));
     Inertial {
         mass: m,
-        com: Vec3::new(rng.random_range(-0.3..0.3), rng.random_range(-0.3..0.3), rng.random_range(-0.3..0.3)),
+        com: Vec3::new(
+            rng.random_range(-0.3..0.3),
+            rng.random_range(-0.3..0.3),
+            rng.random_range(-0.3..0.3),
+        ),
         inertia: r * Mat3::from_diagonal(&d) * r.transpose(),
     }
 }
@@ -34,7 +45,11 @@ pub fn random_inertial(rng: &mut impl Rng) -> Inertial {
 pub fn random_dh_table(rng: &mut impl Rng, n: usize, convention: DhConvention) -> DhTable {
     let rows = (0..n)
         .map(|i| {
-            let kind = if rng.random_bool(0.3) { JointKind::Prismatic } else { JointKind::Revolute };
+            let kind = if rng.random_bool(0.3) {
+                JointKind::Prismatic
+            } else {
+                JointKind::Revolute
+            };
             let alpha = if rng.random_bool(0.4) {
                 [0.0, PI / 2.0, -PI / 2.0, PI][rng.random_range(0..4)]
             } else {
@@ -44,7 +59,11 @@ pub fn random_dh_table(rng: &mut impl Rng, n: usize, convention: DhConvention) -
                 joint_name: format!("q{}", i + 1),
                 link_name: format!("link{}", i + 1),
                 kind,
-                a: if rng.random_bool(0.3) { 0.0 } else { rng.random_range(-0.6..0.6) },
+                a: if rng.random_bool(0.3) {
+                    0.0
+                } else {
+                    rng.random_range(-0.6..0.6)
+                },
                 alpha,
                 d: rng.random_range(-0.4..0.4),
                 theta: rng.random_range(-PI..PI),
@@ -62,7 +81,11 @@ pub fn random_dh_robot(rng: &mut impl Rng, n: usize, convention: DhConvention) -
     let table = random_dh_table(rng, n, convention);
     let extras = DhExtras {
         name: format!("random{n}"),
-        gravity: Vec3::new(rng.random_range(-10.0..10.0), rng.random_range(-10.0..10.0), rng.random_range(-10.0..10.0)),
+        gravity: Vec3::new(
+            rng.random_range(-10.0..10.0),
+            rng.random_range(-10.0..10.0),
+            rng.random_range(-10.0..10.0),
+        ),
         t_world_base: random_pose(rng),
         t_flange_tool: random_pose(rng),
         ..DhExtras::default()
@@ -72,11 +95,19 @@ pub fn random_dh_robot(rng: &mut impl Rng, n: usize, convention: DhConvention) -
 
 /// A random pose.
 pub fn random_pose(rng: &mut impl Rng) -> kinodyn::Se3 {
-    let axis = Vec3::new(rng.random_range(-1.0..1.0), rng.random_range(-1.0..1.0), rng.random_range(-1.0..1.0))
-        .normalize();
+    let axis = Vec3::new(
+        rng.random_range(-1.0..1.0),
+        rng.random_range(-1.0..1.0),
+        rng.random_range(-1.0..1.0),
+    )
+    .normalize();
     kinodyn::Se3::new(
         kinodyn::spatial::rotation_about(&axis, rng.random_range(-PI..PI)),
-        Vec3::new(rng.random_range(-0.5..0.5), rng.random_range(-0.5..0.5), rng.random_range(-0.5..0.5)),
+        Vec3::new(
+            rng.random_range(-0.5..0.5),
+            rng.random_range(-0.5..0.5),
+            rng.random_range(-0.5..0.5),
+        ),
     )
 }
 
@@ -113,7 +144,12 @@ pub fn random_limits(rng: &mut impl Rng, kind: JointKind) -> Limits {
 
 /// A random unit vector.
 pub fn random_unit(rng: &mut impl Rng) -> Vec3 {
-    Vec3::new(rng.random_range(-1.0..1.0), rng.random_range(-1.0..1.0), rng.random_range(-1.0..1.0)).normalize()
+    Vec3::new(
+        rng.random_range(-1.0..1.0),
+        rng.random_range(-1.0..1.0),
+        rng.random_range(-1.0..1.0),
+    )
+    .normalize()
 }
 
 /// A random task space: some positions (possibly renamed) and an angle.
@@ -122,15 +158,29 @@ pub fn random_task_space(rng: &mut impl Rng) -> kinodyn::model::TaskSpace {
     let mut coords = Vec::new();
     for (k, name) in ["x", "y", "z"].iter().enumerate() {
         if rng.random_bool(0.7) {
-            let name = if rng.random_bool(0.2) { format!("p {name}") } else { name.to_string() };
-            coords.push(TaskEntry { name, coord: TaskCoord::Position(k) });
+            let name = if rng.random_bool(0.2) {
+                format!("p {name}")
+            } else {
+                name.to_string()
+            };
+            coords.push(TaskEntry {
+                name,
+                coord: TaskCoord::Position(k),
+            });
         }
     }
     let axis = random_unit(rng);
     let reference = axis.cross(&random_unit(rng)).normalize();
     coords.insert(
         rng.random_range(0..=coords.len()),
-        TaskEntry { name: "phi".into(), coord: TaskCoord::Angle { axis, reference, tool_axis: random_unit(rng) } },
+        TaskEntry {
+            name: "phi".into(),
+            coord: TaskCoord::Angle {
+                axis,
+                reference,
+                tool_axis: random_unit(rng),
+            },
+        },
     );
     TaskSpace { coords }
 }
@@ -169,8 +219,16 @@ pub fn random_full_dh_robot(rng: &mut impl Rng, n: usize, convention: DhConventi
     let extras = DhExtras {
         name: format!("random dh {n}"),
         description: "a \"random\" robot\nsecond line".into(),
-        source: if r.random_bool(0.5) { "tests/support.rs".into() } else { String::new() },
-        gravity: Vec3::new(r.random_range(-10.0..10.0), r.random_range(-10.0..10.0), r.random_range(-10.0..10.0)),
+        source: if r.random_bool(0.5) {
+            "tests/support.rs".into()
+        } else {
+            String::new()
+        },
+        gravity: Vec3::new(
+            r.random_range(-10.0..10.0),
+            r.random_range(-10.0..10.0),
+            r.random_range(-10.0..10.0),
+        ),
         t_world_base: pose(&mut r),
         t_flange_tool: pose(&mut r),
         task: r.random_bool(0.5).then(|| random_task_space(&mut r)),
@@ -185,8 +243,16 @@ pub fn random_tree_robot(rng: &mut impl Rng, n: usize) -> Model {
     let mut joints = Vec::new();
     let mut links = Vec::new();
     for i in 0..n {
-        let kind = if rng.random_bool(0.3) { JointKind::Prismatic } else { JointKind::Revolute };
-        let parent = if i == 0 || rng.random_bool(0.15) { None } else { Some(rng.random_range(0..i)) };
+        let kind = if rng.random_bool(0.3) {
+            JointKind::Prismatic
+        } else {
+            JointKind::Revolute
+        };
+        let parent = if i == 0 || rng.random_bool(0.15) {
+            None
+        } else {
+            Some(rng.random_range(0..i))
+        };
         let axis = match rng.random_range(0..4) {
             0 => Vec3::z(),
             1 => -Vec3::y(),
@@ -197,7 +263,11 @@ pub fn random_tree_robot(rng: &mut impl Rng, n: usize) -> Model {
             1 => random_nice_pose(rng),
             _ => random_pose(rng),
         };
-        let t_joint_link = if rng.random_bool(0.5) { kinodyn::Se3::identity() } else { random_pose(rng) };
+        let t_joint_link = if rng.random_bool(0.5) {
+            kinodyn::Se3::identity()
+        } else {
+            random_pose(rng)
+        };
         joints.push(Joint {
             name: format!("j{}", i + 1),
             kind,
@@ -205,7 +275,11 @@ pub fn random_tree_robot(rng: &mut impl Rng, n: usize) -> Model {
             t_parent_joint,
             axis,
             flip: rng.random_bool(0.3),
-            offset: if rng.random_bool(0.5) { 0.0 } else { rng.random_range(-1.0..1.0) },
+            offset: if rng.random_bool(0.5) {
+                0.0
+            } else {
+                rng.random_range(-1.0..1.0)
+            },
             limits: random_limits(rng, kind),
         });
         links.push(Link {

@@ -31,7 +31,10 @@ pub fn load_robot(spec: &str) -> Result<Model> {
         return Ok(m);
     }
     let path = Path::new(spec);
-    let ext = path.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase);
+    let ext = path
+        .extension()
+        .and_then(|e| e.to_str())
+        .map(str::to_ascii_lowercase);
     match ext.as_deref() {
         Some("urdf") => {
             return Err(Error::Unsupported(format!(
@@ -74,7 +77,10 @@ mod tests {
         );
         let e = load_robot("robots/arm.urdf").unwrap_err();
         assert!(matches!(e, Error::Unsupported(_)));
-        assert!(e.to_string().starts_with("URDF import is not available yet"));
+        assert!(
+            e.to_string()
+                .starts_with("URDF import is not available yet")
+        );
         let e = load_robot("/nonexistent/dir/arm.toml").unwrap_err();
         assert!(matches!(e, Error::Io { .. }), "{e}");
         assert!(e.to_string().starts_with("/nonexistent/dir/arm.toml: "));

@@ -11,8 +11,8 @@ use crate::error::{Error, Result};
 use crate::math::{Mat3, Vec3};
 use crate::model::dh::DhExtras;
 use crate::model::{
-    DhConvention, DhRow, DhTable, Inertial, Joint, JointKind, Limits, Link, Model, ModelParts, TaskCoord, TaskEntry,
-    TaskSpace,
+    DhConvention, DhRow, DhTable, Inertial, Joint, JointKind, Limits, Link, Model, ModelParts,
+    TaskCoord, TaskEntry, TaskSpace,
 };
 use crate::spatial::{Rpy, Se3};
 use crate::units::{self, Dimension};
@@ -24,13 +24,35 @@ use toml::de::{DeArray, DeTable, DeValue};
 
 type Val<'i> = Spanned<DeValue<'i>>;
 
-const ROOT_KEYS: &[&str] =
-    &["name", "description", "source", "gravity", "base", "tool", "tool_link", "dh", "joints", "task_space"];
+const ROOT_KEYS: &[&str] = &[
+    "name",
+    "description",
+    "source",
+    "gravity",
+    "base",
+    "tool",
+    "tool_link",
+    "dh",
+    "joints",
+    "task_space",
+];
 const DH_KEYS: &[&str] = &["convention"];
-const DH_JOINT_KEYS: &[&str] =
-    &["name", "link", "type", "a", "alpha", "d", "theta", "offset", "flip", "limits", "inertial"];
-const TREE_JOINT_KEYS: &[&str] =
-    &["name", "link", "type", "parent", "origin", "axis", "link_frame", "offset", "flip", "limits", "inertial"];
+const DH_JOINT_KEYS: &[&str] = &[
+    "name", "link", "type", "a", "alpha", "d", "theta", "offset", "flip", "limits", "inertial",
+];
+const TREE_JOINT_KEYS: &[&str] = &[
+    "name",
+    "link",
+    "type",
+    "parent",
+    "origin",
+    "axis",
+    "link_frame",
+    "offset",
+    "flip",
+    "limits",
+    "inertial",
+];
 const POSE_KEYS: &[&str] = &["xyz", "rpy", "rotation"];
 const LIMIT_KEYS: &[&str] = &["position", "velocity", "effort"];
 const INERTIAL_KEYS: &[&str] = &["mass", "com", "inertia", "frame"];
@@ -47,10 +69,18 @@ struct Ctx<'a> {
 impl Ctx<'_> {
     fn line(&self, span: &Range<usize>) -> usize {
         let end = span.start.min(self.text.len());
-        self.text.as_bytes()[..end].iter().filter(|&&b| b == b'\n').count() + 1
+        self.text.as_bytes()[..end]
+            .iter()
+            .filter(|&&b| b == b'\n')
+            .count()
+            + 1
     }
     fn err(&self, span: Option<&Range<usize>>, msg: impl Into<String>) -> Error {
-        Error::Parse { file: self.file.to_string(), line: span.map(|s| self.line(s)), msg: msg.into() }
+        Error::Parse {
+            file: self.file.to_string(),
+            line: span.map(|s| self.line(s)),
+            msg: msg.into(),
+        }
     }
 }
 
@@ -71,11 +101,19 @@ fn quantity_msg(e: Error) -> String {
 
 impl<'a, 'i> Tab<'a, 'i> {
     fn key_path(&self, key: &str) -> String {
-        if self.path.is_empty() { key.to_string() } else { format!("{}.{key}", self.path) }
+        if self.path.is_empty() {
+            key.to_string()
+        } else {
+            format!("{}.{key}", self.path)
+        }
     }
 
     fn where_(&self) -> String {
-        if self.path.is_empty() { "at the top level".to_string() } else { format!("in {}", self.path) }
+        if self.path.is_empty() {
+            "at the top level".to_string()
+        } else {
+            format!("in {}", self.path)
+        }
     }
 
     /// Rejects keys outside `allowed`; `hint` may explain a known misplaced key.
@@ -92,7 +130,10 @@ impl<'a, 'i> Tab<'a, 'i> {
                     None => format!(" (accepted: {})", allowed.join(", ")),
                 },
             };
-            return Err(self.ctx.err(Some(&k.span()), format!("unknown key \"{key}\" {}{extra}", self.where_())));
+            return Err(self.ctx.err(
+                Some(&k.span()),
+                format!("unknown key \"{key}\" {}{extra}", self.where_()),
+            ));
         }
         Ok(())
     }
@@ -102,14 +143,25 @@ impl<'a, 'i> Tab<'a, 'i> {
     }
 
     fn missing(&self, key: &str, what: &str) -> Error {
-        let prefix = if self.path.is_empty() { String::new() } else { format!("{}: ", self.path) };
-        self.ctx.err(self.span.as_ref(), format!("{prefix}missing required key \"{key}\" ({what})"))
+        let prefix = if self.path.is_empty() {
+            String::new()
+        } else {
+            format!("{}: ", self.path)
+        };
+        self.ctx.err(
+            self.span.as_ref(),
+            format!("{prefix}missing required key \"{key}\" ({what})"),
+        )
     }
 
     fn wrong_type(&self, key: &str, v: &Val<'i>, expected: &str) -> Error {
         self.ctx.err(
             Some(&v.span()),
-            format!("{}: expected {expected}, found {}", self.key_path(key), v.get_ref().type_str()),
+            format!(
+                "{}: expected {expected}, found {}",
+                self.key_path(key),
+                v.get_ref().type_str()
+            ),
         )
     }
 
@@ -138,7 +190,9 @@ impl<'a, 'i> Tab<'a, 'i> {
     }
 
     fn quantity(&self, key: &str, dim: Dimension) -> Result<Option<f64>> {
-        self.get(key).map(|v| quantity(self.ctx, &self.key_path(key), v, dim)).transpose()
+        self.get(key)
+            .map(|v| quantity(self.ctx, &self.key_path(key), v, dim))
+            .transpose()
     }
 
     fn array(&self, key: &str) -> Result<Option<&'a DeArray<'i>>> {
@@ -166,9 +220,12 @@ impl<'a, 'i> Tab<'a, 'i> {
         match self.get(key) {
             None => Ok(None),
             Some(v) => match v.get_ref() {
-                DeValue::Table(t) => {
-                    Ok(Some(Tab { ctx: self.ctx, path: self.key_path(key), map: t, span: Some(v.span()) }))
-                }
+                DeValue::Table(t) => Ok(Some(Tab {
+                    ctx: self.ctx,
+                    path: self.key_path(key),
+                    map: t,
+                    span: Some(v.span()),
+                })),
                 _ => Err(self.wrong_type(key, v, "a table")),
             },
         }
@@ -176,9 +233,13 @@ impl<'a, 'i> Tab<'a, 'i> {
 
     /// A transform `{ xyz = [...], rpy = [...] }` or `{ xyz, rotation = [[..], [..], [..]] }`.
     fn pose(&self, key: &str) -> Result<Option<Se3>> {
-        let Some(t) = self.table(key)? else { return Ok(None) };
+        let Some(t) = self.table(key)? else {
+            return Ok(None);
+        };
         t.check_keys(POSE_KEYS, |_| None)?;
-        let xyz = t.vec3("xyz", Dimension::Length)?.unwrap_or_else(Vec3::zeros);
+        let xyz = t
+            .vec3("xyz", Dimension::Length)?
+            .unwrap_or_else(Vec3::zeros);
         let rpy = t.vec3("rpy", Dimension::Angle)?;
         let rotation = match (rpy, t.get("rotation")) {
             (Some(_), Some(v)) => {
@@ -187,17 +248,34 @@ impl<'a, 'i> Tab<'a, 'i> {
                     format!("{}: give either rpy or rotation, not both", t.path),
                 ));
             }
-            (Some(a), None) => Rpy { roll: a.x, pitch: a.y, yaw: a.z }.to_rotation(),
+            (Some(a), None) => Rpy {
+                roll: a.x,
+                pitch: a.y,
+                yaw: a.z,
+            }
+            .to_rotation(),
             (None, Some(v)) => {
                 let rows_path = t.key_path("rotation");
-                let bad = || self.ctx.err(Some(&v.span()), format!("{rows_path}: expected 3 rows of 3 numbers"));
-                let DeValue::Array(rows) = v.get_ref() else { return Err(bad()) };
+                let bad = || {
+                    self.ctx.err(
+                        Some(&v.span()),
+                        format!("{rows_path}: expected 3 rows of 3 numbers"),
+                    )
+                };
+                let DeValue::Array(rows) = v.get_ref() else {
+                    return Err(bad());
+                };
                 if rows.len() != 3 {
                     return Err(bad());
                 }
                 let mut m = Mat3::zeros();
                 for (i, row) in rows.iter().enumerate() {
-                    let r = vec3(self.ctx, &format!("{rows_path}[{}]", i + 1), row, Dimension::Dimensionless)?;
+                    let r = vec3(
+                        self.ctx,
+                        &format!("{rows_path}[{}]", i + 1),
+                        row,
+                        Dimension::Dimensionless,
+                    )?;
                     for j in 0..3 {
                         m[(i, j)] = r[j];
                     }
@@ -235,7 +313,8 @@ fn quantity(ctx: &Ctx, path: &str, v: &Val, dim: Dimension) -> Result<f64> {
             ));
         }
     };
-    units::parse(&text, dim).map_err(|e| ctx.err(Some(&v.span()), format!("{path}: {}", quantity_msg(e))))
+    units::parse(&text, dim)
+        .map_err(|e| ctx.err(Some(&v.span()), format!("{path}: {}", quantity_msg(e))))
 }
 
 fn format_int(n: i64) -> String {
@@ -246,11 +325,18 @@ fn vec3(ctx: &Ctx, path: &str, v: &Val, dim: Dimension) -> Result<Vec3> {
     let DeValue::Array(a) = v.get_ref() else {
         return Err(ctx.err(
             Some(&v.span()),
-            format!("{path}: expected an array of 3 values ({}), found {}", dim.name(), v.get_ref().type_str()),
+            format!(
+                "{path}: expected an array of 3 values ({}), found {}",
+                dim.name(),
+                v.get_ref().type_str()
+            ),
         ));
     };
     if a.len() != 3 {
-        return Err(ctx.err(Some(&v.span()), format!("{path}: expected 3 values, found {}", a.len())));
+        return Err(ctx.err(
+            Some(&v.span()),
+            format!("{path}: expected 3 values, found {}", a.len()),
+        ));
     }
     let mut out = Vec3::zeros();
     for (k, item) in a.iter().enumerate() {
@@ -282,7 +368,9 @@ struct JointCommon {
 }
 
 fn joint_kind(t: &Tab) -> Result<JointKind> {
-    let v = t.get("type").ok_or_else(|| t.missing("type", "\"revolute\" or \"prismatic\""))?;
+    let v = t
+        .get("type")
+        .ok_or_else(|| t.missing("type", "\"revolute\" or \"prismatic\""))?;
     let s = t.req_string("type", "\"revolute\" or \"prismatic\"")?;
     match s.as_str() {
         "revolute" => Ok(JointKind::Revolute),
@@ -293,14 +381,19 @@ fn joint_kind(t: &Tab) -> Result<JointKind> {
                 .unwrap_or_default();
             Err(t.ctx.err(
                 Some(&v.span()),
-                format!("{}: expected \"revolute\" or \"prismatic\", found \"{other}\"{hint}", t.key_path("type")),
+                format!(
+                    "{}: expected \"revolute\" or \"prismatic\", found \"{other}\"{hint}",
+                    t.key_path("type")
+                ),
             ))
         }
     }
 }
 
 fn limits(t: &Tab, kind: JointKind) -> Result<Limits> {
-    let Some(l) = t.table("limits")? else { return Ok(Limits::default()) };
+    let Some(l) = t.table("limits")? else {
+        return Ok(Limits::default());
+    };
     l.check_keys(LIMIT_KEYS, |_| None)?;
     let position = match l.array("position")? {
         None => None,
@@ -308,7 +401,10 @@ fn limits(t: &Tab, kind: JointKind) -> Result<Limits> {
             let path = l.key_path("position");
             if a.len() != 2 {
                 let v = l.get("position").map(|v| v.span());
-                return Err(t.ctx.err(v.as_ref(), format!("{path}: expected [min, max], found {} values", a.len())));
+                return Err(t.ctx.err(
+                    v.as_ref(),
+                    format!("{path}: expected [min, max], found {} values", a.len()),
+                ));
             }
             let lo = quantity(t.ctx, &format!("{path}[1]"), &a[0], joint_dim(kind))?;
             let hi = quantity(t.ctx, &format!("{path}[2]"), &a[1], joint_dim(kind))?;
@@ -316,15 +412,25 @@ fn limits(t: &Tab, kind: JointKind) -> Result<Limits> {
         }
     };
     let (vel, eff) = rate_dims(kind);
-    Ok(Limits { position, velocity: l.quantity("velocity", vel)?, effort: l.quantity("effort", eff)? })
+    Ok(Limits {
+        position,
+        velocity: l.quantity("velocity", vel)?,
+        effort: l.quantity("effort", eff)?,
+    })
 }
 
 fn inertial(t: &Tab) -> Result<Option<Inertial>> {
-    let Some(it) = t.table("inertial")? else { return Ok(None) };
+    let Some(it) = t.table("inertial")? else {
+        return Ok(None);
+    };
     it.check_keys(INERTIAL_KEYS, |_| None)?;
-    let mass = it.quantity("mass", Dimension::Mass)?.ok_or_else(|| it.missing("mass", "kg"))?;
+    let mass = it
+        .quantity("mass", Dimension::Mass)?
+        .ok_or_else(|| it.missing("mass", "kg"))?;
     let com = it.req_vec3("com", Dimension::Length, "centre of mass [x, y, z]")?;
-    let tensor = it.table("inertia")?.ok_or_else(|| it.missing("inertia", "{ xx, yy, zz, xy, xz, yz }"))?;
+    let tensor = it
+        .table("inertia")?
+        .ok_or_else(|| it.missing("inertia", "{ xx, yy, zz, xy, xz, yz }"))?;
     tensor.check_keys(INERTIA_KEYS, |_| None)?;
     let q = |k: &str| tensor.quantity(k, Dimension::Inertia);
     let req = |k: &str| q(k)?.ok_or_else(|| tensor.missing(k, "kg m^2"));
@@ -347,7 +453,9 @@ fn joint_common(t: &Tab, index: usize) -> Result<JointCommon> {
     let kind = joint_kind(t)?;
     Ok(JointCommon {
         name,
-        link: t.string("link")?.unwrap_or_else(|| format!("link{}", index + 1)),
+        link: t
+            .string("link")?
+            .unwrap_or_else(|| format!("link{}", index + 1)),
         kind,
         flip: t.bool("flip")?.unwrap_or(false),
         offset: t.quantity("offset", joint_dim(kind))?.unwrap_or(0.0),
@@ -378,7 +486,16 @@ fn dh_joint(t: &Tab, index: usize) -> Result<DhRow> {
             ),
         ));
     }
-    let fixed = t.quantity(constant, if constant == "d" { Dimension::Length } else { Dimension::Angle })?.unwrap_or(0.0);
+    let fixed = t
+        .quantity(
+            constant,
+            if constant == "d" {
+                Dimension::Length
+            } else {
+                Dimension::Angle
+            },
+        )?
+        .unwrap_or(0.0);
     let (d, theta) = match c.kind {
         JointKind::Revolute => (fixed, c.offset),
         JointKind::Prismatic => (c.offset, fixed),
@@ -399,9 +516,9 @@ fn dh_joint(t: &Tab, index: usize) -> Result<DhRow> {
 
 fn tree_joint(t: &Tab, index: usize, earlier: &[Joint]) -> Result<(Joint, Link)> {
     t.check_keys(TREE_JOINT_KEYS, |k| match k {
-        "a" | "alpha" | "d" | "theta" => {
-            Some(format!("\"{k}\" is a D-H parameter and needs a [dh] table with the convention"))
-        }
+        "a" | "alpha" | "d" | "theta" => Some(format!(
+            "\"{k}\" is a D-H parameter and needs a [dh] table with the convention"
+        )),
         _ => None,
     })?;
     let c = joint_common(t, index)?;
@@ -425,7 +542,11 @@ fn tree_joint(t: &Tab, index: usize, earlier: &[Joint]) -> Result<(Joint, Link)>
             }
         },
     };
-    let axis = t.req_vec3("axis", Dimension::Dimensionless, "the unit joint axis [x, y, z] in the joint frame")?;
+    let axis = t.req_vec3(
+        "axis",
+        Dimension::Dimensionless,
+        "the unit joint axis [x, y, z] in the joint frame",
+    )?;
     let joint = Joint {
         name: c.name,
         kind: c.kind,
@@ -436,24 +557,39 @@ fn tree_joint(t: &Tab, index: usize, earlier: &[Joint]) -> Result<(Joint, Link)>
         offset: c.offset,
         limits: c.limits,
     };
-    let link = Link { name: c.link, t_joint_link: t.pose("link_frame")?.unwrap_or_else(Se3::identity), inertial: c.inertial };
+    let link = Link {
+        name: c.link,
+        t_joint_link: t.pose("link_frame")?.unwrap_or_else(Se3::identity),
+        inertial: c.inertial,
+    };
     Ok((joint, link))
 }
 
 fn task_space(root: &Tab) -> Result<Option<TaskSpace>> {
-    let Some(ts) = root.table("task_space")? else { return Ok(None) };
-    let coords = ts.array("coords")?.ok_or_else(|| ts.missing("coords", "the ordered coordinate names"))?;
+    let Some(ts) = root.table("task_space")? else {
+        return Ok(None);
+    };
+    let coords = ts
+        .array("coords")?
+        .ok_or_else(|| ts.missing("coords", "the ordered coordinate names"))?;
     let mut names = Vec::new();
     for (k, v) in coords.iter().enumerate() {
         match v.get_ref() {
             DeValue::String(s) if s.as_ref() == "coords" => {
-                return Err(ts.ctx.err(Some(&v.span()), "task_space.coords: a coordinate cannot be called \"coords\""));
+                return Err(ts.ctx.err(
+                    Some(&v.span()),
+                    "task_space.coords: a coordinate cannot be called \"coords\"",
+                ));
             }
             DeValue::String(s) => names.push(s.to_string()),
             other => {
                 return Err(ts.ctx.err(
                     Some(&v.span()),
-                    format!("task_space.coords[{}]: expected a string, found {}", k + 1, other.type_str()),
+                    format!(
+                        "task_space.coords[{}]: expected a string, found {}",
+                        k + 1,
+                        other.type_str()
+                    ),
                 ));
             }
         }
@@ -500,7 +636,10 @@ fn task_space(root: &Tab) -> Result<Option<TaskSpace>> {
                                 let span = c.get("axis").map(|v| v.span());
                                 return Err(c.ctx.err(
                                     span.as_ref(),
-                                    format!("{}: expected \"x\", \"y\" or \"z\", found \"{other}\"", c.key_path("axis")),
+                                    format!(
+                                        "{}: expected \"x\", \"y\" or \"z\", found \"{other}\"",
+                                        c.key_path("axis")
+                                    ),
                                 ));
                             }
                         }
@@ -509,13 +648,19 @@ fn task_space(root: &Tab) -> Result<Option<TaskSpace>> {
                         let span = c.get("type").map(|v| v.span());
                         return Err(c.ctx.err(
                             span.as_ref(),
-                            format!("{}: expected \"angle\" or \"position\", found \"{other}\"", c.key_path("type")),
+                            format!(
+                                "{}: expected \"angle\" or \"position\", found \"{other}\"",
+                                c.key_path("type")
+                            ),
                         ));
                     }
                 }
             }
         };
-        entries.push(TaskEntry { name: name.clone(), coord });
+        entries.push(TaskEntry {
+            name: name.clone(),
+            coord,
+        });
     }
     Ok(Some(TaskSpace { coords: entries }))
 }
@@ -528,17 +673,31 @@ fn task_space(root: &Tab) -> Result<Option<TaskSpace>> {
 /// entries are numbered from 1); [`Error::InvalidModel`] from model
 /// validation, unchanged.
 pub fn parse_model_str(text: &str, file_name: &str) -> Result<Model> {
-    let ctx = Ctx { file: file_name, text };
+    let ctx = Ctx {
+        file: file_name,
+        text,
+    };
     let doc = DeTable::parse(text).map_err(|e| {
         let line = e.span().map(|s| ctx.line(&s));
-        Error::Parse { file: file_name.to_string(), line, msg: e.message().trim().to_string() }
+        Error::Parse {
+            file: file_name.to_string(),
+            line,
+            msg: e.message().trim().to_string(),
+        }
     })?;
-    let root = Tab { ctx: &ctx, path: String::new(), map: doc.get_ref(), span: None };
+    let root = Tab {
+        ctx: &ctx,
+        path: String::new(),
+        map: doc.get_ref(),
+        span: None,
+    };
     root.check_keys(ROOT_KEYS, |_| None)?;
     let name = root.req_string("name", "the model's name")?;
     let description = root.string("description")?.unwrap_or_default();
     let source = root.string("source")?.unwrap_or_default();
-    let gravity = root.vec3("gravity", Dimension::Acceleration)?.unwrap_or(Vec3::new(0.0, 0.0, -9.81));
+    let gravity = root
+        .vec3("gravity", Dimension::Acceleration)?
+        .unwrap_or(Vec3::new(0.0, 0.0, -9.81));
     let base = root.pose("base")?.unwrap_or_else(Se3::identity);
     let tool = root.pose("tool")?.unwrap_or_else(Se3::identity);
     let tool_link = root.string("tool_link")?;
@@ -564,7 +723,9 @@ pub fn parse_model_str(text: &str, file_name: &str) -> Result<Model> {
             })
         }
     };
-    let joints_val = root.get("joints").ok_or_else(|| root.missing("joints", "one [[joints]] entry per joint"))?;
+    let joints_val = root
+        .get("joints")
+        .ok_or_else(|| root.missing("joints", "one [[joints]] entry per joint"))?;
     let DeValue::Array(joint_vals) = joints_val.get_ref() else {
         return Err(root.wrong_type("joints", joints_val, "[[joints]] entries"));
     };
@@ -572,13 +733,25 @@ pub fn parse_model_str(text: &str, file_name: &str) -> Result<Model> {
     for (i, v) in joint_vals.iter().enumerate() {
         let path = format!("joints[{}]", i + 1);
         let DeValue::Table(t) = v.get_ref() else {
-            return Err(ctx.err(Some(&v.span()), format!("{path}: expected a table, found {}", v.get_ref().type_str())));
+            return Err(ctx.err(
+                Some(&v.span()),
+                format!("{path}: expected a table, found {}", v.get_ref().type_str()),
+            ));
         };
-        tabs.push(Tab { ctx: &ctx, path, map: t, span: Some(v.span()) });
+        tabs.push(Tab {
+            ctx: &ctx,
+            path,
+            map: t,
+            span: Some(v.span()),
+        });
     }
     match convention {
         Some(convention) => {
-            let rows = tabs.iter().enumerate().map(|(i, t)| dh_joint(t, i)).collect::<Result<Vec<_>>>()?;
+            let rows = tabs
+                .iter()
+                .enumerate()
+                .map(|(i, t)| dh_joint(t, i))
+                .collect::<Result<Vec<_>>>()?;
             if let (Some(tl), Some(last)) = (&tool_link, rows.last()) {
                 if *tl != last.link_name {
                     let span = root.get("tool_link").map(|v| v.span());
@@ -591,7 +764,15 @@ pub fn parse_model_str(text: &str, file_name: &str) -> Result<Model> {
                     ));
                 }
             }
-            let extras = DhExtras { name, description, source, gravity, t_world_base: base, t_flange_tool: tool, task };
+            let extras = DhExtras {
+                name,
+                description,
+                source,
+                gravity,
+                t_world_base: base,
+                t_flange_tool: tool,
+                task,
+            };
             DhTable { convention, rows }.to_model(extras)
         }
         None => {
@@ -614,7 +795,10 @@ pub fn parse_model_str(text: &str, file_name: &str) -> Result<Model> {
                             .unwrap_or_default();
                         return Err(ctx.err(
                             span.as_ref(),
-                            format!("tool_link: no link is called \"{tl}\"{hint} (links: {})", names.join(", ")),
+                            format!(
+                                "tool_link: no link is called \"{tl}\"{hint} (links: {})",
+                                names.join(", ")
+                            ),
                         ));
                     }
                 },
@@ -637,8 +821,10 @@ pub fn parse_model_str(text: &str, file_name: &str) -> Result<Model> {
 
 /// Reads and parses a model file (see [`parse_model_str`]); I/O failures are [`Error::Io`].
 pub fn read_model_file(path: &Path) -> Result<Model> {
-    let text = std::fs::read_to_string(path)
-        .map_err(|source| Error::Io { path: path.display().to_string(), source })?;
+    let text = std::fs::read_to_string(path).map_err(|source| Error::Io {
+        path: path.display().to_string(),
+        source,
+    })?;
     parse_model_str(&text, &path.display().to_string())
 }
 
@@ -667,7 +853,10 @@ fn toml_str(s: &str) -> String {
 
 /// A TOML key: bare when possible, quoted otherwise.
 fn toml_key(s: &str) -> String {
-    if !s.is_empty() && s.chars().all(|c| c.is_ascii_alphanumeric() || c == '_' || c == '-') {
+    if !s.is_empty()
+        && s.chars()
+            .all(|c| c.is_ascii_alphanumeric() || c == '_' || c == '-')
+    {
         s.to_string()
     } else {
         toml_str(s)
@@ -676,7 +865,11 @@ fn toml_key(s: &str) -> String {
 
 /// A quantity as TOML: a bare float for SI text, a string when it carries a unit.
 fn qv(text: String) -> String {
-    if text.parse::<f64>().is_ok() { text } else { toml_str(&text) }
+    if text.parse::<f64>().is_ok() {
+        text
+    } else {
+        toml_str(&text)
+    }
 }
 
 fn q(value: f64, dim: Dimension) -> String {
@@ -687,21 +880,34 @@ fn q(value: f64, dim: Dimension) -> String {
 /// when every non-zero one has an exact unit form, else all bare SI.
 fn q_array(values: &[f64], dim: Dimension) -> String {
     let values: Vec<f64> = values.iter().map(|v| v + 0.0).collect();
-    let texts: Vec<String> = values.iter().map(|&v| units::format_quantity(v, dim)).collect();
+    let texts: Vec<String> = values
+        .iter()
+        .map(|&v| units::format_quantity(v, dim))
+        .collect();
     let unit = match dim {
         Dimension::Length => Some(" mm"),
         Dimension::Angle => Some(" deg"),
         _ => None,
     };
     let with_units = unit.is_some_and(|u| {
-        texts.iter().zip(&values).all(|(t, v)| t.ends_with(u) || *v == 0.0) && texts.iter().any(|t| t.ends_with(u))
+        texts
+            .iter()
+            .zip(&values)
+            .all(|(t, v)| t.ends_with(u) || *v == 0.0)
+            && texts.iter().any(|t| t.ends_with(u))
     });
     let items: Vec<String> = if with_units {
         let u = unit.unwrap_or_default();
         texts
             .iter()
             .zip(&values)
-            .map(|(t, v)| if t.ends_with(u) { toml_str(t) } else { toml_str(&format!("{}{u}", zero_text(*v))) })
+            .map(|(t, v)| {
+                if t.ends_with(u) {
+                    toml_str(t)
+                } else {
+                    toml_str(&format!("{}{u}", zero_text(*v)))
+                }
+            })
             .collect()
     } else {
         values.iter().map(|&v| si(v)).collect()
@@ -729,18 +935,14 @@ fn pose_inline(t: &Se3) -> String {
     }
     let rpy = Rpy::from_rotation(&t.rotation);
     if rpy.to_rotation() == t.rotation {
-        return format!("{{ xyz = {xyz}, rpy = {} }}", q_array(&rpy.to_array(), Dimension::Angle));
+        return format!(
+            "{{ xyz = {xyz}, rpy = {} }}",
+            q_array(&rpy.to_array(), Dimension::Angle)
+        );
     }
     let r = &t.rotation;
     let rows: Vec<String> = (0..3)
-        .map(|i| {
-            format!(
-                "[{}, {}, {}]",
-                si(r[(i, 0)]),
-                si(r[(i, 1)]),
-                si(r[(i, 2)])
-            )
-        })
+        .map(|i| format!("[{}, {}, {}]", si(r[(i, 0)]), si(r[(i, 1)]), si(r[(i, 2)])))
         .collect();
     format!("{{ xyz = {xyz}, rotation = [{}] }}", rows.join(", "))
 }
@@ -748,7 +950,10 @@ fn pose_inline(t: &Se3) -> String {
 fn limits_inline(l: &Limits, kind: JointKind) -> Option<String> {
     let mut parts = Vec::new();
     if let Some((lo, hi)) = l.position {
-        parts.push(format!("position = {}", q_array(&[lo, hi], joint_dim(kind))));
+        parts.push(format!(
+            "position = {}",
+            q_array(&[lo, hi], joint_dim(kind))
+        ));
     }
     if let Some(v) = l.velocity {
         parts.push(format!("velocity = {}", si(v)));
@@ -756,7 +961,11 @@ fn limits_inline(l: &Limits, kind: JointKind) -> Option<String> {
     if let Some(e) = l.effort {
         parts.push(format!("effort = {}", si(e)));
     }
-    if parts.is_empty() { None } else { Some(format!("{{ {} }}", parts.join(", "))) }
+    if parts.is_empty() {
+        None
+    } else {
+        Some(format!("{{ {} }}", parts.join(", ")))
+    }
 }
 
 fn write_inertial(out: &mut String, i: &Inertial) {
@@ -771,14 +980,22 @@ fn write_inertial(out: &mut String, i: &Inertial) {
         si(m[(1, 2)])
     );
     // Only a numerically asymmetric tensor needs its lower triangle.
-    for (key, lower, upper) in [("yx", (1, 0), (0, 1)), ("zx", (2, 0), (0, 2)), ("zy", (2, 1), (1, 2))] {
+    for (key, lower, upper) in [
+        ("yx", (1, 0), (0, 1)),
+        ("zx", (2, 0), (0, 2)),
+        ("zy", (2, 1), (1, 2)),
+    ] {
         if m[lower] != m[upper] {
             let _ = write!(t, ", {key} = {}", si(m[lower]));
         }
     }
     let _ = writeln!(out, "\n[joints.inertial]");
     let _ = writeln!(out, "mass = {}", si(i.mass));
-    let _ = writeln!(out, "com = {}", q_array(i.com.as_slice(), Dimension::Length));
+    let _ = writeln!(
+        out,
+        "com = {}",
+        q_array(i.com.as_slice(), Dimension::Length)
+    );
     let _ = writeln!(out, "inertia = {{ {t} }}");
 }
 
@@ -802,8 +1019,15 @@ fn write_joint_tail(out: &mut String, flip: bool, offset: f64, limits: &Limits, 
 pub fn model_to_toml(model: &Model) -> String {
     let p = model.parts();
     let mut out = String::new();
-    let _ = writeln!(out, "# {}: kinodyn model file (format: docs/model-format.md).", p.name.replace('\n', " "));
-    let _ = writeln!(out, "# Bare numbers are SI (m, rad, kg, kg m^2, m/s^2, m/s, rad/s, N, N m); strings carry units.");
+    let _ = writeln!(
+        out,
+        "# {}: kinodyn model file (format: docs/model-format.md).",
+        p.name.replace('\n', " ")
+    );
+    let _ = writeln!(
+        out,
+        "# Bare numbers are SI (m, rad, kg, kg m^2, m/s^2, m/s, rad/s, N, N m); strings carry units."
+    );
     let _ = writeln!(out, "name = {}", toml_str(&p.name));
     if !p.description.is_empty() {
         let _ = writeln!(out, "description = {}", toml_str(&p.description));
@@ -883,7 +1107,11 @@ pub fn model_to_toml(model: &Model) -> String {
                         toml_key(&e.name)
                     );
                 }
-                TaskCoord::Angle { axis, reference, tool_axis } => {
+                TaskCoord::Angle {
+                    axis,
+                    reference,
+                    tool_axis,
+                } => {
                     let _ = writeln!(
                         out,
                         "\n[task_space.{}]\ntype = \"angle\"\naxis = {}\nreference = {}\ntool_axis = {}",
@@ -903,18 +1131,30 @@ pub fn model_to_toml(model: &Model) -> String {
 /// existing file unless `overwrite`; writes a temporary file in the same
 /// directory first and moves it into place, so a reader never sees half a file.
 pub fn write_model_file(model: &Model, path: &Path, overwrite: bool) -> Result<()> {
-    let io_err = |source| Error::Io { path: path.display().to_string(), source };
+    let io_err = |source| Error::Io {
+        path: path.display().to_string(),
+        source,
+    };
     if !overwrite && path.exists() {
         return Err(io_err(std::io::Error::new(
             std::io::ErrorKind::AlreadyExists,
             "file exists; pass overwrite to replace it",
         )));
     }
-    let file_name = path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_else(|| "model".into());
-    let dir = path.parent().filter(|d| !d.as_os_str().is_empty()).unwrap_or_else(|| Path::new("."));
+    let file_name = path
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_else(|| "model".into());
+    let dir = path
+        .parent()
+        .filter(|d| !d.as_os_str().is_empty())
+        .unwrap_or_else(|| Path::new("."));
     let tmp = dir.join(format!(".{file_name}.{}.tmp", std::process::id()));
     let text = model_to_toml(model);
-    std::fs::write(&tmp, text).map_err(|source| Error::Io { path: tmp.display().to_string(), source })?;
+    std::fs::write(&tmp, text).map_err(|source| Error::Io {
+        path: tmp.display().to_string(),
+        source,
+    })?;
     let moved = if overwrite {
         std::fs::rename(&tmp, path)
     } else {

@@ -32,8 +32,10 @@ fn quantity_msg(e: Error) -> String {
 /// Parses `text` as `dim`; an error becomes `Error::Quantity` on the whole
 /// `input` with `what: ` in front of the reason.
 fn value(text: &str, dim: Dimension, input: &str, what: &str) -> Result<f64> {
-    units::parse(text, dim)
-        .map_err(|e| Error::Quantity { input: input.to_string(), msg: format!("{what}: {}", quantity_msg(e)) })
+    units::parse(text, dim).map_err(|e| Error::Quantity {
+        input: input.to_string(),
+        msg: format!("{what}: {}", quantity_msg(e)),
+    })
 }
 
 /// The dimension of a joint variable: a length for a prismatic joint, an angle for a revolute one.
@@ -61,7 +63,12 @@ pub fn parse_joint_vector(input: &str, model: &Model) -> Result<DVec> {
     model.check_len(parts.len())?;
     let mut q = DVec::zeros(parts.len());
     for (i, (text, joint)) in parts.iter().zip(model.joints()).enumerate() {
-        q[i] = value(text, joint_dimension(joint.kind), input, &format!("joint {} ({})", i + 1, joint.name))?;
+        q[i] = value(
+            text,
+            joint_dimension(joint.kind),
+            input,
+            &format!("joint {} ({})", i + 1, joint.name),
+        )?;
     }
     Ok(q)
 }
@@ -102,12 +109,23 @@ pub fn parse_task_target(input: &str, model: &Model) -> Result<DVec> {
             )));
         };
         if out[k].is_some() {
-            return Err(Error::InvalidArgument(format!("task coordinate \"{name}\" is given twice")));
+            return Err(Error::InvalidArgument(format!(
+                "task coordinate \"{name}\" is given twice"
+            )));
         }
-        let dim = if task.is_angle(k) { Dimension::Angle } else { Dimension::Length };
+        let dim = if task.is_angle(k) {
+            Dimension::Angle
+        } else {
+            Dimension::Length
+        };
         out[k] = Some(value(text, dim, input, name)?);
     }
-    let missing: Vec<&str> = names.iter().zip(&out).filter(|(_, v)| v.is_none()).map(|(n, _)| *n).collect();
+    let missing: Vec<&str> = names
+        .iter()
+        .zip(&out)
+        .filter(|(_, v)| v.is_none())
+        .map(|(n, _)| *n)
+        .collect();
     if !missing.is_empty() {
         return Err(Error::InvalidArgument(format!(
             "task target is missing {} (give all of {})",
@@ -115,7 +133,10 @@ pub fn parse_task_target(input: &str, model: &Model) -> Result<DVec> {
             names.join(", ")
         )));
     }
-    Ok(DVec::from_iterator(out.len(), out.into_iter().map(|v| v.unwrap_or(0.0))))
+    Ok(DVec::from_iterator(
+        out.len(),
+        out.into_iter().map(|v| v.unwrap_or(0.0)),
+    ))
 }
 
 /// Parses a pose: 6 values `x,y,z,roll,pitch,yaw` (lengths, then angles;
@@ -143,7 +164,12 @@ pub fn parse_pose(input: &str) -> Result<Se3> {
         for (k, name) in ["roll", "pitch", "yaw"].iter().enumerate() {
             a[k] = value(parts[3 + k], Dimension::Angle, input, name)?;
         }
-        Rpy { roll: a[0], pitch: a[1], yaw: a[2] }.to_rotation()
+        Rpy {
+            roll: a[0],
+            pitch: a[1],
+            yaw: a[2],
+        }
+        .to_rotation()
     } else {
         let mut c = [0.0; 4];
         for (k, name) in ["qw", "qx", "qy", "qz"].iter().enumerate() {
@@ -156,7 +182,13 @@ pub fn parse_pose(input: &str) -> Result<Se3> {
                 c[0], c[1], c[2], c[3]
             )));
         }
-        Quaternion { w: c[0] / n, x: c[1] / n, y: c[2] / n, z: c[3] / n }.to_rotation()
+        Quaternion {
+            w: c[0] / n,
+            x: c[1] / n,
+            y: c[2] / n,
+            z: c[3] / n,
+        }
+        .to_rotation()
     };
     Ok(Se3::new(rotation, p))
 }
@@ -196,14 +228,26 @@ mod tests {
         assert_eq!(q.as_slice(), &[0.8, 0.0, FRAC_PI_2, 0.1]);
         let q = parse_joint_vector(" [0.8, 0.1 rad , 90 °, 0.1] ", &m).unwrap();
         assert_eq!(q.as_slice(), &[0.8, 0.1, FRAC_PI_2, 0.1]);
-        assert_eq!(err(parse_joint_vector("0,0,0", &m)), "expected 4 joint values (b1, theta2, theta3, b4), got 3");
-        assert!(matches!(parse_joint_vector("", &m), Err(Error::JointCount { got: 0, .. })));
+        assert_eq!(
+            err(parse_joint_vector("0,0,0", &m)),
+            "expected 4 joint values (b1, theta2, theta3, b4), got 3"
+        );
+        assert!(matches!(
+            parse_joint_vector("", &m),
+            Err(Error::JointCount { got: 0, .. })
+        ));
         assert_eq!(
             err(parse_joint_vector("0,0,800 mm,0", &m)),
             "cannot read `0,0,800 mm,0`: joint 3 (theta3): \"800 mm\" is a length, but an angle is expected"
         );
-        assert!(err(parse_joint_vector("0,x,0,0", &m)).contains("joint 2 (theta2): \"x\" is not a number"));
-        assert!(err(parse_joint_vector("0,0,0,1 mmm", &m)).contains("joint 4 (b4): unknown unit \"mmm\""));
+        assert!(
+            err(parse_joint_vector("0,x,0,0", &m))
+                .contains("joint 2 (theta2): \"x\" is not a number")
+        );
+        assert!(
+            err(parse_joint_vector("0,0,0,1 mmm", &m))
+                .contains("joint 4 (b4): unknown unit \"mmm\"")
+        );
     }
 
     #[test]
@@ -215,11 +259,19 @@ mod tests {
             err(parse_task_target("x=0,y=0,z=0,ph=0", &m)),
             "unknown task coordinate \"ph\"; did you mean \"phi\"? (coordinates of \"scara\": phi, x, y, z)"
         );
-        assert_eq!(err(parse_task_target("x=0,y=0", &m)), "task target is missing phi, z (give all of phi, x, y, z)");
-        assert_eq!(err(parse_task_target("x=0,x=1,y=0,z=0,phi=0", &m)), "task coordinate \"x\" is given twice");
+        assert_eq!(
+            err(parse_task_target("x=0,y=0", &m)),
+            "task target is missing phi, z (give all of phi, x, y, z)"
+        );
+        assert_eq!(
+            err(parse_task_target("x=0,x=1,y=0,z=0,phi=0", &m)),
+            "task coordinate \"x\" is given twice"
+        );
         assert!(err(parse_task_target("x0", &m)).contains("\"x0\" is not name=value"));
-        assert!(err(parse_task_target("x=1 deg,y=0,z=0,phi=0", &m))
-            .ends_with("x: \"1 deg\" is an angle, but a length is expected"));
+        assert!(
+            err(parse_task_target("x=1 deg,y=0,z=0,phi=0", &m))
+                .ends_with("x: \"1 deg\" is an angle, but a length is expected")
+        );
         let mut parts = m.parts().clone();
         parts.task = None;
         let bare = Model::from_parts(parts).unwrap();
@@ -233,10 +285,24 @@ mod tests {
     fn poses() {
         let t = parse_pose("400mm,0,1m,0,0,90deg").unwrap();
         assert_eq!(t.translation, Vec3::new(0.4, 0.0, 1.0));
-        assert_eq!(t.rotation, Rpy { roll: 0.0, pitch: 0.0, yaw: FRAC_PI_2 }.to_rotation());
+        assert_eq!(
+            t.rotation,
+            Rpy {
+                roll: 0.0,
+                pitch: 0.0,
+                yaw: FRAC_PI_2
+            }
+            .to_rotation()
+        );
         let q = parse_pose("0,0,0,2,0,0,2").unwrap();
         let half = std::f64::consts::FRAC_1_SQRT_2;
-        let want = Quaternion { w: half, x: 0.0, y: 0.0, z: half }.to_rotation();
+        let want = Quaternion {
+            w: half,
+            x: 0.0,
+            y: 0.0,
+            z: half,
+        }
+        .to_rotation();
         assert!((q.rotation - want).abs().max() < 1e-15);
         assert_eq!(
             err(parse_pose("0,0,0,0,0,0,0")),
@@ -246,14 +312,26 @@ mod tests {
             err(parse_pose("1,2,3")),
             "a pose needs 6 values (x,y,z,roll,pitch,yaw) or 7 (x,y,z,qw,qx,qy,qz), got 3"
         );
-        assert!(err(parse_pose("0,0,0,1 mm,0,0")).contains("roll: \"1 mm\" is a length, but an angle is expected"));
-        assert!(err(parse_pose("0,0,0,1 deg,0,0,0")).contains("qw: \"1 deg\" is an angle, but a plain number"));
+        assert!(
+            err(parse_pose("0,0,0,1 mm,0,0"))
+                .contains("roll: \"1 mm\" is a length, but an angle is expected")
+        );
+        assert!(
+            err(parse_pose("0,0,0,1 deg,0,0,0"))
+                .contains("qw: \"1 deg\" is an angle, but a plain number")
+        );
     }
 
     #[test]
     fn vec3() {
-        assert_eq!(parse_vec3("0,9.81,0", Dimension::Acceleration).unwrap(), Vec3::new(0.0, 9.81, 0.0));
-        assert_eq!(parse_vec3("0, 0, -1 g0", Dimension::Acceleration).unwrap(), Vec3::new(0.0, 0.0, -9.80665));
+        assert_eq!(
+            parse_vec3("0,9.81,0", Dimension::Acceleration).unwrap(),
+            Vec3::new(0.0, 9.81, 0.0)
+        );
+        assert_eq!(
+            parse_vec3("0, 0, -1 g0", Dimension::Acceleration).unwrap(),
+            Vec3::new(0.0, 0.0, -9.80665)
+        );
         assert_eq!(
             err(parse_vec3("1,2", Dimension::Length)),
             "expected 3 comma-separated values (a length), got 2 in \"1,2\""

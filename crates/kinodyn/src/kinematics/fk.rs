@@ -43,14 +43,14 @@ pub fn fk<'a>(model: &Model, data: &'a mut Data, q: &[f64]) -> &'a Se3 {
             Some(p) => data.t_world_link[p],
             None => base,
         };
-        let t_world_joint = &t_world_parent * &joint.t_parent_joint;
+        let t_world_joint = t_world_parent * joint.t_parent_joint;
         let motion = joint_motion(joint.kind, &joint.axis, joint.motion_value(q[i]));
-        let t_world_body = &t_world_joint * &motion;
+        let t_world_body = t_world_joint * motion;
         data.axis_world[i] = t_world_joint.rotation * joint.axis;
-        data.t_world_link[i] = &t_world_body * &link.t_joint_link;
+        data.t_world_link[i] = t_world_body * link.t_joint_link;
         data.t_world_body[i] = t_world_body;
     }
-    data.t_world_tool = &data.t_world_link[model.tool_link()] * model.t_flange_tool();
+    data.t_world_tool = data.t_world_link[model.tool_link()] * *model.t_flange_tool();
     &data.t_world_tool
 }
 
@@ -58,7 +58,11 @@ pub fn fk<'a>(model: &Model, data: &'a mut Data, q: &[f64]) -> &'a Se3 {
 pub fn task_value(coord: &TaskCoord, t_world_tool: &Se3) -> f64 {
     match coord {
         TaskCoord::Position(k) => t_world_tool.translation[*k],
-        TaskCoord::Angle { axis, reference, tool_axis } => {
+        TaskCoord::Angle {
+            axis,
+            reference,
+            tool_axis,
+        } => {
             let a = t_world_tool.rotation * tool_axis;
             axis.dot(&reference.cross(&a)).atan2(reference.dot(&a))
         }
@@ -72,9 +76,9 @@ pub fn task_value(coord: &TaskCoord, t_world_tool: &Se3) -> f64 {
 /// # Panics
 /// If `q.len() != model.dof()`.
 pub fn task_coordinates<'a>(model: &Model, data: &'a mut Data, q: &[f64]) -> Result<&'a DVec> {
-    let task = model
-        .task_space()
-        .ok_or_else(|| Error::Unsupported(format!("model `{}` declares no task space", model.name())))?;
+    let task = model.task_space().ok_or_else(|| {
+        Error::Unsupported(format!("model `{}` declares no task space", model.name()))
+    })?;
     fk(model, data, q);
     for (k, e) in task.coords.iter().enumerate() {
         data.task[k] = task_value(&e.coord, &data.t_world_tool);

@@ -63,7 +63,12 @@ fn rotate_to_local(j: &mut DMat, r_world_frame: &Mat3) {
 ///
 /// # Panics
 /// If `q.len() != model.dof()`.
-pub fn tool_jacobian<'a>(model: &Model, data: &'a mut Data, q: &[f64], frame: ReferenceFrame) -> &'a DMat {
+pub fn tool_jacobian<'a>(
+    model: &Model,
+    data: &'a mut Data,
+    q: &[f64],
+    frame: ReferenceFrame,
+) -> &'a DMat {
     fk(model, data, q);
     let p = data.t_world_tool.translation;
     let mut j = std::mem::take(&mut data.jacobian);
@@ -105,9 +110,9 @@ pub fn link_jacobian<'a>(
 /// [`tool_jacobian`]; writes `data.task`, `data.jacobian` and returns
 /// `data.task_jacobian`. Errors if the model declares no task space.
 pub fn task_jacobian<'a>(model: &Model, data: &'a mut Data, q: &[f64]) -> Result<&'a DMat> {
-    let task = model
-        .task_space()
-        .ok_or_else(|| Error::Unsupported(format!("model `{}` declares no task space", model.name())))?;
+    let task = model.task_space().ok_or_else(|| {
+        Error::Unsupported(format!("model `{}` declares no task space", model.name()))
+    })?;
     tool_jacobian(model, data, q, ReferenceFrame::World);
     for (k, e) in task.coords.iter().enumerate() {
         data.task[k] = task_value(&e.coord, &data.t_world_tool);
@@ -115,7 +120,9 @@ pub fn task_jacobian<'a>(model: &Model, data: &'a mut Data, q: &[f64]) -> Result
             data.task_jacobian[(k, c)] = match &e.coord {
                 TaskCoord::Position(a) => data.jacobian[(*a, c)],
                 TaskCoord::Angle { axis, .. } => {
-                    axis.x * data.jacobian[(3, c)] + axis.y * data.jacobian[(4, c)] + axis.z * data.jacobian[(5, c)]
+                    axis.x * data.jacobian[(3, c)]
+                        + axis.y * data.jacobian[(4, c)]
+                        + axis.z * data.jacobian[(5, c)]
                 }
             };
         }
@@ -152,7 +159,11 @@ pub fn jacobian_measures(j: &DMat, tolerance: f64) -> JacobianMeasures {
     let sv = j.clone().svd(false, false).singular_values;
     let k = sv.len();
     let max = sv.iter().cloned().fold(0.0, f64::max);
-    let min = if k == 0 { 0.0 } else { sv.iter().cloned().fold(f64::INFINITY, f64::min) };
+    let min = if k == 0 {
+        0.0
+    } else {
+        sv.iter().cloned().fold(f64::INFINITY, f64::min)
+    };
     let manipulability = sv.iter().product::<f64>();
     let determinant = (j.nrows() == j.ncols()).then(|| j.determinant() + 0.0);
     let condition_number = (min > 0.0).then(|| max / min);

@@ -5,7 +5,9 @@ pub mod ik;
 pub mod jacobian;
 
 pub use fk::{fk, task_coordinates};
-pub use jacobian::{JacobianMeasures, jacobian_measures, link_jacobian, task_jacobian, tool_jacobian};
+pub use jacobian::{
+    JacobianMeasures, jacobian_measures, link_jacobian, task_jacobian, tool_jacobian,
+};
 
 /// The frame a velocity or Jacobian is expressed in. Both are taken at the
 /// origin of the frame of interest (the tool point, or a link frame's origin).

@@ -39,7 +39,10 @@ fn finite_vec(v: &Vec3, loc: &str, field: &str) -> Result<()> {
     if v.iter().all(|x| x.is_finite()) {
         Ok(())
     } else {
-        Err(Error::model(loc, format!("{field} has a non-finite entry ({}, {}, {})", v.x, v.y, v.z)))
+        Err(Error::model(
+            loc,
+            format!("{field} has a non-finite entry ({}, {}, {})", v.x, v.y, v.z),
+        ))
     }
 }
 
@@ -47,7 +50,10 @@ fn check_unit(v: &Vec3, loc: &str, field: &str) -> Result<()> {
     finite_vec(v, loc, field)?;
     let n = v.norm();
     if (n - 1.0).abs() > UNIT_TOL {
-        return Err(Error::model(loc, format!("{field} must be a unit vector, its norm is {n}")));
+        return Err(Error::model(
+            loc,
+            format!("{field} must be a unit vector, its norm is {n}"),
+        ));
     }
     Ok(())
 }
@@ -56,13 +62,19 @@ fn check_pose(t: &Se3, loc: &str, field: &str) -> Result<()> {
     finite_vec(&t.translation, loc, &format!("{field} translation"))?;
     let r = &t.rotation;
     if !r.iter().all(|x| x.is_finite()) {
-        return Err(Error::model(loc, format!("{field} rotation has a non-finite entry")));
+        return Err(Error::model(
+            loc,
+            format!("{field} rotation has a non-finite entry"),
+        ));
     }
     let err = (r.transpose() * r - Mat3::identity()).abs().max();
     if err > ORTHO_TOL || r.determinant() <= 0.0 {
         return Err(Error::model(
             loc,
-            format!("{field} rotation is not a proper rotation (|R^T R - I| = {err:.2e}, det = {:.6})", r.determinant()),
+            format!(
+                "{field} rotation is not a proper rotation (|R^T R - I| = {err:.2e}, det = {:.6})",
+                r.determinant()
+            ),
         ));
     }
     Ok(())
@@ -87,7 +99,10 @@ pub(crate) fn check_inertial(inertial: &Inertial, loc: &str) -> Result<()> {
     let scale = i.abs().max().max(f64::MIN_POSITIVE);
     let asym = (i - i.transpose()).abs().max();
     if asym > 1e-12 * scale {
-        return Err(Error::model(loc, format!("inertia is not symmetric (largest |I - I^T| entry {asym:.3e} kg m^2)")));
+        return Err(Error::model(
+            loc,
+            format!("inertia is not symmetric (largest |I - I^T| entry {asym:.3e} kg m^2)"),
+        ));
     }
     let eig = i.symmetric_eigenvalues();
     let tol = 1e-12 * scale;
@@ -96,7 +111,9 @@ pub(crate) fn check_inertial(inertial: &Inertial, loc: &str) -> Result<()> {
     if min < -tol {
         return Err(Error::model(
             loc,
-            format!("inertia is not positive semi-definite (principal moment {min:.6e} kg m^2 < 0)"),
+            format!(
+                "inertia is not positive semi-definite (principal moment {min:.6e} kg m^2 < 0)"
+            ),
         ));
     }
     for (a, b, c) in [(e0, e1, e2), (e1, e0, e2), (e2, e0, e1)] {
@@ -119,12 +136,20 @@ fn check_task(task: &TaskSpace) -> Result<()> {
     for (k, e) in task.coords.iter().enumerate() {
         let loc = format!("task coordinate `{}`", e.name);
         if e.name.trim().is_empty() {
-            return Err(Error::model("task space", format!("coordinate {} has an empty name", k + 1)));
+            return Err(Error::model(
+                "task space",
+                format!("coordinate {} has an empty name", k + 1),
+            ));
         }
         if task.coords[..k].iter().any(|o| o.name == e.name) {
             return Err(Error::model(loc, "name is used twice"));
         }
-        if let TaskCoord::Angle { axis, reference, tool_axis } = &e.coord {
+        if let TaskCoord::Angle {
+            axis,
+            reference,
+            tool_axis,
+        } = &e.coord
+        {
             check_unit(axis, &loc, "axis")?;
             check_unit(reference, &loc, "reference")?;
             check_unit(tool_axis, &loc, "tool_axis")?;
@@ -146,7 +171,11 @@ pub(crate) fn validate(p: &ModelParts) -> Result<()> {
     if p.links.len() != p.joints.len() {
         return Err(Error::model(
             "model",
-            format!("has {} joints but {} links (one link per joint)", p.joints.len(), p.links.len()),
+            format!(
+                "has {} joints but {} links (one link per joint)",
+                p.joints.len(),
+                p.links.len()
+            ),
         ));
     }
     for (i, (j, l)) in p.joints.iter().zip(&p.links).enumerate() {
@@ -161,27 +190,42 @@ pub(crate) fn validate(p: &ModelParts) -> Result<()> {
             if parent >= i {
                 return Err(Error::model(
                     jl,
-                    format!("parent {} must come before the joint (tree order)", parent + 1),
+                    format!(
+                        "parent {} must come before the joint (tree order)",
+                        parent + 1
+                    ),
                 ));
             }
         }
         check_pose(&j.t_parent_joint, &jl, "placement")?;
         check_unit(&j.axis, &jl, "axis")?;
         if !j.offset.is_finite() {
-            return Err(Error::model(jl, format!("offset is not finite ({})", j.offset)));
+            return Err(Error::model(
+                jl,
+                format!("offset is not finite ({})", j.offset),
+            ));
         }
         if let Some((lo, hi)) = j.limits.position {
             if !lo.is_finite() || !hi.is_finite() {
-                return Err(Error::model(jl, format!("position limits [{lo}, {hi}] are not finite")));
+                return Err(Error::model(
+                    jl,
+                    format!("position limits [{lo}, {hi}] are not finite"),
+                ));
             }
             if lo > hi {
-                return Err(Error::model(jl, format!("position limits [{lo}, {hi}]: lower is above upper")));
+                return Err(Error::model(
+                    jl,
+                    format!("position limits [{lo}, {hi}]: lower is above upper"),
+                ));
             }
         }
         for (what, v) in [("velocity", j.limits.velocity), ("effort", j.limits.effort)] {
             if let Some(v) = v {
                 if !(v.is_finite() && v > 0.0) {
-                    return Err(Error::model(jl.clone(), format!("{what} limit must be finite and > 0, got {v}")));
+                    return Err(Error::model(
+                        jl.clone(),
+                        format!("{what} limit must be finite and > 0, got {v}"),
+                    ));
                 }
             }
         }
@@ -201,7 +245,10 @@ pub(crate) fn validate(p: &ModelParts) -> Result<()> {
     check_pose(&p.t_world_base, "model", "base transform")?;
     check_pose(&p.t_flange_tool, "model", "tool transform")?;
     if p.tool_link >= p.joints.len() {
-        return Err(Error::model("model", format!("tool link {} does not exist", p.tool_link + 1)));
+        return Err(Error::model(
+            "model",
+            format!("tool link {} does not exist", p.tool_link + 1),
+        ));
     }
     if let Some(task) = &p.task {
         check_task(task)?;

@@ -123,9 +123,17 @@ impl DhTable {
             return Err(Error::model("D-H table", "has no rows"));
         }
         for (i, r) in self.rows.iter().enumerate() {
-            for (field, v) in [("a", r.a), ("alpha", r.alpha), ("d", r.d), ("theta", r.theta)] {
+            for (field, v) in [
+                ("a", r.a),
+                ("alpha", r.alpha),
+                ("d", r.d),
+                ("theta", r.theta),
+            ] {
                 if !v.is_finite() {
-                    return Err(Error::model(format!("joint {} ({})", i + 1, r.joint_name), format!("{field} is not finite ({v})")));
+                    return Err(Error::model(
+                        format!("joint {} ({})", i + 1, r.joint_name),
+                        format!("{field} is not finite ({v})"),
+                    ));
                 }
             }
         }
@@ -139,7 +147,10 @@ impl DhTable {
             };
             let (t_parent_joint, t_joint_link) = match self.convention {
                 DhConvention::Standard => (fixed_z, Se3::trans_x(r.a) * Se3::rot_x(r.alpha)),
-                DhConvention::Modified => (Se3::rot_x(r.alpha) * Se3::trans_x(r.a) * fixed_z, Se3::identity()),
+                DhConvention::Modified => (
+                    Se3::rot_x(r.alpha) * Se3::trans_x(r.a) * fixed_z,
+                    Se3::identity(),
+                ),
             };
             joints.push(Joint {
                 name: r.joint_name.clone(),
@@ -151,7 +162,11 @@ impl DhTable {
                 offset: r.offset(),
                 limits: r.limits,
             });
-            links.push(Link { name: r.link_name.clone(), t_joint_link, inertial: r.inertial });
+            links.push(Link {
+                name: r.link_name.clone(),
+                t_joint_link,
+                inertial: r.inertial,
+            });
         }
         let parts = ModelParts {
             name: extras.name,

@@ -118,12 +118,20 @@ impl Inertial {
     /// the inertia about the centre of mass only rotates).
     pub fn from_frame(mass: f64, com_c: Vec3, inertia_c: Mat3, t_link_c: &Se3) -> Self {
         let r = &t_link_c.rotation;
-        Inertial { mass, com: t_link_c.transform_point(&com_c), inertia: r * inertia_c * r.transpose() }
+        Inertial {
+            mass,
+            com: t_link_c.transform_point(&com_c),
+            inertia: r * inertia_c * r.transpose(),
+        }
     }
 
     /// A point mass-free placeholder: zero mass.
     pub fn zero() -> Self {
-        Inertial { mass: 0.0, com: Vec3::zeros(), inertia: Mat3::zeros() }
+        Inertial {
+            mass: 0.0,
+            com: Vec3::zeros(),
+            inertia: Mat3::zeros(),
+        }
     }
 }
 
@@ -208,7 +216,12 @@ impl Model {
     }
     /// Joint names joined by `", "`.
     pub fn joint_names(&self) -> String {
-        self.parts.joints.iter().map(|j| j.name.as_str()).collect::<Vec<_>>().join(", ")
+        self.parts
+            .joints
+            .iter()
+            .map(|j| j.name.as_str())
+            .collect::<Vec<_>>()
+            .join(", ")
     }
     /// Joint indices from the root to `link` inclusive (the joints that move it).
     pub fn support(&self, link: usize) -> Vec<usize> {
@@ -227,7 +240,10 @@ impl Model {
         self.check_len(q.len())?;
         for (i, (v, j)) in q.iter().zip(&self.parts.joints).enumerate() {
             if !v.is_finite() {
-                return Err(Error::NotFinite { what: format!("joint {} ({})", i + 1, j.name), value: *v });
+                return Err(Error::NotFinite {
+                    what: format!("joint {} ({})", i + 1, j.name),
+                    value: *v,
+                });
             }
         }
         Ok(())
@@ -239,7 +255,13 @@ impl Model {
         for (i, (v, j)) in q.iter().zip(&self.parts.joints).enumerate() {
             if let Some((min, max)) = j.limits.position {
                 if *v < min || *v > max {
-                    return Err(Error::JointLimit { joint: i + 1, name: j.name.clone(), value: *v, min, max });
+                    return Err(Error::JointLimit {
+                        joint: i + 1,
+                        name: j.name.clone(),
+                        value: *v,
+                        min,
+                        max,
+                    });
                 }
             }
         }
@@ -249,7 +271,11 @@ impl Model {
     /// An error unless `n` equals the number of joints.
     pub fn check_len(&self, n: usize) -> Result<()> {
         if n != self.dof() {
-            return Err(Error::JointCount { expected: self.dof(), got: n, names: self.joint_names() });
+            return Err(Error::JointCount {
+                expected: self.dof(),
+                got: n,
+                names: self.joint_names(),
+            });
         }
         Ok(())
     }
@@ -263,7 +289,10 @@ impl Model {
     pub fn neutral_q(&self) -> DVec {
         DVec::from_iterator(
             self.dof(),
-            self.parts.joints.iter().map(|j| j.limits.position.map(|(a, b)| 0.5 * (a + b)).unwrap_or(0.0)),
+            self.parts
+                .joints
+                .iter()
+                .map(|j| j.limits.position.map(|(a, b)| 0.5 * (a + b)).unwrap_or(0.0)),
         )
     }
 }

@@ -61,9 +61,19 @@ impl Quaternion {
         }
         let n = (w * w + x * x + y * y + z * z).sqrt();
         let sign = if w < 0.0 { -1.0 } else { 1.0 };
-        let q = Quaternion { w: sign * w / n, x: sign * x / n, y: sign * y / n, z: sign * z / n };
+        let q = Quaternion {
+            w: sign * w / n,
+            x: sign * x / n,
+            y: sign * y / n,
+            z: sign * z / n,
+        };
         // -0.0 prints badly; a zero part is +0.
-        Quaternion { w: q.w + 0.0, x: q.x + 0.0, y: q.y + 0.0, z: q.z + 0.0 }
+        Quaternion {
+            w: q.w + 0.0,
+            x: q.x + 0.0,
+            y: q.y + 0.0,
+            z: q.z + 0.0,
+        }
     }
 
     /// The rotation matrix of this (normalised) quaternion.
@@ -108,11 +118,17 @@ impl AngleAxis {
         let v = Vec3::new(q.x, q.y, q.z);
         let s = v.norm();
         if s == 0.0 {
-            return AngleAxis { angle: 0.0, axis: [0.0, 0.0, 1.0] };
+            return AngleAxis {
+                angle: 0.0,
+                axis: [0.0, 0.0, 1.0],
+            };
         }
         let angle = 2.0 * s.atan2(q.w);
         let k = v / s;
-        AngleAxis { angle, axis: [k.x + 0.0, k.y + 0.0, k.z + 0.0] }
+        AngleAxis {
+            angle,
+            axis: [k.x + 0.0, k.y + 0.0, k.z + 0.0],
+        }
     }
 
     /// The rotation matrix `rot(axis, angle)`.
@@ -152,7 +168,11 @@ impl Rpy {
                 yaw: r[(1, 0)].atan2(r[(0, 0)]) + 0.0,
             }
         } else {
-            Rpy { roll: 0.0, pitch: pitch + 0.0, yaw: (-r[(0, 1)]).atan2(r[(1, 1)]) + 0.0 }
+            Rpy {
+                roll: 0.0,
+                pitch: pitch + 0.0,
+                yaw: (-r[(0, 1)]).atan2(r[(1, 1)]) + 0.0,
+            }
         }
     }
 
@@ -177,7 +197,11 @@ mod tests {
     use std::f64::consts::PI;
 
     fn random_rotation(rng: &mut impl Rng) -> Mat3 {
-        let axis = Vec3::new(rng.random_range(-1.0..1.0), rng.random_range(-1.0..1.0), rng.random_range(-1.0..1.0));
+        let axis = Vec3::new(
+            rng.random_range(-1.0..1.0),
+            rng.random_range(-1.0..1.0),
+            rng.random_range(-1.0..1.0),
+        );
         rotation_about(&axis.normalize(), rng.random_range(-PI..PI))
     }
 
@@ -186,7 +210,12 @@ mod tests {
         let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(7);
         for _ in 0..1000 {
             let r = random_rotation(&mut rng);
-            assert!((Quaternion::from_rotation(&r).to_rotation() - r).abs().max() < 1e-14);
+            assert!(
+                (Quaternion::from_rotation(&r).to_rotation() - r)
+                    .abs()
+                    .max()
+                    < 1e-14
+            );
             assert!((AngleAxis::from_rotation(&r).to_rotation() - r).abs().max() < 1e-14);
             assert!((Rpy::from_rotation(&r).to_rotation() - r).abs().max() < 1e-14);
         }
@@ -196,7 +225,12 @@ mod tests {
     fn angle_axis_is_robust_at_zero_and_pi() {
         let aa = AngleAxis::from_rotation(&Mat3::identity());
         assert_eq!(aa.angle, 0.0);
-        for axis in [Vec3::x(), Vec3::y(), Vec3::z(), Vec3::new(1.0, -2.0, 0.5).normalize()] {
+        for axis in [
+            Vec3::x(),
+            Vec3::y(),
+            Vec3::z(),
+            Vec3::new(1.0, -2.0, 0.5).normalize(),
+        ] {
             for angle in [PI, PI - 1e-9, 1e-9] {
                 let r = rotation_about(&axis, angle);
                 let aa = AngleAxis::from_rotation(&r);
@@ -212,7 +246,12 @@ mod tests {
     #[test]
     fn rpy_at_gimbal_lock() {
         for pitch in [PI / 2.0, -PI / 2.0] {
-            let r = Rpy { roll: 0.3, pitch, yaw: -0.7 }.to_rotation();
+            let r = Rpy {
+                roll: 0.3,
+                pitch,
+                yaw: -0.7,
+            }
+            .to_rotation();
             let rpy = Rpy::from_rotation(&r);
             assert!((rpy.to_rotation() - r).abs().max() < 1e-12);
             assert!((rpy.pitch - pitch).abs() < 1e-7);

@@ -21,22 +21,34 @@ impl Default for Se3 {
 impl Se3 {
     /// The identity pose.
     pub fn identity() -> Self {
-        Se3 { rotation: Mat3::identity(), translation: Vec3::zeros() }
+        Se3 {
+            rotation: Mat3::identity(),
+            translation: Vec3::zeros(),
+        }
     }
 
     /// A pose from its parts.
     pub fn new(rotation: Mat3, translation: Vec3) -> Self {
-        Se3 { rotation, translation }
+        Se3 {
+            rotation,
+            translation,
+        }
     }
 
     /// A pure translation.
     pub fn from_translation(translation: Vec3) -> Self {
-        Se3 { rotation: Mat3::identity(), translation }
+        Se3 {
+            rotation: Mat3::identity(),
+            translation,
+        }
     }
 
     /// A pure rotation.
     pub fn from_rotation(rotation: Mat3) -> Self {
-        Se3 { rotation, translation: Vec3::zeros() }
+        Se3 {
+            rotation,
+            translation: Vec3::zeros(),
+        }
     }
 
     /// Rotation about x by `angle` (radians); exact at multiples of 90 deg.
@@ -70,7 +82,10 @@ impl Se3 {
     /// The inverse pose `t_b_a` of `t_a_b`.
     pub fn inverse(&self) -> Self {
         let rt = self.rotation.transpose();
-        Se3 { rotation: rt, translation: -(rt * self.translation) }
+        Se3 {
+            rotation: rt,
+            translation: -(rt * self.translation),
+        }
     }
 
     /// Maps a point of frame b into frame a.
@@ -109,8 +124,12 @@ impl Se3 {
 
 impl std::ops::Mul for Se3 {
     type Output = Se3;
+    /// `t_a_c = t_a_b * t_b_c`.
     fn mul(self, rhs: Se3) -> Se3 {
-        &self * &rhs
+        Se3 {
+            rotation: self.rotation * rhs.rotation,
+            translation: self.rotation * rhs.translation + self.translation,
+        }
     }
 }
 
@@ -118,10 +137,7 @@ impl std::ops::Mul<&Se3> for &Se3 {
     type Output = Se3;
     /// `t_a_c = t_a_b * t_b_c`.
     fn mul(self, rhs: &Se3) -> Se3 {
-        Se3 {
-            rotation: self.rotation * rhs.rotation,
-            translation: self.rotation * rhs.translation + self.translation,
-        }
+        *self * *rhs
     }
 }
 

@@ -23,7 +23,10 @@ pub const BUILTINS: &[Builtin] = &[Builtin {
 
 /// The built-in model called `name`, if there is one.
 pub fn builtin(name: &str) -> Option<Model> {
-    BUILTINS.iter().find(|b| b.name == name).map(|b| (b.build)())
+    BUILTINS
+        .iter()
+        .find(|b| b.name == name)
+        .map(|b| (b.build)())
 }
 
 /// The built-in SCARA of `shared/case-study/SCARA.md`.

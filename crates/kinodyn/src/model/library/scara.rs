@@ -13,12 +13,20 @@ use crate::spatial::Se3;
 use std::f64::consts::{FRAC_PI_2, PI};
 
 fn inertial(mass: f64, com: [f64; 3], diag: [f64; 3]) -> Option<Inertial> {
-    Some(Inertial { mass, com: Vec3::from(com), inertia: Mat3::from_diagonal(&Vec3::from(diag)) })
+    Some(Inertial {
+        mass,
+        com: Vec3::from(com),
+        inertia: Mat3::from_diagonal(&Vec3::from(diag)),
+    })
 }
 
 /// The SCARA's D-H table (standard convention).
 pub fn scara_table() -> DhTable {
-    let limits = |lo: f64, hi: f64| Limits { position: Some((lo, hi)), velocity: None, effort: None };
+    let limits = |lo: f64, hi: f64| Limits {
+        position: Some((lo, hi)),
+        velocity: None,
+        effort: None,
+    };
     let row = |joint: &str, link: &str, kind, a, alpha, d, flip, limits, inertial| DhRow {
         joint_name: joint.into(),
         link_name: link.into(),
@@ -35,26 +43,69 @@ pub fn scara_table() -> DhTable {
     DhTable {
         convention: DhConvention::Standard,
         rows: vec![
-            row("b1", "carriage", Prismatic, 0.0, FRAC_PI_2, 0.0, false, limits(-0.2, 1.5),
-                inertial(4.0, [0.0, 0.0, -0.05], [0.0167, 0.0167, 0.0267])),
-            row("theta2", "upper_arm", Revolute, 0.4, 0.0, 0.2577, false, limits(-PI, PI),
-                inertial(2.0, [-0.2, 0.0, 0.0], [0.002, 0.02667, 0.02667])),
-            row("theta3", "forearm", Revolute, 0.25, 0.0, 0.0, false, limits(-PI, PI),
-                inertial(1.2, [-0.125, 0.0, 0.0], [0.0006, 0.00625, 0.00625])),
-            row("b4", "quill", Prismatic, 0.0, PI, 0.0, true, limits(-0.1, 0.2),
-                inertial(0.15, [0.0, 0.0, -0.1], [5.04e-4, 5.04e-4, 7.5e-6])),
+            row(
+                "b1",
+                "carriage",
+                Prismatic,
+                0.0,
+                FRAC_PI_2,
+                0.0,
+                false,
+                limits(-0.2, 1.5),
+                inertial(4.0, [0.0, 0.0, -0.05], [0.0167, 0.0167, 0.0267]),
+            ),
+            row(
+                "theta2",
+                "upper_arm",
+                Revolute,
+                0.4,
+                0.0,
+                0.2577,
+                false,
+                limits(-PI, PI),
+                inertial(2.0, [-0.2, 0.0, 0.0], [0.002, 0.02667, 0.02667]),
+            ),
+            row(
+                "theta3",
+                "forearm",
+                Revolute,
+                0.25,
+                0.0,
+                0.0,
+                false,
+                limits(-PI, PI),
+                inertial(1.2, [-0.125, 0.0, 0.0], [0.0006, 0.00625, 0.00625]),
+            ),
+            row(
+                "b4",
+                "quill",
+                Prismatic,
+                0.0,
+                PI,
+                0.0,
+                true,
+                limits(-0.1, 0.2),
+                inertial(0.15, [0.0, 0.0, -0.1], [5.04e-4, 5.04e-4, 7.5e-6]),
+            ),
         ],
     }
 }
 
 /// The SCARA's task space `(phi, x, y, z)` in the order of the report's eq 16.
 pub fn scara_task_space() -> TaskSpace {
-    let pos = |name: &str, axis| TaskEntry { name: name.into(), coord: TaskCoord::Position(axis) };
+    let pos = |name: &str, axis| TaskEntry {
+        name: name.into(),
+        coord: TaskCoord::Position(axis),
+    };
     TaskSpace {
         coords: vec![
             TaskEntry {
                 name: "phi".into(),
-                coord: TaskCoord::Angle { axis: -Vec3::y(), reference: Vec3::x(), tool_axis: Vec3::x() },
+                coord: TaskCoord::Angle {
+                    axis: -Vec3::y(),
+                    reference: Vec3::x(),
+                    tool_axis: Vec3::x(),
+                },
             },
             pos("x", 0),
             pos("y", 1),
