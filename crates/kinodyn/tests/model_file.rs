@@ -239,12 +239,14 @@ limits = { position = ["-90 deg", "90 deg"], velocity = "180 deg/s", effort = "3
 #[test]
 fn syntax_errors_have_file_and_line() {
     let (line, msg) = parse_err("name = \"x\"\n\n[dh\nconvention = 1\n");
-    assert_eq!(line, Some(3));
-    assert!(!msg.is_empty());
+    assert_eq!(
+        (line, msg.as_str()),
+        (Some(3), "unclosed table, expected `]`")
+    );
     let e = parse_model_str("name = \"x\"\nname = \"y\"\n", "f.toml")
         .unwrap_err()
         .to_string();
-    assert!(e.starts_with("f.toml:2: "), "{e}");
+    assert_eq!(e, "f.toml:2: duplicate key");
 }
 
 #[test]
@@ -589,4 +591,46 @@ fn write_model_file_refuses_to_overwrite() {
     let e = read_model_file(&dir.join("missing.toml")).unwrap_err();
     assert!(matches!(e, Error::Io { .. }));
     std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn documented_example_parses() {
+    let doc = std::fs::read_to_string(workspace_file("docs/model-format.md")).unwrap();
+    let example = doc.split("## Example").nth(1).unwrap();
+    let block = example
+        .split("```toml\n")
+        .nth(1)
+        .unwrap()
+        .split("```")
+        .next()
+        .unwrap();
+    let m = parse_model_str(block, "docs/model-format.md").unwrap();
+    assert_eq!(m.name(), "planar2");
+    assert_eq!(m.joints()[1].parent, Some(0));
+    assert_eq!(m.joints()[0].limits.effort, Some(20.0));
+    let fore = m.links()[1].inertial.unwrap();
+    assert_eq!(fore.com, Vec3::new(0.1, 0.0, 0.0));
+    assert!(
+        (fore.inertia[(0, 0)] - 0.004).abs() < 1e-15
+            && (fore.inertia[(1, 1)] - 0.001).abs() < 1e-15
+    );
+    round_trip(&m);
+    // Every other toml block of the document parses as a fragment or is the task-space example.
+    let ts = doc
+        .split("## `[task_space]`")
+        .nth(1)
+        .unwrap()
+        .split("```toml\n")
+        .nth(1)
+        .unwrap();
+    let ts = ts.split("```").next().unwrap();
+    let with_ts = format!("{}\n{ts}", block);
+    assert_eq!(
+        parse_model_str(&with_ts, "doc")
+            .unwrap()
+            .task_space()
+            .unwrap()
+            .len(),
+        4
+    );
 }

@@ -1168,3 +1168,50 @@ pub fn write_model_file(model: &Model, path: &Path, overwrite: bool) -> Result<(
     let _ = std::fs::remove_file(&tmp);
     moved.map_err(io_err)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn strings_and_keys_are_escaped() {
+        assert_eq!(
+            toml_str("a \"b\"\\\n\u{7f}"),
+            "\"a \\\"b\\\"\\\\\\n\\u007F\""
+        );
+        assert_eq!(toml_key("phi"), "phi");
+        assert_eq!(toml_key("p x"), "\"p x\"");
+        assert_eq!(toml_key(""), "\"\"");
+    }
+
+    #[test]
+    fn arrays_use_one_unit_or_none() {
+        assert_eq!(
+            q_array(&[0.0, -0.0, -0.05], Dimension::Length),
+            "[\"0 mm\", \"0 mm\", \"-50 mm\"]"
+        );
+        assert_eq!(
+            q_array(&[0.0, 0.1234567890123456789], Dimension::Length),
+            "[0.0, 0.12345678901234568]"
+        );
+        assert_eq!(q_array(&[0.0, 0.0], Dimension::Angle), "[0.0, 0.0]");
+        assert_eq!(
+            q_array(&[std::f64::consts::PI, 0.0], Dimension::Angle),
+            "[\"180 deg\", \"0 deg\"]"
+        );
+        assert_eq!(q(0.2577, Dimension::Length), "\"257.7 mm\"");
+        assert_eq!(q(-0.0, Dimension::Length), "0.0");
+    }
+
+    #[test]
+    fn poses_use_rpy_only_when_exact() {
+        assert_eq!(pose_inline(&Se3::identity()), "{ xyz = [0.0, 0.0, 0.0] }");
+        let t = Se3::rot_x(std::f64::consts::FRAC_PI_2) * Se3::trans_x(0.1);
+        assert_eq!(
+            pose_inline(&t),
+            "{ xyz = [\"100 mm\", \"0 mm\", \"0 mm\"], rpy = [\"90 deg\", \"0 deg\", \"0 deg\"] }"
+        );
+        let r = crate::spatial::rotation_about(&Vec3::new(0.6, 0.0, 0.8), 0.3);
+        assert!(pose_inline(&Se3::from_rotation(r)).contains("rotation = [["));
+    }
+}
