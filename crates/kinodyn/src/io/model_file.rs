@@ -1191,7 +1191,7 @@ mod tests {
             "[\"0 mm\", \"0 mm\", \"-50 mm\"]"
         );
         assert_eq!(
-            q_array(&[0.0, 0.1234567890123456789], Dimension::Length),
+            q_array(&[0.0, 0.123_456_789_012_345_68], Dimension::Length),
             "[0.0, 0.12345678901234568]"
         );
         assert_eq!(q_array(&[0.0, 0.0], Dimension::Angle), "[0.0, 0.0]");
