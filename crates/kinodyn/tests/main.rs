@@ -5,5 +5,7 @@ mod support;
 
 mod fk;
 mod ik;
+mod io_values;
 mod jacobian;
 mod model;
+mod model_file;
