@@ -12,8 +12,12 @@ fn kinodyn_in(dir: &Path, args: &[&str]) -> Output {
         .expect("binary runs")
 }
 
+fn workspace_root() -> std::path::PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
+}
+
 fn kinodyn(args: &[&str]) -> Output {
-    kinodyn_in(Path::new(env!("CARGO_MANIFEST_DIR")), args)
+    kinodyn_in(&workspace_root(), args)
 }
 
 fn stdout(o: &Output) -> String {
@@ -261,7 +265,13 @@ fn model_shows_the_dh_table() {
 /// Every example printed by `--help` runs as printed.
 #[test]
 fn help_examples_work_as_printed() {
+    // run from a scratch copy of the workspace's models/, as a user in a checkout would
     let dir = tmpdir("help");
+    std::fs::create_dir_all(dir.join("models")).unwrap();
+    for f in std::fs::read_dir(workspace_root().join("models")).unwrap() {
+        let f = f.unwrap().path();
+        std::fs::copy(&f, dir.join("models").join(f.file_name().unwrap())).unwrap();
+    }
     let mut ran = 0;
     for sub in [
         None,

@@ -572,12 +572,12 @@ fn write_model_file_refuses_to_overwrite() {
     assert_eq!(read_model_file(&path).unwrap(), m);
     let e = write_model_file(&m, &path, false).unwrap_err();
     assert!(
-        matches!(&e, Error::Io { source, .. } if source.kind() == std::io::ErrorKind::AlreadyExists),
+        matches!(&e, Error::Io { cause, .. } if cause.kind() == std::io::ErrorKind::AlreadyExists),
         "{e}"
     );
     assert!(
         e.to_string()
-            .ends_with("file exists; pass overwrite to replace it")
+            .ends_with("the file exists and was left unchanged")
     );
     let other = support::random_full_dh_robot(&mut rng(5), 3, DhConvention::Modified);
     write_model_file(&other, &path, true).unwrap();

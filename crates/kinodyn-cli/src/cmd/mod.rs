@@ -49,6 +49,9 @@ pub fn hint(err: &anyhow::Error) -> Option<String> {
             Some("try more starts (--restarts 32), an --initial guess, or a --mask for fewer pose components".into())
         }
         kinodyn::Error::NoSolutionWithinLimits { .. } => Some("--ignore-limits shows the solutions anyway".into()),
+        kinodyn::Error::Io { cause, .. } if cause.kind() == std::io::ErrorKind::AlreadyExists => {
+            Some("--force replaces it".into())
+        }
         kinodyn::Error::JointLimit { .. } => {
             Some("`kinodyn model` shows the limits; --ignore-limits accepts the value anyway".into())
         }

@@ -821,9 +821,9 @@ pub fn parse_model_str(text: &str, file_name: &str) -> Result<Model> {
 
 /// Reads and parses a model file (see [`parse_model_str`]); I/O failures are [`Error::Io`].
 pub fn read_model_file(path: &Path) -> Result<Model> {
-    let text = std::fs::read_to_string(path).map_err(|source| Error::Io {
+    let text = std::fs::read_to_string(path).map_err(|cause| Error::Io {
         path: path.display().to_string(),
-        source,
+        cause,
     })?;
     parse_model_str(&text, &path.display().to_string())
 }
@@ -1131,14 +1131,14 @@ pub fn model_to_toml(model: &Model) -> String {
 /// existing file unless `overwrite`; writes a temporary file in the same
 /// directory first and moves it into place, so a reader never sees half a file.
 pub fn write_model_file(model: &Model, path: &Path, overwrite: bool) -> Result<()> {
-    let io_err = |source| Error::Io {
+    let io_err = |cause| Error::Io {
         path: path.display().to_string(),
-        source,
+        cause,
     };
     if !overwrite && path.exists() {
         return Err(io_err(std::io::Error::new(
             std::io::ErrorKind::AlreadyExists,
-            "file exists; pass overwrite to replace it",
+            "the file exists and was left unchanged",
         )));
     }
     let file_name = path
@@ -1151,9 +1151,9 @@ pub fn write_model_file(model: &Model, path: &Path, overwrite: bool) -> Result<(
         .unwrap_or_else(|| Path::new("."));
     let tmp = dir.join(format!(".{file_name}.{}.tmp", std::process::id()));
     let text = model_to_toml(model);
-    std::fs::write(&tmp, text).map_err(|source| Error::Io {
+    std::fs::write(&tmp, text).map_err(|cause| Error::Io {
         path: tmp.display().to_string(),
-        source,
+        cause,
     })?;
     let moved = if overwrite {
         std::fs::rename(&tmp, path)
