@@ -50,7 +50,7 @@ pub enum Command {
     #[command(after_help = concat!(
         "Examples:\n  kinodyn ik --task x=400mm,y=-157.7mm,z=1050mm,phi=90deg\n",
         "  kinodyn ik --robot scara --task x=500mm,y=-200mm,z=900mm,phi=30deg --json\n",
-        "  kinodyn ik --pose 400mm,-157.7mm,1050mm,-90deg,-90deg,0 --solver numeric\n\n",
+        "  kinodyn ik --pose 400mm,-157.7mm,1050mm,0,-90deg,-90deg --solver numeric\n\n",
         "--task names the model's task coordinates (the SCARA: x, y, z, phi). --pose is x,y,z,roll,pitch,yaw ",
         "or x,y,z,qw,qx,qy,qz (tool pose in the base frame). Exit status: 0 solved, 1 no solution (out of reach, ",
         "outside the limits, or not converged), 2 invalid input."))]

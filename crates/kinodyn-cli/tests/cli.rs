@@ -1,4 +1,5 @@
 //! The `kinodyn` binary, run as a user runs it.
+#![allow(clippy::unwrap_used, clippy::expect_used)]
 
 use serde_json::Value;
 use std::path::Path;

@@ -133,12 +133,12 @@ pub fn run(args: &ModelArgs) -> anyhow::Result<()> {
                     num(inr.com.x, 4),
                     num(inr.com.y, 4),
                     num(inr.com.z, 4),
-                    format!("{:.4e}", m[(0, 0)]),
-                    format!("{:.4e}", m[(1, 1)]),
-                    format!("{:.4e}", m[(2, 2)]),
-                    format!("{:.4e}", m[(0, 1)]),
-                    format!("{:.4e}", m[(0, 2)]),
-                    format!("{:.4e}", m[(1, 2)]),
+                    sci0(m[(0, 0)]),
+                    sci0(m[(1, 1)]),
+                    sci0(m[(2, 2)]),
+                    sci0(m[(0, 1)]),
+                    sci0(m[(0, 2)]),
+                    sci0(m[(1, 2)]),
                 ]);
             }
             None => t.row([(i + 1).to_string(), l.name.clone(), "massless".into()]),
@@ -183,6 +183,15 @@ pub fn run(args: &ModelArgs) -> anyhow::Result<()> {
         s += &format!("Task space: {}\n", names.join(", "));
     }
     print(&s)
+}
+
+/// `1.6700e-2`, or `0` for zero.
+fn sci0(v: f64) -> String {
+    if v == 0.0 {
+        "0".into()
+    } else {
+        format!("{v:.4e}")
+    }
 }
 
 fn pose_line(t: &Se3, d: &Display) -> String {
