@@ -313,3 +313,32 @@ fn joint_values_outside_the_limits_are_refused_unless_asked() {
     let o = kinodyn(&["fk", "--q", "2m,0,0,0", "--ignore-limits"]);
     assert!(o.status.success());
 }
+
+#[test]
+fn model_file_errors_name_the_file_line_and_key() {
+    let dir = tmpdir("badmodel");
+    let good = std::fs::read_to_string(workspace_root().join("models/scara.toml")).unwrap();
+    let bad1 = dir.join("bad1.toml");
+    std::fs::write(
+        &bad1,
+        good.replacen("mass = \"4 kg\"", "maas = \"4 kg\"", 1),
+    )
+    .unwrap();
+    fails(
+        &["fk", "--robot", bad1.to_str().unwrap(), "--q", "0,0,0,0"],
+        2,
+        "unknown key \"maas\" in joints[1].inertial; did you mean \"mass\"?",
+    );
+    let bad2 = dir.join("bad2.toml");
+    std::fs::write(
+        &bad2,
+        good.replacen("mass = \"2 kg\"", "mass = \"-2 kg\"", 1),
+    )
+    .unwrap();
+    let err = fails(
+        &["fk", "--robot", bad2.to_str().unwrap(), "--q", "0,0,0,0"],
+        2,
+        "link 2 (upper_arm): mass must be > 0 kg, got -2",
+    );
+    assert!(err.contains("bad2.toml"), "{err}");
+}

@@ -22,7 +22,15 @@ pub fn run(cli: Cli) -> anyhow::Result<()> {
 
 /// Loads `--robot` (a built-in name or a model file).
 pub fn load_robot(spec: &str) -> anyhow::Result<kinodyn::Model> {
-    Ok(kinodyn::io::load_robot(spec)?)
+    match kinodyn::io::load_robot(spec) {
+        // a file's validation error names the link and field; say which file too
+        Err(e @ kinodyn::Error::InvalidModel { .. })
+            if kinodyn::model::library::builtin(spec).is_none() =>
+        {
+            Err(anyhow::Error::new(e).context(spec.to_string()))
+        }
+        r => Ok(r?),
+    }
 }
 
 /// Parses `--q` for `model`.
