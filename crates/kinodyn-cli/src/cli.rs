@@ -99,17 +99,24 @@ pub struct ModelArgs {
     pub force: bool,
 }
 
-/// Arguments of `kinodyn fk`.
+/// `--q` and `--ignore-limits`, shared by the commands that take a configuration.
 #[derive(Debug, Args)]
-pub struct FkArgs {
-    #[command(flatten)]
-    pub robot: RobotArg,
-    /// Joint values, comma separated, one per joint (e.g. `800mm,0,90deg,100mm`).
+pub struct JointArgs {
+    /// Joint values, comma separated, one per joint in joint order (e.g. `800mm,0,90deg,100mm`).
     #[arg(long, value_name = "Q", allow_hyphen_values = true)]
     pub q: String,
     /// Accept joint values outside the model's position limits.
     #[arg(long)]
     pub ignore_limits: bool,
+}
+
+/// Arguments of `kinodyn fk`.
+#[derive(Debug, Args)]
+pub struct FkArgs {
+    #[command(flatten)]
+    pub robot: RobotArg,
+    #[command(flatten)]
+    pub joints: JointArgs,
     #[command(flatten)]
     pub out: OutputArgs,
 }
@@ -130,12 +137,8 @@ pub enum FrameArg {
 pub struct JacobianArgs {
     #[command(flatten)]
     pub robot: RobotArg,
-    /// Joint values, comma separated, one per joint (e.g. `800mm,30deg,90deg,100mm`).
-    #[arg(long, value_name = "Q", allow_hyphen_values = true)]
-    pub q: String,
-    /// Accept joint values outside the model's position limits.
-    #[arg(long)]
-    pub ignore_limits: bool,
+    #[command(flatten)]
+    pub joints: JointArgs,
     /// Jacobian of link N's frame (1-based) instead of the tool.
     #[arg(long, value_name = "N")]
     pub link: Option<usize>,

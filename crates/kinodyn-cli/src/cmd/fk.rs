@@ -1,6 +1,6 @@
 //! `kinodyn fk`: forward kinematics.
 
-use super::{load_robot, parse_q};
+use super::load_robot;
 use crate::cli::FkArgs;
 use crate::output::{Display, Table, json_matrix, num, print, print_json};
 use kinodyn::kinematics::{fk, task_coordinates};
@@ -10,8 +10,7 @@ use serde_json::{Value, json};
 
 pub fn run(args: &FkArgs) -> anyhow::Result<()> {
     let model = load_robot(&args.robot.robot)?;
-    let q = parse_q(&model, &args.q)?;
-    super::check_q(&model, q.as_slice(), args.ignore_limits)?;
+    let q = super::joint_values(&model, &args.joints)?;
     let mut data = Data::new(&model);
     let task = match model.task_space() {
         Some(_) => Some(task_coordinates(&model, &mut data, q.as_slice())?.clone()),

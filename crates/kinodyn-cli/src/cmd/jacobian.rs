@@ -1,7 +1,7 @@
 //! `kinodyn jacobian`: geometric and task Jacobians with their measures.
 
 use super::fk::{header, joint_list};
-use super::{load_robot, parse_q};
+use super::load_robot;
 use crate::cli::{FrameArg, JacobianArgs};
 use crate::output::{Display, json_matrix, matrix_table, num, print, print_json, sci};
 use kinodyn::kinematics::{
@@ -14,8 +14,7 @@ const ROWS: [&str; 6] = ["vx", "vy", "vz", "wx", "wy", "wz"];
 
 pub fn run(args: &JacobianArgs) -> anyhow::Result<()> {
     let model = load_robot(&args.robot.robot)?;
-    let q = parse_q(&model, &args.q)?;
-    super::check_q(&model, q.as_slice(), args.ignore_limits)?;
+    let q = super::joint_values(&model, &args.joints)?;
     if !(args.tolerance.is_finite() && args.tolerance >= 0.0) {
         anyhow::bail!(
             "--tolerance must be a finite number >= 0, got {}",

@@ -38,14 +38,18 @@ pub fn parse_q(model: &kinodyn::Model, text: &str) -> anyhow::Result<kinodyn::ma
     kinodyn::io::parse_joint_vector(text, model).with_context(|| "--q")
 }
 
-/// Checks `q` (finite, and inside the position limits unless `ignore_limits`).
-pub fn check_q(model: &kinodyn::Model, q: &[f64], ignore_limits: bool) -> anyhow::Result<()> {
-    if ignore_limits {
-        model.check_q(q)?
+/// `--q` parsed and checked: finite, and inside the position limits unless `--ignore-limits`.
+pub fn joint_values(
+    model: &kinodyn::Model,
+    args: &crate::cli::JointArgs,
+) -> anyhow::Result<kinodyn::math::DVec> {
+    let q = parse_q(model, &args.q)?;
+    if args.ignore_limits {
+        model.check_q(q.as_slice())?
     } else {
-        model.check_q_limits(q)?
+        model.check_q_limits(q.as_slice())?
     }
-    Ok(())
+    Ok(q)
 }
 
 /// A hint line for common errors, printed under the error.
