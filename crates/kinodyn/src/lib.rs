@@ -2,12 +2,15 @@
 #![warn(missing_docs)]
 
 pub mod data;
+pub mod dynamics;
 pub mod error;
 pub mod io;
 pub mod kinematics;
 pub mod math;
 pub mod model;
+pub mod simulation;
 pub mod spatial;
+pub mod trajectory;
 pub mod units;
 
 pub use data::Data;

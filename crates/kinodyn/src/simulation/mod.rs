@@ -1,0 +1,1 @@
+//! Forward simulation (in progress).
