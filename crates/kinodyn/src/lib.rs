@@ -17,7 +17,7 @@ pub use data::Data;
 pub use error::{Error, Result};
 pub use kinematics::ReferenceFrame;
 pub use model::{
-    DhConvention, DhTable, Inertial, Joint, JointKind, Limits, Link, Model, ModelParts,
+    DhConvention, DhTable, Drive, Inertial, Joint, JointKind, Limits, Link, Model, ModelParts,
 };
 pub use spatial::{AngleAxis, Quaternion, Rpy, Se3};
 

@@ -461,6 +461,7 @@ fn numeric_reports_non_convergence() {
         flip: false,
         limits: Limits::default(),
         inertial: None,
+        drive: Default::default(),
     };
     let table = DhTable {
         convention: DhConvention::Standard,

@@ -231,6 +231,7 @@ fn tree_jacobian_has_zero_columns_off_the_support_path() {
         flip: false,
         offset: 0.1,
         limits: Limits::default(),
+        drive: Default::default(),
     };
     let joints = vec![
         joint(
@@ -280,6 +281,7 @@ fn tree_jacobian_has_zero_columns_off_the_support_path() {
         t_flange_tool: Se3::identity(),
         tool_link: 3,
         task: None,
+        payload: None,
     };
     let m = Model::from_parts(parts).expect("valid tree");
     assert_eq!(m.support(3), vec![0, 2, 3]);

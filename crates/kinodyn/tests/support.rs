@@ -70,6 +70,7 @@ pub fn random_dh_table(rng: &mut impl Rng, n: usize, convention: DhConvention) -
                 flip: rng.random_bool(0.3),
                 limits: Limits::default(),
                 inertial: Some(random_inertial(rng)),
+                drive: kinodyn::Drive::default(),
             }
         })
         .collect();
@@ -209,6 +210,7 @@ pub fn random_full_dh_robot(rng: &mut impl Rng, n: usize, convention: DhConventi
         if rng.random_bool(0.3) {
             r.a = f64::from(rng.random_range(-600i32..600)) / 1000.0;
         }
+        r.drive = random_drive(rng);
     }
     let pose = |rng: &mut ChaCha8Rng| match rng.random_range(0..3) {
         0 => kinodyn::Se3::identity(),
@@ -232,6 +234,7 @@ pub fn random_full_dh_robot(rng: &mut impl Rng, n: usize, convention: DhConventi
         t_world_base: pose(&mut r),
         t_flange_tool: pose(&mut r),
         task: r.random_bool(0.5).then(|| random_task_space(&mut r)),
+        payload: r.random_bool(0.3).then(|| random_payload(&mut r)),
     };
     table.to_model(extras).expect("random robots are valid")
 }
@@ -281,6 +284,7 @@ pub fn random_tree_robot(rng: &mut impl Rng, n: usize) -> Model {
                 rng.random_range(-1.0..1.0)
             },
             limits: random_limits(rng, kind),
+            drive: random_drive(rng),
         });
         links.push(Link {
             name: format!("link-{}", i + 1),
@@ -298,7 +302,33 @@ pub fn random_tree_robot(rng: &mut impl Rng, n: usize) -> Model {
         t_world_base: random_pose(rng),
         t_flange_tool: random_nice_pose(rng),
         tool_link: rng.random_range(0..n),
+        payload: rng.random_bool(0.3).then(|| random_payload(rng)),
         task: rng.random_bool(0.5).then(|| random_task_space(rng)),
     };
     Model::from_parts(parts).expect("random tree robots are valid")
+}
+
+/// A drive: ideal half of the time, else random rotor inertia, gear and friction.
+pub fn random_drive(rng: &mut impl Rng) -> kinodyn::Drive {
+    if rng.random_bool(0.5) {
+        return kinodyn::Drive::default();
+    }
+    kinodyn::Drive {
+        rotor_inertia: rng.random_range(0.0..1e-4),
+        gear_ratio: rng.random_range(1.0..120.0),
+        viscous: rng.random_range(0.0..2.0),
+        coulomb: rng.random_range(0.0..1.0),
+    }
+}
+
+/// A payload: a point mass or a small rigid body, in the tool frame.
+pub fn random_payload(rng: &mut impl Rng) -> Inertial {
+    if rng.random_bool(0.5) {
+        Inertial::point_mass(
+            rng.random_range(0.1..2.0),
+            Vec3::new(0.0, 0.0, rng.random_range(0.0..0.1)),
+        )
+    } else {
+        random_inertial(rng)
+    }
 }

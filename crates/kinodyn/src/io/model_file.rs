@@ -11,8 +11,8 @@ use crate::error::{Error, Result};
 use crate::math::{Mat3, Vec3};
 use crate::model::dh::DhExtras;
 use crate::model::{
-    DhConvention, DhRow, DhTable, Inertial, Joint, JointKind, Limits, Link, Model, ModelParts,
-    TaskCoord, TaskEntry, TaskSpace,
+    DhConvention, DhRow, DhTable, Drive, Inertial, Joint, JointKind, Limits, Link, Model,
+    ModelParts, TaskCoord, TaskEntry, TaskSpace,
 };
 use crate::spatial::{Rpy, Se3};
 use crate::units::{self, Dimension};
@@ -35,10 +35,12 @@ const ROOT_KEYS: &[&str] = &[
     "dh",
     "joints",
     "task_space",
+    "payload",
 ];
 const DH_KEYS: &[&str] = &["convention"];
 const DH_JOINT_KEYS: &[&str] = &[
     "name", "link", "type", "a", "alpha", "d", "theta", "offset", "flip", "limits", "inertial",
+    "drive",
 ];
 const TREE_JOINT_KEYS: &[&str] = &[
     "name",
@@ -52,8 +54,10 @@ const TREE_JOINT_KEYS: &[&str] = &[
     "flip",
     "limits",
     "inertial",
+    "drive",
 ];
 const POSE_KEYS: &[&str] = &["xyz", "rpy", "rotation"];
+const DRIVE_KEYS: &[&str] = &["rotor_inertia", "gear_ratio", "viscous", "coulomb"];
 const LIMIT_KEYS: &[&str] = &["position", "velocity", "effort"];
 const INERTIAL_KEYS: &[&str] = &["mass", "com", "inertia", "frame"];
 const INERTIA_KEYS: &[&str] = &["xx", "yy", "zz", "xy", "xz", "yz", "yx", "zx", "zy"];
@@ -365,6 +369,7 @@ struct JointCommon {
     offset: f64,
     limits: Limits,
     inertial: Option<Inertial>,
+    drive: Drive,
 }
 
 fn joint_kind(t: &Tab) -> Result<JointKind> {
@@ -420,17 +425,50 @@ fn limits(t: &Tab, kind: JointKind) -> Result<Limits> {
 }
 
 fn inertial(t: &Tab) -> Result<Option<Inertial>> {
-    let Some(it) = t.table("inertial")? else {
-        return Ok(None);
+    match t.table("inertial")? {
+        Some(it) => inertial_table(&it, true).map(Some),
+        None => Ok(None),
+    }
+}
+
+/// `drive = { rotor_inertia, gear_ratio, viscous, coulomb }`, all optional.
+fn drive(t: &Tab, kind: JointKind) -> Result<Drive> {
+    let Some(d) = t.table("drive")? else {
+        return Ok(Drive::default());
     };
+    d.check_keys(DRIVE_KEYS, |_| None)?;
+    let (rotor, force) = match kind {
+        JointKind::Revolute => (Dimension::Inertia, Dimension::Torque),
+        JointKind::Prismatic => (Dimension::Mass, Dimension::Force),
+    };
+    let def = Drive::default();
+    Ok(Drive {
+        rotor_inertia: d
+            .quantity("rotor_inertia", rotor)?
+            .unwrap_or(def.rotor_inertia),
+        gear_ratio: d
+            .quantity("gear_ratio", Dimension::Dimensionless)?
+            .unwrap_or(def.gear_ratio),
+        viscous: d
+            .quantity("viscous", Dimension::Dimensionless)?
+            .unwrap_or(def.viscous),
+        coulomb: d.quantity("coulomb", force)?.unwrap_or(def.coulomb),
+    })
+}
+
+/// An inertial table; `inertia` may be left out (a point mass) unless `inertia_required`.
+fn inertial_table(it: &Tab, inertia_required: bool) -> Result<Inertial> {
     it.check_keys(INERTIAL_KEYS, |_| None)?;
     let mass = it
         .quantity("mass", Dimension::Mass)?
         .ok_or_else(|| it.missing("mass", "kg"))?;
     let com = it.req_vec3("com", Dimension::Length, "centre of mass [x, y, z]")?;
-    let tensor = it
-        .table("inertia")?
-        .ok_or_else(|| it.missing("inertia", "{ xx, yy, zz, xy, xz, yz }"))?;
+    let Some(tensor) = it.table("inertia")? else {
+        if inertia_required {
+            return Err(it.missing("inertia", "{ xx, yy, zz, xy, xz, yz }"));
+        }
+        return Ok(Inertial::point_mass(mass, com));
+    };
     tensor.check_keys(INERTIA_KEYS, |_| None)?;
     let q = |k: &str| tensor.quantity(k, Dimension::Inertia);
     let req = |k: &str| q(k)?.ok_or_else(|| tensor.missing(k, "kg m^2"));
@@ -442,10 +480,10 @@ fn inertial(t: &Tab) -> Result<Option<Inertial>> {
     let zx = q("zx")?.unwrap_or(xz);
     let zy = q("zy")?.unwrap_or(yz);
     let inertia = Mat3::new(xx, xy, xz, yx, yy, yz, zx, zy, zz);
-    Ok(Some(match it.pose("frame")? {
+    Ok(match it.pose("frame")? {
         Some(t_link_c) => Inertial::from_frame(mass, com, inertia, &t_link_c),
         None => Inertial { mass, com, inertia },
-    }))
+    })
 }
 
 fn joint_common(t: &Tab, index: usize) -> Result<JointCommon> {
@@ -461,6 +499,7 @@ fn joint_common(t: &Tab, index: usize) -> Result<JointCommon> {
         offset: t.quantity("offset", joint_dim(kind))?.unwrap_or(0.0),
         limits: limits(t, kind)?,
         inertial: inertial(t)?,
+        drive: drive(t, kind)?,
     })
 }
 
@@ -511,6 +550,7 @@ fn dh_joint(t: &Tab, index: usize) -> Result<DhRow> {
         flip: c.flip,
         limits: c.limits,
         inertial: c.inertial,
+        drive: c.drive,
     })
 }
 
@@ -556,6 +596,7 @@ fn tree_joint(t: &Tab, index: usize, earlier: &[Joint]) -> Result<(Joint, Link)>
         flip: c.flip,
         offset: c.offset,
         limits: c.limits,
+        drive: c.drive,
     };
     let link = Link {
         name: c.link,
@@ -702,6 +743,10 @@ pub fn parse_model_str(text: &str, file_name: &str) -> Result<Model> {
     let tool = root.pose("tool")?.unwrap_or_else(Se3::identity);
     let tool_link = root.string("tool_link")?;
     let task = task_space(&root)?;
+    let payload = match root.table("payload")? {
+        Some(t) => Some(inertial_table(&t, false)?),
+        None => None,
+    };
     let convention = match root.table("dh")? {
         None => None,
         Some(dh) => {
@@ -772,6 +817,7 @@ pub fn parse_model_str(text: &str, file_name: &str) -> Result<Model> {
                 t_world_base: base,
                 t_flange_tool: tool,
                 task,
+                payload,
             };
             DhTable { convention, rows }.to_model(extras)
         }
@@ -814,6 +860,7 @@ pub fn parse_model_str(text: &str, file_name: &str) -> Result<Model> {
                 t_flange_tool: tool,
                 tool_link: tool_index,
                 task,
+                payload,
             })
         }
     }
@@ -969,7 +1016,17 @@ fn limits_inline(l: &Limits, kind: JointKind) -> Option<String> {
 }
 
 fn write_inertial(out: &mut String, i: &Inertial) {
-    let m = &i.inertia;
+    let _ = writeln!(out, "\n[joints.inertial]");
+    let _ = writeln!(out, "mass = {}", si(i.mass));
+    let _ = writeln!(
+        out,
+        "com = {}",
+        q_array(i.com.as_slice(), Dimension::Length)
+    );
+    let _ = writeln!(out, "inertia = {{ {} }}", inertia_inline(&i.inertia));
+}
+
+fn inertia_inline(m: &Mat3) -> String {
     let mut t = format!(
         "xx = {}, yy = {}, zz = {}, xy = {}, xz = {}, yz = {}",
         si(m[(0, 0)]),
@@ -989,14 +1046,22 @@ fn write_inertial(out: &mut String, i: &Inertial) {
             let _ = write!(t, ", {key} = {}", si(m[lower]));
         }
     }
-    let _ = writeln!(out, "\n[joints.inertial]");
-    let _ = writeln!(out, "mass = {}", si(i.mass));
+    t
+}
+
+/// `drive = { ... }` for a non-default drive.
+fn write_drive(out: &mut String, d: &Drive) {
+    if *d == Drive::default() {
+        return;
+    }
     let _ = writeln!(
         out,
-        "com = {}",
-        q_array(i.com.as_slice(), Dimension::Length)
+        "drive = {{ rotor_inertia = {}, gear_ratio = {}, viscous = {}, coulomb = {} }}",
+        si(d.rotor_inertia),
+        si(d.gear_ratio),
+        si(d.viscous),
+        si(d.coulomb)
     );
-    let _ = writeln!(out, "inertia = {{ {t} }}");
 }
 
 fn write_joint_tail(out: &mut String, flip: bool, offset: f64, limits: &Limits, kind: JointKind) {
@@ -1042,6 +1107,15 @@ pub fn model_to_toml(model: &Model) -> String {
     if p.t_flange_tool != Se3::identity() {
         let _ = writeln!(out, "tool = {}", pose_inline(&p.t_flange_tool));
     }
+    if let Some(pl) = &p.payload {
+        let _ = writeln!(
+            out,
+            "payload = {{ mass = {}, com = {}, inertia = {{ {} }} }}",
+            si(pl.mass),
+            q_array(pl.com.as_slice(), Dimension::Length),
+            inertia_inline(&pl.inertia)
+        );
+    }
     match model.dh_table() {
         Some(dh) => {
             let _ = writeln!(out, "\n[dh]\nconvention = \"{}\"", dh.convention.as_str());
@@ -1061,6 +1135,7 @@ pub fn model_to_toml(model: &Model) -> String {
                     }
                 }
                 write_joint_tail(&mut out, r.flip, r.offset(), &r.limits, r.kind);
+                write_drive(&mut out, &r.drive);
                 if let Some(i) = &r.inertial {
                     write_inertial(&mut out, i);
                 }
@@ -1087,6 +1162,7 @@ pub fn model_to_toml(model: &Model) -> String {
                     let _ = writeln!(out, "link_frame = {}", pose_inline(&l.t_joint_link));
                 }
                 write_joint_tail(&mut out, j.flip, j.offset, &j.limits, j.kind);
+                write_drive(&mut out, &j.drive);
                 if let Some(i) = &l.inertial {
                     write_inertial(&mut out, i);
                 }

@@ -30,6 +30,8 @@ pub struct ModelParts {
     pub tool_link: usize,
     /// Optional task-space coordinates.
     pub task: Option<TaskSpace>,
+    /// Optional payload rigidly held by the tool, in the tool frame.
+    pub payload: Option<Inertial>,
 }
 
 const ORTHO_TOL: f64 = 1e-9;
@@ -229,6 +231,28 @@ pub(crate) fn validate(p: &ModelParts) -> Result<()> {
                 }
             }
         }
+        let d = &j.drive;
+        for (what, v) in [
+            ("rotor_inertia", d.rotor_inertia),
+            ("viscous", d.viscous),
+            ("coulomb", d.coulomb),
+        ] {
+            if !(v.is_finite() && v >= 0.0) {
+                return Err(Error::model(
+                    jl.clone(),
+                    format!("drive {what} must be finite and >= 0, got {v}"),
+                ));
+            }
+        }
+        if !(d.gear_ratio.is_finite() && d.gear_ratio != 0.0) {
+            return Err(Error::model(
+                jl,
+                format!(
+                    "drive gear_ratio must be finite and non-zero, got {}",
+                    d.gear_ratio
+                ),
+            ));
+        }
         let ll = format!("link {} ({})", i + 1, l.name);
         if l.name.trim().is_empty() {
             return Err(Error::model(format!("link {}", i + 1), "name is empty"));
@@ -252,6 +276,9 @@ pub(crate) fn validate(p: &ModelParts) -> Result<()> {
     }
     if let Some(task) = &p.task {
         check_task(task)?;
+    }
+    if let Some(payload) = &p.payload {
+        check_inertial(payload, "payload")?;
     }
     Ok(())
 }

@@ -15,7 +15,7 @@
 //! prismatic row `d = sign * q + d_row`: the row's value in the variable's
 //! column is the joint's constant offset.
 
-use super::{Inertial, Joint, JointKind, Limits, Link, Model, ModelParts, TaskSpace};
+use super::{Drive, Inertial, Joint, JointKind, Limits, Link, Model, ModelParts, TaskSpace};
 use crate::error::{Error, Result};
 use crate::math::Vec3;
 use crate::spatial::Se3;
@@ -62,6 +62,8 @@ pub struct DhRow {
     pub limits: Limits,
     /// Mass properties in the link's D-H frame {i}.
     pub inertial: Option<Inertial>,
+    /// Rotor inertia, gear and friction of the joint.
+    pub drive: Drive,
 }
 
 /// A D-H table: convention and rows.
@@ -90,6 +92,8 @@ pub struct DhExtras {
     pub t_flange_tool: Se3,
     /// Optional task space.
     pub task: Option<TaskSpace>,
+    /// Optional payload at the tool, in the tool frame.
+    pub payload: Option<Inertial>,
 }
 
 impl Default for DhExtras {
@@ -102,6 +106,7 @@ impl Default for DhExtras {
             t_world_base: Se3::identity(),
             t_flange_tool: Se3::identity(),
             task: None,
+            payload: None,
         }
     }
 }
@@ -161,6 +166,7 @@ impl DhTable {
                 flip: r.flip,
                 offset: r.offset(),
                 limits: r.limits,
+                drive: r.drive,
             });
             links.push(Link {
                 name: r.link_name.clone(),
@@ -179,6 +185,7 @@ impl DhTable {
             t_flange_tool: extras.t_flange_tool,
             tool_link: self.rows.len() - 1,
             task: extras.task,
+            payload: extras.payload,
         };
         let mut model = Model::from_parts(parts)?;
         model.dh = Some(self.clone());

@@ -67,6 +67,58 @@ pub struct Limits {
     pub effort: Option<f64>,
 }
 
+/// The drive of a joint: motor rotor inertia through a gear, and friction.
+/// All zero by default (the report has none).
+///
+/// The reflected rotor inertia `gear_ratio^2 * rotor_inertia` (the armature)
+/// adds to the joint's diagonal of M(q) (Spong, Hutchinson & Vidyasagar 2e,
+/// sec. 6.7, the gyroscopic coupling of the rotor neglected); friction
+/// `viscous * qd + coulomb * sign(qd)` adds to the joint's force (sign(0) = 0).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Drive {
+    /// Rotor inertia about its axis, kg m^2 (kg for a linear motor).
+    pub rotor_inertia: f64,
+    /// Gear ratio, motor speed over joint speed (1 for direct drive).
+    pub gear_ratio: f64,
+    /// Viscous friction coefficient at the joint, N m s/rad or N s/m.
+    pub viscous: f64,
+    /// Coulomb friction at the joint, N m or N.
+    pub coulomb: f64,
+}
+
+impl Default for Drive {
+    fn default() -> Self {
+        Drive {
+            rotor_inertia: 0.0,
+            gear_ratio: 1.0,
+            viscous: 0.0,
+            coulomb: 0.0,
+        }
+    }
+}
+
+impl Drive {
+    /// The reflected rotor inertia `gear_ratio^2 * rotor_inertia` at the joint.
+    pub fn armature(&self) -> f64 {
+        self.gear_ratio * self.gear_ratio * self.rotor_inertia
+    }
+    /// The friction force or torque at joint rate `qd`.
+    pub fn friction(&self, qd: f64) -> f64 {
+        let sign = if qd > 0.0 {
+            1.0
+        } else if qd < 0.0 {
+            -1.0
+        } else {
+            0.0
+        };
+        self.viscous * qd + self.coulomb * sign
+    }
+    /// True when the drive adds nothing (no armature, no friction).
+    pub fn is_ideal(&self) -> bool {
+        self.armature() == 0.0 && self.viscous == 0.0 && self.coulomb == 0.0
+    }
+}
+
 /// One joint of the tree (see the module docs for its frames).
 #[derive(Clone, Debug, PartialEq)]
 pub struct Joint {
@@ -87,6 +139,8 @@ pub struct Joint {
     pub offset: f64,
     /// Limits on the user's variable `q`.
     pub limits: Limits,
+    /// Rotor inertia, gear and friction (ideal by default).
+    pub drive: Drive,
 }
 
 impl Joint {
@@ -125,12 +179,46 @@ impl Inertial {
         }
     }
 
-    /// A point mass-free placeholder: zero mass.
+    /// Zero mass (a massless link).
     pub fn zero() -> Self {
         Inertial {
             mass: 0.0,
             com: Vec3::zeros(),
             inertia: Mat3::zeros(),
+        }
+    }
+
+    /// A point mass at `com`.
+    pub fn point_mass(mass: f64, com: Vec3) -> Self {
+        Inertial {
+            mass,
+            com,
+            inertia: Mat3::zeros(),
+        }
+    }
+
+    /// The same body expressed in frame `a`, given `t_a_self` (its frame in `a`).
+    pub fn transformed(&self, t_a_self: &Se3) -> Self {
+        Inertial::from_frame(self.mass, self.com, self.inertia, t_a_self)
+    }
+
+    /// Two rigidly joined bodies in the same frame: masses add, the centre of
+    /// mass is the mass-weighted mean, inertias add about it (parallel axes,
+    /// `I += m (|d|^2 1 - d d^T)`). Zero total mass gives [`Inertial::zero`].
+    pub fn combined(&self, other: &Inertial) -> Self {
+        let m = self.mass + other.mass;
+        if m == 0.0 {
+            return Inertial::zero();
+        }
+        let c = (self.com * self.mass + other.com * other.mass) / m;
+        let shifted = |b: &Inertial| {
+            let d = b.com - c;
+            b.inertia + (Mat3::identity() * d.norm_squared() - d * d.transpose()) * b.mass
+        };
+        Inertial {
+            mass: m,
+            com: c,
+            inertia: shifted(self) + shifted(other),
         }
     }
 }
@@ -152,13 +240,46 @@ pub struct Link {
 pub struct Model {
     pub(crate) parts: ModelParts,
     pub(crate) dh: Option<DhTable>,
+    /// Mass properties of each link in its link frame, the payload merged
+    /// into the tool's link; zero for massless links. Derived from `parts`.
+    pub(crate) link_inertials: Vec<Inertial>,
 }
 
 impl Model {
     /// Validates `parts` and builds the model (see [`ModelParts`]).
     pub fn from_parts(parts: ModelParts) -> Result<Model> {
         builder::validate(&parts)?;
-        Ok(Model { parts, dh: None })
+        let mut link_inertials: Vec<Inertial> = parts
+            .links
+            .iter()
+            .map(|l| l.inertial.unwrap_or_else(Inertial::zero))
+            .collect();
+        if let Some(payload) = &parts.payload {
+            let tool = parts.tool_link;
+            link_inertials[tool] =
+                link_inertials[tool].combined(&payload.transformed(&parts.t_flange_tool));
+        }
+        Ok(Model {
+            parts,
+            dh: None,
+            link_inertials,
+        })
+    }
+
+    /// Mass properties of link `i` in its link frame, including the payload
+    /// for the tool's link; zero mass for a massless link.
+    pub fn link_inertial(&self, i: usize) -> &Inertial {
+        &self.link_inertials[i]
+    }
+
+    /// The payload at the tool (in the tool frame), if any.
+    pub fn payload(&self) -> Option<&Inertial> {
+        self.parts.payload.as_ref()
+    }
+
+    /// Total mass of the links and the payload, kg.
+    pub fn total_mass(&self) -> f64 {
+        self.link_inertials.iter().map(|i| i.mass).sum()
     }
 
     /// The parts the model was built from, for editing and rebuilding.

@@ -38,6 +38,7 @@ pub fn scara_table() -> DhTable {
         flip,
         limits,
         inertial,
+        drive: Default::default(),
     };
     use JointKind::{Prismatic, Revolute};
     DhTable {
@@ -127,6 +128,7 @@ pub fn scara() -> Model {
         t_world_base: Se3::identity(),
         t_flange_tool: Se3::identity(),
         task: Some(scara_task_space()),
+        payload: None,
     };
     match scara_table().to_model(extras) {
         Ok(m) => m,
