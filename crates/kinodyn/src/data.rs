@@ -1,9 +1,10 @@
 //! `Data`: every per-state result and scratch buffer of the algorithms,
 //! allocated once by [`Data::new`] for one model.
 
-use crate::math::{DMat, DVec, Vec3};
+use crate::math::{DMat, DVec, Mat3, Vec3};
 use crate::model::Model;
-use crate::spatial::Se3;
+use crate::spatial::{RigidInertia, Se3};
+use nalgebra::{Matrix6, Vector6};
 
 /// Per-state results of the algorithms, sized for one [`Model`]. Algorithms
 /// are free functions that write into the fields named in their docs.
@@ -23,6 +24,49 @@ pub struct Data {
     pub task: DVec,
     /// Task Jacobian, (task dim) x n, from `task_jacobian`.
     pub task_jacobian: DMat,
+
+    /// Joint forces/torques, from `rnea` (N or N m per joint).
+    pub tau: DVec,
+    /// Joint forces/torques of the Euler–Lagrange model, from `lagrange::inverse_dynamics`.
+    pub tau_lagrange: DVec,
+    /// Joint accelerations, from `aba` or `forward_dynamics_cholesky`.
+    pub qdd: DVec,
+    /// Joint-space mass matrix M(q), n x n, from `crba` or `lagrange::mass_matrix`.
+    pub mass_matrix: DMat,
+    /// Coriolis/centrifugal matrix C(q, qd), n x n, from `lagrange::coriolis_matrix`.
+    pub coriolis: DMat,
+    /// Gravity vector g(q), from `gravity_torques` or `lagrange::gravity_vector`.
+    pub gravity: DVec,
+
+    // Scratch of the recursive algorithms (body axes, per joint).
+    pub(crate) t_parent_body: Vec<Se3>,
+    pub(crate) w: Vec<Vec3>,
+    pub(crate) v: Vec<Vec3>,
+    pub(crate) dw: Vec<Vec3>,
+    pub(crate) dv: Vec<Vec3>,
+    pub(crate) f: Vec<Vec3>,
+    pub(crate) n: Vec<Vec3>,
+    pub(crate) composite: Vec<RigidInertia>,
+    pub(crate) aba_ia: Vec<Matrix6<f64>>,
+    pub(crate) aba_pa: Vec<Vector6<f64>>,
+    pub(crate) aba_c: Vec<Vector6<f64>>,
+    pub(crate) aba_uvec: Vec<Vector6<f64>>,
+    pub(crate) aba_d: Vec<f64>,
+    pub(crate) aba_u: Vec<f64>,
+    pub(crate) aba_x: Vec<Matrix6<f64>>,
+    pub(crate) aba_a: Vec<Vector6<f64>>,
+    pub(crate) chol: DMat,
+    pub(crate) zeros: DVec,
+    pub(crate) rhs: DVec,
+    // Scratch of the Euler-Lagrange model (world axes, per link).
+    pub(crate) lag_jv: Vec<DMat>,
+    pub(crate) lag_jw: Vec<DMat>,
+    pub(crate) lag_iw: Vec<Mat3>,
+    pub(crate) lag_djv: DMat,
+    pub(crate) lag_djw: DMat,
+    pub(crate) lag_dm: Vec<DMat>,
+    /// `ancestor[k * n + j]`: joint k is a strict ancestor of joint j.
+    pub(crate) ancestor: Vec<bool>,
 }
 
 impl Data {
@@ -38,6 +82,52 @@ impl Data {
             jacobian: DMat::zeros(6, n),
             task: DVec::zeros(m),
             task_jacobian: DMat::zeros(m, n),
+            tau: DVec::zeros(n),
+            tau_lagrange: DVec::zeros(n),
+            qdd: DVec::zeros(n),
+            mass_matrix: DMat::zeros(n, n),
+            coriolis: DMat::zeros(n, n),
+            gravity: DVec::zeros(n),
+            t_parent_body: vec![Se3::identity(); n],
+            w: vec![Vec3::zeros(); n],
+            v: vec![Vec3::zeros(); n],
+            dw: vec![Vec3::zeros(); n],
+            dv: vec![Vec3::zeros(); n],
+            f: vec![Vec3::zeros(); n],
+            n: vec![Vec3::zeros(); n],
+            composite: vec![RigidInertia::zero(); n],
+            aba_ia: vec![Matrix6::zeros(); n],
+            aba_pa: vec![Vector6::zeros(); n],
+            aba_c: vec![Vector6::zeros(); n],
+            aba_uvec: vec![Vector6::zeros(); n],
+            aba_d: vec![0.0; n],
+            aba_u: vec![0.0; n],
+            aba_x: vec![Matrix6::zeros(); n],
+            aba_a: vec![Vector6::zeros(); n],
+            chol: DMat::zeros(n, n),
+            zeros: DVec::zeros(n),
+            rhs: DVec::zeros(n),
+            lag_jv: vec![DMat::zeros(3, n); n],
+            lag_jw: vec![DMat::zeros(3, n); n],
+            lag_iw: vec![Mat3::zeros(); n],
+            lag_djv: DMat::zeros(3, n),
+            lag_djw: DMat::zeros(3, n),
+            lag_dm: vec![DMat::zeros(n, n); n],
+            ancestor: ancestors(model),
         }
     }
+}
+
+/// `a[k * n + j]` is true when joint k is a strict ancestor of joint j.
+fn ancestors(model: &Model) -> Vec<bool> {
+    let n = model.dof();
+    let mut a = vec![false; n * n];
+    for j in 0..n {
+        let mut cur = model.joints()[j].parent;
+        while let Some(k) = cur {
+            a[k * n + j] = true;
+            cur = model.joints()[k].parent;
+        }
+    }
+    a
 }

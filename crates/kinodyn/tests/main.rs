@@ -3,6 +3,7 @@
 
 mod support;
 
+mod dynamics;
 mod fk;
 mod ik;
 mod io_values;

@@ -1,1 +1,120 @@
-//! Rigid-body dynamics (in progress).
+//! Rigid-body dynamics, two independent ways.
+//!
+//! The equation of motion of a tree of rigid bodies (Featherstone, *Rigid
+//! Body Dynamics Algorithms*, 2008, ch. 5–7; Spong, Hutchinson & Vidyasagar
+//! 2e, ch. 6):
+//!
+//! `tau = M(q) qdd + C(q, qd) qd + g(q) + friction(qd)`
+//!
+//! - recursive (Newton–Euler family, body frames, O(n)): [`rnea`] (inverse
+//!   dynamics), [`crba`] (mass matrix), [`aba`] (forward dynamics), and the
+//!   energies;
+//! - Euler–Lagrange ([`lagrange`]): M from the link Jacobians, C from the
+//!   Christoffel symbols of the analytic dM/dq, g from the gradient of the
+//!   potential energy; it shares only forward kinematics with the recursive
+//!   algorithms, so the two check each other.
+//!
+//! `g(q)` is the force that *holds* the robot still against gravity
+//! (`rnea(q, 0, 0)`). Joint drives add `armature qdd` and friction to every
+//! method (see [`Drive`](crate::model::Drive)); both are off by default.
+//!
+//! Every kernel takes slices of length `model.dof()` and panics on another
+//! length (a programmer error; the CLI checks input first); none allocates.
+//! A model whose M(q) is singular (a joint that moves no mass and has no
+//! rotor) makes [`aba`] and [`forward_dynamics_cholesky`] return non-finite
+//! accelerations: [`check_mass`] finds such joints up front.
+
+mod aba;
+mod crba;
+mod energy;
+pub mod lagrange;
+mod rnea;
+
+pub use aba::{aba, forward_dynamics_cholesky};
+pub use crba::crba;
+pub use energy::{kinetic_energy, potential_energy};
+pub use rnea::{gravity_torques, nonlinear_effects, rnea, rnea_with_wrench};
+
+use crate::data::Data;
+use crate::error::{Error, Result};
+use crate::kinematics::fk::joint_motion;
+use crate::math::Vec3;
+use crate::model::{JointKind, Model};
+
+/// Inverse dynamics: the joint forces for `(q, qd, qdd)`; equals [`rnea`].
+pub fn inverse_dynamics<'a>(
+    model: &Model,
+    data: &'a mut Data,
+    q: &[f64],
+    qd: &[f64],
+    qdd: &[f64],
+) -> &'a crate::math::DVec {
+    rnea(model, data, q, qd, qdd)
+}
+
+/// Forward dynamics: the joint accelerations for `(q, qd, tau)`; equals [`aba`].
+pub fn forward_dynamics<'a>(
+    model: &Model,
+    data: &'a mut Data,
+    q: &[f64],
+    qd: &[f64],
+    tau: &[f64],
+) -> &'a crate::math::DVec {
+    aba(model, data, q, qd, tau)
+}
+
+/// The joint-space mass matrix M(q); equals [`crba`].
+pub fn mass_matrix<'a>(model: &Model, data: &'a mut Data, q: &[f64]) -> &'a crate::math::DMat {
+    crba(model, data, q)
+}
+
+/// An error naming the first joint whose subtree has no mass and whose drive
+/// has no rotor inertia: M(q) is singular for such a model and forward
+/// dynamics is undefined. (A revolute joint whose subtree's mass lies on its
+/// axis with zero inertia about it is singular too; [`aba`] then returns
+/// non-finite values, which the simulator reports.)
+pub fn check_mass(model: &Model) -> Result<()> {
+    let n = model.dof();
+    let mut subtree = vec![0.0; n];
+    for i in (0..n).rev() {
+        subtree[i] += model.link_inertial(i).mass;
+        if let Some(p) = model.joints()[i].parent {
+            subtree[p] += subtree[i];
+        }
+    }
+    for (i, j) in model.joints().iter().enumerate() {
+        if subtree[i] == 0.0 && j.drive.armature() == 0.0 {
+            return Err(Error::model(
+                format!("joint {} ({})", i + 1, j.name),
+                "moves no mass and has no rotor inertia, so M(q) is singular: give its links an inertial or its drive a rotor_inertia",
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// `(angular, linear)` parts of joint i's motion subspace in its body frame,
+/// times the flip sign: revolute `(s a, 0)`, prismatic `(0, s a)`.
+#[inline]
+pub(crate) fn subspace(model: &Model, i: usize) -> (Vec3, Vec3) {
+    let j = &model.joints()[i];
+    let sa = j.axis * j.sign();
+    match j.kind {
+        JointKind::Revolute => (sa, Vec3::zeros()),
+        JointKind::Prismatic => (Vec3::zeros(), sa),
+    }
+}
+
+/// Writes `data.t_parent_body[i]`: body i's pose in its parent's body frame
+/// (in the world frame for a root joint).
+pub(crate) fn parent_body_transforms(model: &Model, data: &mut Data, q: &[f64]) {
+    assert_eq!(q.len(), model.dof(), "dynamics: q has the wrong length");
+    for (i, joint) in model.joints().iter().enumerate() {
+        let before = match joint.parent {
+            Some(p) => model.links()[p].t_joint_link * joint.t_parent_joint,
+            None => *model.t_world_base() * joint.t_parent_joint,
+        };
+        data.t_parent_body[i] =
+            before * joint_motion(joint.kind, &joint.axis, joint.motion_value(q[i]));
+    }
+}

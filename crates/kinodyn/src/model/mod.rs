@@ -26,7 +26,7 @@ pub use task::{TaskCoord, TaskEntry, TaskSpace};
 
 use crate::error::{Error, Result};
 use crate::math::{DVec, Mat3, Vec3};
-use crate::spatial::Se3;
+use crate::spatial::{RigidInertia, Se3};
 use serde::{Deserialize, Serialize};
 
 /// The kind of a 1-DoF joint.
@@ -243,6 +243,9 @@ pub struct Model {
     /// Mass properties of each link in its link frame, the payload merged
     /// into the tool's link; zero for massless links. Derived from `parts`.
     pub(crate) link_inertials: Vec<Inertial>,
+    /// The same inertias about each joint's body-frame origin, in body axes
+    /// (what the recursive algorithms use). Derived from `link_inertials`.
+    pub(crate) body_inertias: Vec<RigidInertia>,
 }
 
 impl Model {
@@ -259,10 +262,16 @@ impl Model {
             link_inertials[tool] =
                 link_inertials[tool].combined(&payload.transformed(&parts.t_flange_tool));
         }
+        let body_inertias = link_inertials
+            .iter()
+            .zip(&parts.links)
+            .map(|(b, l)| RigidInertia::from_inertial(b).transformed(&l.t_joint_link))
+            .collect();
         Ok(Model {
             parts,
             dh: None,
             link_inertials,
+            body_inertias,
         })
     }
 
@@ -270,6 +279,11 @@ impl Model {
     /// for the tool's link; zero mass for a massless link.
     pub fn link_inertial(&self, i: usize) -> &Inertial {
         &self.link_inertials[i]
+    }
+
+    /// Inertia of link `i` about joint `i`'s body-frame origin, in body axes.
+    pub fn body_inertia(&self, i: usize) -> &RigidInertia {
+        &self.body_inertias[i]
     }
 
     /// The payload at the tool (in the tool frame), if any.

@@ -3,8 +3,11 @@
 //! Poses are named `t_a_b`: the pose of frame `b` expressed in frame `a`, so
 //! that `p_a = t_a_b * p_b` and `t_a_c = t_a_b * t_b_c`.
 
+mod inertia;
 mod rotation;
 mod se3;
+
+pub use inertia::RigidInertia;
 
 pub use rotation::{AngleAxis, Quaternion, Rpy, rotation_about};
 pub use se3::Se3;

@@ -1,0 +1,56 @@
+//! Kinetic and potential energy of the robot.
+
+use super::{parent_body_transforms, subspace};
+use crate::data::Data;
+use crate::kinematics::fk;
+use crate::model::{JointKind, Model};
+
+/// Kinetic energy `1/2 qd^T M(q) qd`, computed from the body velocities:
+/// `sum_i 1/2 (w^T i_o w + 2 v . (w x h) + m v . v)` plus the rotors'
+/// `1/2 armature qd^2`. J. Cost O(n), no allocation.
+///
+/// # Panics
+/// If a slice is not of length `model.dof()`.
+pub fn kinetic_energy(model: &Model, data: &mut Data, q: &[f64], qd: &[f64]) -> f64 {
+    let n = model.dof();
+    assert_eq!(qd.len(), n, "kinetic_energy: qd has the wrong length");
+    parent_body_transforms(model, data, q);
+    let mut e = 0.0;
+    for i in 0..n {
+        let t = data.t_parent_body[i];
+        let (wp, vp) = match model.joints()[i].parent {
+            Some(p) => (data.w[p], data.v[p]),
+            None => (crate::math::Vec3::zeros(), crate::math::Vec3::zeros()),
+        };
+        let rt = t.rotation.transpose();
+        let (s_w, s_v) = subspace(model, i);
+        let mut w = rt * wp;
+        let mut v = rt * (vp + wp.cross(&t.translation));
+        match model.joints()[i].kind {
+            JointKind::Revolute => w += s_w * qd[i],
+            JointKind::Prismatic => v += s_v * qd[i],
+        }
+        data.w[i] = w;
+        data.v[i] = v;
+        let b = model.body_inertia(i);
+        e += 0.5 * w.dot(&(b.i_o * w)) + v.dot(&w.cross(&b.h)) + 0.5 * b.mass * v.dot(&v);
+        e += 0.5 * model.joints()[i].drive.armature() * qd[i] * qd[i];
+    }
+    e
+}
+
+/// Potential energy in gravity, `-sum_i m_i g . c_i` (c_i the world centre
+/// of mass of link i), zero at the world origin, J. Runs `fk`.
+///
+/// # Panics
+/// If `q.len() != model.dof()`.
+pub fn potential_energy(model: &Model, data: &mut Data, q: &[f64]) -> f64 {
+    fk::fk(model, data, q);
+    let g = model.gravity();
+    (0..model.dof())
+        .map(|i| {
+            let b = model.link_inertial(i);
+            -b.mass * g.dot(&data.t_world_link[i].transform_point(&b.com))
+        })
+        .sum()
+}

@@ -1,0 +1,259 @@
+//! The Euler–Lagrange model, built the report's way and independently of the
+//! recursive algorithms (it shares only forward kinematics with them).
+//!
+//! With `J_v,i` and `J_w,i` the Jacobians of link i's centre of mass and
+//! angular velocity (world axes) and `I_i = R_i I_c,i R_i^T` its world inertia
+//! (Spong, Hutchinson & Vidyasagar 2e, sec. 6.3):
+//!
+//! - `M(q) = sum_i m_i J_v,i^T J_v,i + J_w,i^T I_i J_w,i` (+ the drives' armature);
+//! - `dM/dq_k` analytically, from the derivatives of the Jacobian columns: for
+//!   joints j, k supporting link i, with `w_k = s_k z_k` for a revolute k (0
+//!   for a prismatic one), `d(col_j)/dq_k = w_k x col_j` when k is an ancestor
+//!   of j, and `d(J_v col_j)/dq_k = J_w col_j x J_v col_k` otherwise (Bruyninckx &
+//!   De Schutter 1996; the derivative of a geometric Jacobian); `dI_i/dq_k = [w_k]x I_i - I_i [w_k]x`;
+//! - `C_ij = sum_k c_ijk qd_k` with the Christoffel symbols
+//!   `c_ijk = 1/2 (dM_ij/dq_k + dM_ik/dq_j - dM_jk/dq_i)` (Spong eq 6.61);
+//! - `g_j = dV/dq_j = -sum_i m_i g . J_v,i[:, j]`, the gradient of `V = -sum m_i g . c_i`.
+//!
+//! Cost O(n^4) for C (fine for arms, the reference rather than the fast path);
+//! no allocation after `Data::new`.
+
+use crate::data::Data;
+use crate::kinematics::fk;
+use crate::math::{DMat, DVec, Mat3, Vec3, skew};
+use crate::model::{JointKind, Model};
+
+fn col(m: &DMat, j: usize) -> Vec3 {
+    Vec3::new(m[(0, j)], m[(1, j)], m[(2, j)])
+}
+
+fn set_col(m: &mut DMat, j: usize, v: &Vec3) {
+    m[(0, j)] = v.x;
+    m[(1, j)] = v.y;
+    m[(2, j)] = v.z;
+}
+
+/// `w_k = s_k z_k` of a revolute joint k (world), 0 for a prismatic one. Needs `fk`.
+fn joint_omega(model: &Model, data: &Data, k: usize) -> Vec3 {
+    match model.joints()[k].kind {
+        JointKind::Revolute => data.axis_world[k] * model.joints()[k].sign(),
+        JointKind::Prismatic => Vec3::zeros(),
+    }
+}
+
+/// Fills the centre-of-mass Jacobians `lag_jv[i]`, `lag_jw[i]` and world
+/// inertias `lag_iw[i]` of every link. Runs `fk`.
+fn link_jacobians(model: &Model, data: &mut Data, q: &[f64]) {
+    fk::fk(model, data, q);
+    for i in 0..model.dof() {
+        let b = model.link_inertial(i);
+        let t = data.t_world_link[i];
+        let c = t.transform_point(&b.com);
+        data.lag_iw[i] = t.rotation * b.inertia * t.rotation.transpose();
+        let (mut jv, mut jw) = (
+            std::mem::take(&mut data.lag_jv[i]),
+            std::mem::take(&mut data.lag_jw[i]),
+        );
+        jv.fill(0.0);
+        jw.fill(0.0);
+        let mut cur = Some(i);
+        while let Some(j) = cur {
+            let joint = &model.joints()[j];
+            let z = data.axis_world[j] * joint.sign();
+            match joint.kind {
+                JointKind::Revolute => {
+                    set_col(
+                        &mut jv,
+                        j,
+                        &z.cross(&(c - data.t_world_body[j].translation)),
+                    );
+                    set_col(&mut jw, j, &z);
+                }
+                JointKind::Prismatic => set_col(&mut jv, j, &z),
+            }
+            cur = joint.parent;
+        }
+        data.lag_jv[i] = jv;
+        data.lag_jw[i] = jw;
+    }
+}
+
+/// Adds `scale * (a^T b + b^T a)`-style products: `out += m (A^T B) + ...` is
+/// spelt out below; this adds `A^T K B` for 3 x n `A`, `B` and a 3 x 3 `K`.
+fn add_at_k_b(out: &mut DMat, a: &DMat, k: &Mat3, b: &DMat) {
+    let n = out.nrows();
+    for r in 0..n {
+        let ar = col(a, r);
+        if ar == Vec3::zeros() {
+            continue;
+        }
+        let kar = k.transpose() * ar;
+        for c in 0..n {
+            out[(r, c)] += kar.dot(&col(b, c));
+        }
+    }
+}
+
+fn mass_matrix_from_jacobians(model: &Model, data: &mut Data) {
+    let n = model.dof();
+    let mut m = std::mem::take(&mut data.mass_matrix);
+    m.fill(0.0);
+    for i in 0..n {
+        let mass = model.link_inertial(i).mass;
+        add_at_k_b(
+            &mut m,
+            &data.lag_jv[i],
+            &(Mat3::identity() * mass),
+            &data.lag_jv[i],
+        );
+        add_at_k_b(&mut m, &data.lag_jw[i], &data.lag_iw[i], &data.lag_jw[i]);
+    }
+    for (i, j) in model.joints().iter().enumerate() {
+        m[(i, i)] += j.drive.armature();
+    }
+    data.mass_matrix = m;
+}
+
+/// The mass matrix `M(q) = sum_i m_i J_v,i^T J_v,i + J_w,i^T I_i J_w,i` plus
+/// the armature, from the link Jacobians. Writes and returns `data.mass_matrix`.
+///
+/// # Panics
+/// If `q.len() != model.dof()`.
+pub fn mass_matrix<'a>(model: &Model, data: &'a mut Data, q: &[f64]) -> &'a DMat {
+    link_jacobians(model, data, q);
+    mass_matrix_from_jacobians(model, data);
+    &data.mass_matrix
+}
+
+/// The analytic partial derivatives `dM/dq_k` for every k, into `data.lag_dm[k]`.
+/// Needs `link_jacobians`.
+fn mass_matrix_derivatives(model: &Model, data: &mut Data) {
+    let n = model.dof();
+    let mut dm = std::mem::take(&mut data.lag_dm);
+    let mut djv = std::mem::take(&mut data.lag_djv);
+    let mut djw = std::mem::take(&mut data.lag_djw);
+    for d in dm.iter_mut() {
+        d.fill(0.0);
+    }
+    for i in 0..n {
+        let mass = model.link_inertial(i).mass;
+        let (jv, jw, iw) = (&data.lag_jv[i], &data.lag_jw[i], data.lag_iw[i]);
+        // joints supporting link i: the nonzero columns
+        let mut k_cur = Some(i);
+        while let Some(k) = k_cur {
+            let wk = joint_omega(model, data, k);
+            djv.fill(0.0);
+            djw.fill(0.0);
+            let mut j_cur = Some(i);
+            while let Some(j) = j_cur {
+                if data.ancestor[k * n + j] {
+                    set_col(&mut djv, j, &wk.cross(&col(jv, j)));
+                    set_col(&mut djw, j, &wk.cross(&col(jw, j)));
+                } else {
+                    set_col(&mut djv, j, &col(jw, j).cross(&col(jv, k)));
+                }
+                j_cur = model.joints()[j].parent;
+            }
+            let sk = skew(&wk);
+            let diw = sk * iw - iw * sk;
+            let m3 = Mat3::identity() * mass;
+            let out = &mut dm[k];
+            add_at_k_b(out, &djv, &m3, jv);
+            add_at_k_b(out, jv, &m3, &djv);
+            add_at_k_b(out, &djw, &iw, jw);
+            add_at_k_b(out, jw, &diw, jw);
+            add_at_k_b(out, jw, &iw, &djw);
+            k_cur = model.joints()[k].parent;
+        }
+    }
+    data.lag_dm = dm;
+    data.lag_djv = djv;
+    data.lag_djw = djw;
+}
+
+/// The partial derivatives `dM/dq_k` (n matrices of n x n), analytic.
+/// Returns `data`'s buffer (entry k is `dM/dq_k`); runs [`mass_matrix`] too.
+///
+/// # Panics
+/// If `q.len() != model.dof()`.
+pub fn mass_matrix_partials<'a>(model: &Model, data: &'a mut Data, q: &[f64]) -> &'a [DMat] {
+    link_jacobians(model, data, q);
+    mass_matrix_from_jacobians(model, data);
+    mass_matrix_derivatives(model, data);
+    &data.lag_dm
+}
+
+/// The Coriolis/centrifugal matrix `C(q, qd)` from the Christoffel symbols
+/// of the analytic `dM/dq`, so that `M_dot - 2 C` is skew-symmetric. Writes
+/// `data.coriolis` (and `data.mass_matrix`) and returns `data.coriolis`.
+///
+/// # Panics
+/// If a slice is not of length `model.dof()`.
+pub fn coriolis_matrix<'a>(model: &Model, data: &'a mut Data, q: &[f64], qd: &[f64]) -> &'a DMat {
+    let n = model.dof();
+    assert_eq!(qd.len(), n, "coriolis_matrix: qd has the wrong length");
+    mass_matrix_partials(model, data, q);
+    for i in 0..n {
+        for j in 0..n {
+            let mut c = 0.0;
+            for (k, qdk) in qd.iter().enumerate() {
+                c += 0.5
+                    * (data.lag_dm[k][(i, j)] + data.lag_dm[j][(i, k)] - data.lag_dm[i][(j, k)])
+                    * qdk;
+            }
+            data.coriolis[(i, j)] = c;
+        }
+    }
+    &data.coriolis
+}
+
+/// The gravity vector `g(q) = dV/dq = -sum_i m_i J_v,i^T g`, the joint forces
+/// that hold the robot still. Writes and returns `data.gravity`.
+///
+/// # Panics
+/// If `q.len() != model.dof()`.
+pub fn gravity_vector<'a>(model: &Model, data: &'a mut Data, q: &[f64]) -> &'a DVec {
+    link_jacobians(model, data, q);
+    gravity_from_jacobians(model, data);
+    &data.gravity
+}
+
+fn gravity_from_jacobians(model: &Model, data: &mut Data) {
+    let g = model.gravity();
+    for j in 0..model.dof() {
+        data.gravity[j] = -(0..model.dof())
+            .map(|i| model.link_inertial(i).mass * g.dot(&col(&data.lag_jv[i], j)))
+            .sum::<f64>();
+    }
+}
+
+/// Inverse dynamics the Euler–Lagrange way, `tau = M qdd + C qd + g +
+/// friction(qd)`. Writes `data.mass_matrix`, `data.coriolis`, `data.gravity`
+/// and returns `data.tau_lagrange`.
+///
+/// # Panics
+/// If a slice is not of length `model.dof()`.
+pub fn inverse_dynamics<'a>(
+    model: &Model,
+    data: &'a mut Data,
+    q: &[f64],
+    qd: &[f64],
+    qdd: &[f64],
+) -> &'a DVec {
+    let n = model.dof();
+    assert_eq!(
+        qdd.len(),
+        n,
+        "lagrange::inverse_dynamics: qdd has the wrong length"
+    );
+    coriolis_matrix(model, data, q, qd);
+    gravity_from_jacobians(model, data);
+    for i in 0..n {
+        let mut t = data.gravity[i] + model.joints()[i].drive.friction(qd[i]);
+        for j in 0..n {
+            t += data.mass_matrix[(i, j)] * qdd[j] + data.coriolis[(i, j)] * qd[j];
+        }
+        data.tau_lagrange[i] = t;
+    }
+    &data.tau_lagrange
+}

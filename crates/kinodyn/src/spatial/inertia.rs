@@ -1,0 +1,108 @@
+//! Rigid-body inertia about a frame's origin: mass, first moment and
+//! rotational inertia (the 10 inertial parameters), and its 6 x 6 spatial form.
+
+use crate::math::{Mat3, Vec3, skew};
+use crate::model::Inertial;
+use crate::spatial::Se3;
+
+/// A rigid body's inertia about the origin of the frame it is expressed in:
+/// mass `m`, first moment `h = m c` (c the centre of mass) and rotational
+/// inertia about the origin `i_o = I_c - m [c]x^2` (Featherstone, *Rigid Body
+/// Dynamics Algorithms*, sec. 2.13).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct RigidInertia {
+    /// Mass, kg.
+    pub mass: f64,
+    /// First moment of mass `m c`, kg m.
+    pub h: Vec3,
+    /// Rotational inertia about the frame's origin, kg m^2.
+    pub i_o: Mat3,
+}
+
+impl RigidInertia {
+    /// No mass.
+    pub fn zero() -> Self {
+        RigidInertia {
+            mass: 0.0,
+            h: Vec3::zeros(),
+            i_o: Mat3::zeros(),
+        }
+    }
+
+    /// From mass, centre of mass and inertia about the centre of mass.
+    pub fn from_inertial(b: &Inertial) -> Self {
+        let s = skew(&b.com);
+        RigidInertia {
+            mass: b.mass,
+            h: b.com * b.mass,
+            i_o: b.inertia - s * s * b.mass,
+        }
+    }
+
+    /// The same body expressed in frame `a`, given this frame's pose `t_a_b`
+    /// in `a`: `h' = R h + m p`, `i_o' = R i_o R^T - [Rh]x[p]x - [p]x[Rh]x - m [p]x^2`.
+    pub fn transformed(&self, t_a_b: &Se3) -> Self {
+        let r = &t_a_b.rotation;
+        let p = &t_a_b.translation;
+        let rh = r * self.h;
+        let sp = skew(p);
+        let srh = skew(&rh);
+        RigidInertia {
+            mass: self.mass,
+            h: rh + p * self.mass,
+            i_o: r * self.i_o * r.transpose() - srh * sp - sp * srh - sp * sp * self.mass,
+        }
+    }
+
+    /// Momentum `(angular about the origin, linear)` of the body moving with
+    /// angular velocity `w` and origin velocity `v`: `(i_o w + h x v, m v + w x h)`.
+    pub fn momentum(&self, w: &Vec3, v: &Vec3) -> (Vec3, Vec3) {
+        (
+            self.i_o * w + self.h.cross(v),
+            v * self.mass + w.cross(&self.h),
+        )
+    }
+
+    /// The 6 x 6 spatial inertia `[[i_o, [h]x], [[h]x^T, m 1]]` acting on `[w; v]`.
+    pub fn to_matrix6(&self) -> nalgebra::Matrix6<f64> {
+        let mut m = nalgebra::Matrix6::zeros();
+        let sh = skew(&self.h);
+        m.fixed_view_mut::<3, 3>(0, 0).copy_from(&self.i_o);
+        m.fixed_view_mut::<3, 3>(0, 3).copy_from(&sh);
+        m.fixed_view_mut::<3, 3>(3, 0).copy_from(&sh.transpose());
+        m.fixed_view_mut::<3, 3>(3, 3)
+            .copy_from(&(Mat3::identity() * self.mass));
+        m
+    }
+}
+
+impl std::ops::AddAssign for RigidInertia {
+    fn add_assign(&mut self, o: RigidInertia) {
+        self.mass += o.mass;
+        self.h += o.h;
+        self.i_o += o.i_o;
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::spatial::rotation_about;
+
+    #[test]
+    fn transform_matches_the_parallel_axis_theorem() {
+        let b = Inertial {
+            mass: 2.0,
+            com: Vec3::new(0.1, -0.2, 0.3),
+            inertia: Mat3::new(0.3, 0.01, 0.02, 0.01, 0.2, -0.03, 0.02, -0.03, 0.25),
+        };
+        let t = Se3::new(
+            rotation_about(&Vec3::new(1.0, 2.0, -1.0).normalize(), 0.7),
+            Vec3::new(0.5, 0.1, -0.4),
+        );
+        let direct = RigidInertia::from_inertial(&b.transformed(&t));
+        let moved = RigidInertia::from_inertial(&b).transformed(&t);
+        assert!((direct.h - moved.h).norm() < 1e-15);
+        assert!((direct.i_o - moved.i_o).abs().max() < 1e-15);
+    }
+}
