@@ -55,6 +55,14 @@ pub enum Command {
         "or x,y,z,qw,qx,qy,qz (tool pose in the base frame). Exit status: 0 solved, 1 no solution (out of reach, ",
         "outside the limits, or not converged), 2 invalid input."))]
     Ik(IkArgs),
+    /// Inverse dynamics at one state, by Newton-Euler (RNEA) and by Euler-Lagrange, with M(q), C(q, qd), g(q) and the energies.
+    #[command(after_help = concat!(
+        "Examples:\n  kinodyn dynamics --q 800mm,0,90deg,100mm\n",
+        "  kinodyn dynamics --q 800mm,30deg,90deg,100mm --qd 0.5m/s,90deg/s,0,0 --qdd 1m/s^2,0,2rad/s^2,0 --json\n\n",
+        "--q, --qd, --qdd take one value per joint with units (m, m/s, m/s^2 for prismatic joints; rad or deg, ",
+        "rad/s or deg/s, rad/s^2 or deg/s^2 for revolute ones); --qd and --qdd default to zero. g(q) is the force that ",
+        "holds the robot still. Results are SI: N for prismatic joints, N m for revolute ones."))]
+    Dynamics(DynamicsArgs),
 }
 
 /// `--robot`, shared by the commands that take a model.
@@ -148,6 +156,26 @@ pub struct JacobianArgs {
     /// Singularity tolerance: singular when sigma_min <= tol * max(1, sigma_max).
     #[arg(long, default_value_t = 1e-9)]
     pub tolerance: f64,
+    #[command(flatten)]
+    pub out: OutputArgs,
+}
+
+/// Arguments of `kinodyn dynamics`.
+#[derive(Debug, Args)]
+pub struct DynamicsArgs {
+    #[command(flatten)]
+    pub robot: RobotArg,
+    #[command(flatten)]
+    pub joints: JointArgs,
+    /// Joint velocities, one per joint (default zero), e.g. `0.5m/s,90deg/s,0,0`.
+    #[arg(long, value_name = "QD", allow_hyphen_values = true)]
+    pub qd: Option<String>,
+    /// Joint accelerations, one per joint (default zero), e.g. `1m/s^2,0,2rad/s^2,0`.
+    #[arg(long, value_name = "QDD", allow_hyphen_values = true)]
+    pub qdd: Option<String>,
+    /// Wrench the environment exerts on the tool, `fx,fy,fz,mx,my,mz` in N and N m, base axes, moment about the tool point.
+    #[arg(long, value_name = "W", allow_hyphen_values = true)]
+    pub wrench: Option<String>,
     #[command(flatten)]
     pub out: OutputArgs,
 }

@@ -342,3 +342,58 @@ fn model_file_errors_name_the_file_line_and_key() {
     );
     assert!(err.contains("bad2.toml"), "{err}");
 }
+
+#[test]
+fn dynamics_json_has_both_methods_and_the_static_force() {
+    let v = json(&["dynamics", "--q", "800mm,0,90deg,100mm", "--json"]);
+    for key in [
+        "tau_rnea",
+        "tau_lagrange",
+        "M",
+        "C",
+        "g",
+        "kinetic_energy",
+        "potential_energy",
+    ] {
+        assert!(!v[key].is_null(), "missing {key}");
+    }
+    assert!((v["tau_rnea"][3].as_f64().unwrap() + 1.4715).abs() < 1e-12);
+    assert!((v["tau_lagrange"][3].as_f64().unwrap() + 1.4715).abs() < 1e-12);
+    assert_eq!(v["kinetic_energy"].as_f64().unwrap(), 0.0);
+    let v = json(&[
+        "dynamics",
+        "--q",
+        "800mm,30deg,90deg,100mm",
+        "--qd",
+        "0.5m/s,90deg/s,0,0",
+        "--qdd",
+        "1m/s^2,0,2rad/s^2,0",
+        "--json",
+    ]);
+    let a: Vec<f64> = v["tau_rnea"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|x| x.as_f64().unwrap())
+        .collect();
+    let b: Vec<f64> = v["tau_lagrange"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|x| x.as_f64().unwrap())
+        .collect();
+    for (x, y) in a.iter().zip(&b) {
+        assert!((x - y).abs() < 1e-9 * x.abs().max(1.0), "{a:?} vs {b:?}");
+    }
+    assert!(v["kinetic_energy"].as_f64().unwrap() > 0.0);
+    fails(
+        &["dynamics", "--q", "0,0,0,0", "--qd", "1m,0,0,0"],
+        2,
+        "joint 1 (b1)",
+    );
+    fails(
+        &["dynamics", "--q", "0,0,0,0", "--wrench", "1,2,3"],
+        2,
+        "--wrench",
+    );
+}

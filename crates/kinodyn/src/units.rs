@@ -48,6 +48,8 @@ pub enum Dimension {
     Time,
     /// A pure number (no unit accepted).
     Dimensionless,
+    /// rad/s^2.
+    AngularAcceleration,
 }
 
 impl Dimension {
@@ -65,6 +67,7 @@ impl Dimension {
             Dimension::Torque => "a torque",
             Dimension::Time => "a time",
             Dimension::Dimensionless => "a plain number",
+            Dimension::AngularAcceleration => "an angular acceleration",
         }
     }
 
@@ -82,6 +85,7 @@ impl Dimension {
             Dimension::Torque => "N m",
             Dimension::Time => "s",
             Dimension::Dimensionless => "",
+            Dimension::AngularAcceleration => "rad/s^2",
         }
     }
 
@@ -161,6 +165,13 @@ const UNITS: &[UnitDef] = &[
     u("rad/s", &["rad/s"], D::AngularVelocity, Pow10(0)),
     u("deg/s", &["deg/s", "°/s"], D::AngularVelocity, Degrees),
     u("rpm", &["rpm"], D::AngularVelocity, Rpm),
+    u("rad/s^2", &["rad/s2"], D::AngularAcceleration, Pow10(0)),
+    u(
+        "deg/s^2",
+        &["deg/s2", "°/s2"],
+        D::AngularAcceleration,
+        Degrees,
+    ),
     u("N", &["N"], D::Force, Pow10(0)),
     u("kN", &["kN"], D::Force, Pow10(3)),
     u("N m", &["Nm"], D::Torque, Pow10(0)),
@@ -405,6 +416,7 @@ fn example(dim: Dimension) -> &'static str {
         Dimension::Torque => "2 N m",
         Dimension::Time => "1.5 s",
         Dimension::Dimensionless => "0.5",
+        Dimension::AngularAcceleration => "90 deg/s^2",
     }
 }
 

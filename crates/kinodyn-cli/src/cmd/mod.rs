@@ -1,5 +1,6 @@
 //! One file per subcommand: resolve arguments, call the library, hand the result to `output`.
 
+mod dynamics;
 mod fk;
 mod ik;
 mod jacobian;
@@ -17,6 +18,7 @@ pub fn run(cli: Cli) -> anyhow::Result<()> {
         Command::Fk(a) => fk::run(&a),
         Command::Jacobian(a) => jacobian::run(&a),
         Command::Ik(a) => ik::run(&a),
+        Command::Dynamics(a) => dynamics::run(&a),
     }
 }
 

@@ -7,7 +7,10 @@ pub mod model_file;
 pub mod values;
 
 pub use model_file::{model_to_toml, parse_model_str, read_model_file, write_model_file};
-pub use values::{joint_dimension, parse_joint_vector, parse_pose, parse_task_target, parse_vec3};
+pub use values::{
+    JointQuantity, joint_dimension, parse_joint_values, parse_joint_vector, parse_pose,
+    parse_task_target, parse_vec3,
+};
 
 use crate::error::{Error, Result};
 use crate::model::Model;

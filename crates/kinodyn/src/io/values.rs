@@ -46,6 +46,53 @@ pub fn joint_dimension(kind: JointKind) -> Dimension {
     }
 }
 
+/// Which joint-space quantity a list of values is.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum JointQuantity {
+    /// Positions: m or rad.
+    Position,
+    /// Velocities: m/s or rad/s.
+    Velocity,
+    /// Accelerations: m/s^2 or rad/s^2.
+    Acceleration,
+    /// Forces or torques: N or N m.
+    Effort,
+}
+
+impl JointQuantity {
+    /// The dimension of this quantity for a joint of `kind`.
+    pub fn dimension(self, kind: JointKind) -> Dimension {
+        use JointKind::{Prismatic, Revolute};
+        match (self, kind) {
+            (JointQuantity::Position, k) => joint_dimension(k),
+            (JointQuantity::Velocity, Revolute) => Dimension::AngularVelocity,
+            (JointQuantity::Velocity, Prismatic) => Dimension::LinearVelocity,
+            (JointQuantity::Acceleration, Revolute) => Dimension::AngularAcceleration,
+            (JointQuantity::Acceleration, Prismatic) => Dimension::Acceleration,
+            (JointQuantity::Effort, Revolute) => Dimension::Torque,
+            (JointQuantity::Effort, Prismatic) => Dimension::Force,
+        }
+    }
+}
+
+/// Parses one value per joint of the given quantity (e.g. velocities
+/// `"0.5m/s,90deg/s,0,0"`, accelerations `"1m/s^2,2rad/s^2,0,0"`, efforts
+/// `"10N,2Nm,0,0"`); bare numbers are SI. Errors as [`parse_joint_vector`].
+pub fn parse_joint_values(input: &str, model: &Model, quantity: JointQuantity) -> Result<DVec> {
+    let parts = items(input);
+    model.check_len(parts.len())?;
+    let mut q = DVec::zeros(parts.len());
+    for (i, (text, joint)) in parts.iter().zip(model.joints()).enumerate() {
+        q[i] = value(
+            text,
+            quantity.dimension(joint.kind),
+            input,
+            &format!("joint {} ({})", i + 1, joint.name),
+        )?;
+    }
+    Ok(q)
+}
+
 /// Parses a joint vector: comma-separated values, one per joint, each a
 /// length (prismatic) or an angle (revolute); bare numbers are SI.
 ///
@@ -59,18 +106,7 @@ pub fn joint_dimension(kind: JointKind) -> Dimension {
 /// [`Error::Quantity`] naming the joint for a bad value
 /// (`joint 3 (theta3): "800 mm" is a length, but an angle is expected`).
 pub fn parse_joint_vector(input: &str, model: &Model) -> Result<DVec> {
-    let parts = items(input);
-    model.check_len(parts.len())?;
-    let mut q = DVec::zeros(parts.len());
-    for (i, (text, joint)) in parts.iter().zip(model.joints()).enumerate() {
-        q[i] = value(
-            text,
-            joint_dimension(joint.kind),
-            input,
-            &format!("joint {} ({})", i + 1, joint.name),
-        )?;
-    }
-    Ok(q)
+    parse_joint_values(input, model, JointQuantity::Position)
 }
 
 /// Parses a task-space target `"x=400mm,y=-157.7mm,z=1050mm,phi=90deg"` into
