@@ -3,7 +3,7 @@
 use super::fk::{header, joint_list};
 use super::load_robot;
 use crate::cli::DynamicsArgs;
-use crate::output::{Display, Table, json_matrix, matrix_table, print, print_json, sci};
+use crate::output::{Display, Table, json_matrix, matrix_table, num, print, print_json, sci};
 use anyhow::Context;
 use kinodyn::dynamics::{
     check_mass, crba, kinetic_energy, lagrange, potential_energy, rnea, rnea_with_wrench,
@@ -110,10 +110,10 @@ pub fn run(args: &DynamicsArgs) -> anyhow::Result<()> {
                 "N"
             }
             .to_string(),
-            format!("{:.9}", tau_rnea[i]),
-            format!("{:.9}", tau_lagrange[i]),
+            num(tau_rnea[i], 9),
+            num(tau_lagrange[i], 9),
             sci(diff[i]),
-            format!("{:.9}", g[i]),
+            num(g[i], 9),
         ]);
     }
     s += &t.render();
