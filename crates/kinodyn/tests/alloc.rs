@@ -1,0 +1,125 @@
+//! Hot kernels do not allocate: a counting global allocator over one call of
+//! each after `Data::new` (its own test binary, since the allocator is global).
+#![allow(clippy::unwrap_used, clippy::expect_used)]
+// The counting allocator is the only unsafe code in the project (a test).
+#![allow(unsafe_code)]
+
+use kinodyn::dynamics::{
+    aba, crba, forward_dynamics_cholesky, gravity_torques, kinetic_energy, lagrange,
+    potential_energy, rnea,
+};
+use kinodyn::kinematics::{fk, task_jacobian, tool_jacobian};
+use kinodyn::{Data, ReferenceFrame};
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+struct Counting;
+
+static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
+
+// SAFETY: forwards to the system allocator and only counts.
+unsafe impl GlobalAlloc for Counting {
+    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
+        ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
+        // SAFETY: same contract as the caller's.
+        unsafe { System.alloc(layout) }
+    }
+    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
+        // SAFETY: same contract as the caller's.
+        unsafe { System.dealloc(ptr, layout) }
+    }
+}
+
+#[global_allocator]
+static GLOBAL: Counting = Counting;
+
+fn count(f: impl FnOnce()) -> usize {
+    let before = ALLOCATIONS.load(Ordering::SeqCst);
+    f();
+    ALLOCATIONS.load(Ordering::SeqCst) - before
+}
+
+#[test]
+fn kernels_do_not_allocate() {
+    let model = kinodyn::model::library::scara();
+    let mut d = Data::new(&model);
+    let q = [0.3, 0.4, -0.2, 0.05];
+    let qd = [0.1, -0.5, 0.2, 0.3];
+    let qdd = [0.2, 1.5, -0.3, 0.1];
+    let tau = [1.0, 0.5, -0.2, -1.0];
+    let kernels: Vec<(&str, Box<dyn Fn(&mut Data)>)> = vec![
+        (
+            "fk",
+            Box::new(|d| {
+                fk(&model, d, &q);
+            }),
+        ),
+        (
+            "tool_jacobian",
+            Box::new(|d| {
+                tool_jacobian(&model, d, &q, ReferenceFrame::World);
+            }),
+        ),
+        (
+            "task_jacobian",
+            Box::new(|d| {
+                task_jacobian(&model, d, &q).unwrap();
+            }),
+        ),
+        (
+            "rnea",
+            Box::new(|d| {
+                rnea(&model, d, &q, &qd, &qdd);
+            }),
+        ),
+        (
+            "gravity_torques",
+            Box::new(|d| {
+                gravity_torques(&model, d, &q);
+            }),
+        ),
+        (
+            "crba",
+            Box::new(|d| {
+                crba(&model, d, &q);
+            }),
+        ),
+        (
+            "aba",
+            Box::new(|d| {
+                aba(&model, d, &q, &qd, &tau);
+            }),
+        ),
+        (
+            "forward_dynamics_cholesky",
+            Box::new(|d| {
+                forward_dynamics_cholesky(&model, d, &q, &qd, &tau);
+            }),
+        ),
+        (
+            "lagrange::inverse_dynamics",
+            Box::new(|d| {
+                lagrange::inverse_dynamics(&model, d, &q, &qd, &qdd);
+            }),
+        ),
+        (
+            "kinetic_energy",
+            Box::new(|d| {
+                kinetic_energy(&model, d, &q, &qd);
+            }),
+        ),
+        (
+            "potential_energy",
+            Box::new(|d| {
+                potential_energy(&model, d, &q);
+            }),
+        ),
+    ];
+    // the counter sees allocations (so a zero below means something)
+    assert!(count(|| drop(std::hint::black_box(vec![1u8; 16]))) >= 1);
+    for (name, k) in &kernels {
+        k(&mut d); // warm-up
+        let n = count(|| k(&mut d));
+        assert_eq!(n, 0, "{name} allocated {n} times");
+    }
+}
