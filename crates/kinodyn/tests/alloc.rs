@@ -33,6 +33,9 @@ unsafe impl GlobalAlloc for Counting {
 #[global_allocator]
 static GLOBAL: Counting = Counting;
 
+/// A named kernel run against one `Data`.
+type Kernel<'a> = (&'static str, Box<dyn Fn(&mut Data) + 'a>);
+
 fn count(f: impl FnOnce()) -> usize {
     let before = ALLOCATIONS.load(Ordering::SeqCst);
     f();
@@ -47,7 +50,7 @@ fn kernels_do_not_allocate() {
     let qd = [0.1, -0.5, 0.2, 0.3];
     let qdd = [0.2, 1.5, -0.3, 0.1];
     let tau = [1.0, 0.5, -0.2, -1.0];
-    let kernels: Vec<(&str, Box<dyn Fn(&mut Data)>)> = vec![
+    let kernels: Vec<Kernel> = vec![
         (
             "fk",
             Box::new(|d| {
