@@ -1,0 +1,93 @@
+//! Min/max decimation: fewer points, same picture.
+//!
+//! A series of 100001 samples drawn into a plot 1400 pixels wide puts about
+//! 70 samples on every pixel column. Drawing only the smallest and the
+//! largest of each column (in their original order) paints the same pixels,
+//! because the line through all samples of a column covers exactly the
+//! interval between its extremes. Peaks survive; the cost of drawing and the
+//! size of an SVG drop by a factor of ~35.
+
+/// Reduce a series to at most about `2 * buckets + 2` points, keeping in each of
+/// `buckets` equal-width x intervals the point with the smallest and the one
+/// with the largest y, in their original order, plus the first and the last point.
+///
+/// Points whose x or y is not finite are skipped. If `x` is not
+/// non-decreasing (a parametric curve, not a time series), or there are no
+/// more finite points than the result would have, all finite points are
+/// returned unchanged. Only the first `min(x.len(), y.len())` entries are read.
+///
+/// ```
+/// let x: Vec<f64> = (0..10_001).map(|i| i as f64 * 1e-4).collect();
+/// let y: Vec<f64> = x.iter().map(|t| (40.0 * t).sin()).collect();
+/// let d = kinodyn_viz::decimate_min_max(&x, &y, 100);
+/// assert!(d.len() <= 202);
+/// let max = d.iter().map(|p| p.1).fold(f64::MIN, f64::max);
+/// let true_max = y.iter().copied().fold(f64::MIN, f64::max);
+/// assert_eq!(max, true_max);
+/// ```
+pub fn decimate_min_max(x: &[f64], y: &[f64], buckets: usize) -> Vec<(f64, f64)> {
+    let n = x.len().min(y.len());
+    let finite = |i: usize| x[i].is_finite() && y[i].is_finite();
+
+    let mut count = 0usize;
+    let mut first = None;
+    let mut last = 0usize;
+    let mut sorted = true;
+    let mut prev = f64::NEG_INFINITY;
+    for i in (0..n).filter(|&i| finite(i)) {
+        count += 1;
+        if x[i] < prev {
+            sorted = false;
+        }
+        prev = x[i];
+        first.get_or_insert(i);
+        last = i;
+    }
+    let Some(first) = first else {
+        return Vec::new();
+    };
+    if buckets == 0 || !sorted || count <= 2 * buckets + 2 {
+        return (0..n).filter(|&i| finite(i)).map(|i| (x[i], y[i])).collect();
+    }
+
+    let x0 = x[first];
+    let span = x[last] - x0;
+    let scale = if span > 0.0 { buckets as f64 / span } else { 0.0 };
+    let bucket_of = |xi: f64| (((xi - x0) * scale) as usize).min(buckets - 1);
+
+    let mut out = Vec::with_capacity(2 * buckets + 2);
+    let mut emitted: Option<usize> = None;
+    let mut push = |i: usize, out: &mut Vec<(f64, f64)>| {
+        if emitted != Some(i) {
+            out.push((x[i], y[i]));
+            emitted = Some(i);
+        }
+    };
+    push(first, &mut out);
+
+    let mut current = bucket_of(x0);
+    let (mut imin, mut imax) = (first, first);
+    for i in (first..=last).filter(|&i| finite(i)) {
+        let b = bucket_of(x[i]);
+        if b != current {
+            let (a, c) = if imin <= imax { (imin, imax) } else { (imax, imin) };
+            push(a, &mut out);
+            push(c, &mut out);
+            current = b;
+            imin = i;
+            imax = i;
+        } else {
+            if y[i] < y[imin] {
+                imin = i;
+            }
+            if y[i] > y[imax] {
+                imax = i;
+            }
+        }
+    }
+    let (a, c) = if imin <= imax { (imin, imax) } else { (imax, imin) };
+    push(a, &mut out);
+    push(c, &mut out);
+    push(last, &mut out);
+    out
+}

@@ -1,0 +1,31 @@
+//! Plots of kinodyn results: figures as grids of panels, written as PNG and SVG.
+//!
+//! The API is data-oriented: a [`Figure`] holds [`Panel`]s, a panel holds
+//! [`Series`] of plain `f64` columns (borrowed or owned), so the case study,
+//! the CLI and tests hand over their columns without conversion. Drawing uses
+//! plotters with the DejaVu Sans font compiled in (no system fonts needed),
+//! the Okabe–Ito colour-blind-safe [`PALETTE`], and min/max decimation
+//! ([`decimate_min_max`]) so 100001-sample series draw fast and look the same.
+//!
+//! ```no_run
+//! use kinodyn_viz::{Figure, Panel, Series, SeriesStyle, write_both, DEFAULT_WIDTH, DEFAULT_HEIGHT};
+//! let t: Vec<f64> = (0..=1000).map(|i| i as f64 / 1000.0).collect();
+//! let tau: Vec<f64> = t.iter().map(|t| (6.0 * t).sin()).collect();
+//! let panel = Panel::new("Joint 2", "tau2 [N m]", vec![Series::new("RNEA", &t, &tau, SeriesStyle::solid(0))]);
+//! let fig = Figure::new("Joint torques", "t [s]", vec![panel], 1);
+//! write_both(&fig, std::path::Path::new("torques"), DEFAULT_WIDTH, DEFAULT_HEIGHT)?;
+//! # Ok::<(), kinodyn_viz::VizError>(())
+//! ```
+
+mod comparison;
+mod decimate;
+mod error;
+mod figure;
+mod render;
+mod write;
+
+pub use comparison::{Compared, ZERO_DIFFERENCE_HALF_RANGE, comparison_figure};
+pub use decimate::decimate_min_max;
+pub use error::VizError;
+pub use figure::{Figure, PALETTE, Panel, Series, SeriesStyle, TickFormat};
+pub use write::{DEFAULT_HEIGHT, DEFAULT_WIDTH, render_png, render_svg, write_both, write_png, write_svg};

@@ -1,0 +1,521 @@
+//! Drawing a checked figure onto any plotters backend.
+
+use std::sync::OnceLock;
+
+use plotters::coord::Shift;
+use plotters::coord::ranged1d::{DefaultFormatting, KeyPointHint, Ranged};
+use plotters::element::{Circle, DashedPathElement, PathElement, Rectangle, Text};
+use plotters::prelude::{
+    ChartBuilder, DashedLineSeries, DrawingArea, DrawingAreaErrorKind, DrawingBackend, IntoFont, LineSeries,
+    SeriesLabelPosition,
+};
+use plotters::style::{Color, FontStyle, RGBColor, ShapeStyle, TextStyle, BLACK, WHITE};
+
+use crate::decimate::decimate_min_max;
+use crate::error::VizError;
+use crate::figure::{Figure, Panel, TickFormat, PALETTE};
+
+/// The font family every text uses; registered once with the DejaVu Sans bytes.
+const FAMILY: &str = "sans-serif";
+
+/// Most decimation buckets per series (each keeps up to two points).
+const MAX_BUCKETS: usize = 2000;
+
+/// Smallest panel that is still drawn readably.
+pub(crate) const MIN_PANEL: (u32, u32) = (160, 90);
+
+impl Prepared {
+    /// The image size this figure was prepared for.
+    pub(crate) fn size(&self) -> (u32, u32) {
+        (self.width, self.height)
+    }
+}
+
+/// Register DejaVu Sans (regular and bold) as `sans-serif`, once per process.
+pub(crate) fn ensure_fonts() -> Result<(), VizError> {
+    static REGISTERED: OnceLock<bool> = OnceLock::new();
+    let ok = *REGISTERED.get_or_init(|| {
+        plotters::style::register_font(FAMILY, FontStyle::Normal, dejavu::sans::regular()).is_ok()
+            && plotters::style::register_font(FAMILY, FontStyle::Bold, dejavu::sans::bold()).is_ok()
+    });
+    if ok { Ok(()) } else { Err(VizError::Font) }
+}
+
+/// A figure checked against an image size, with ranges found and series decimated.
+pub(crate) struct Prepared {
+    width: u32,
+    height: u32,
+    x_range: (f64, f64),
+    panels: Vec<PreparedPanel>,
+    sizes: Sizes,
+}
+
+struct PreparedPanel {
+    y_range: (f64, f64),
+    /// Decimated finite points of each series, in the panel's order.
+    points: Vec<Vec<(f64, f64)>>,
+}
+
+/// Font sizes and areas in pixels, chosen from the image and grid size.
+#[derive(Clone, Copy)]
+struct Sizes {
+    tick: f64,
+    label: f64,
+    panel_title: f64,
+    figure_title: f64,
+    /// Line width scale (1.0 at 1600 x 1200).
+    line_scale: f64,
+    y_area: u32,
+    margin: u32,
+}
+
+/// Check a figure, find its ranges and decimate its series for an image of `width` x `height`.
+pub(crate) fn prepare(fig: &Figure, width: u32, height: u32) -> Result<Prepared, VizError> {
+    if fig.panels.is_empty() {
+        return Err(VizError::NoPanels { figure: fig.title.clone() });
+    }
+    if fig.columns == 0 {
+        return Err(VizError::NoColumns { figure: fig.title.clone() });
+    }
+    let columns = fig.columns.min(fig.panels.len());
+    let rows = fig.panels.len().div_ceil(columns);
+    let too_small = || VizError::ImageTooSmall {
+        width,
+        height,
+        min_panel_width: MIN_PANEL.0,
+        min_panel_height: MIN_PANEL.1,
+    };
+    let cell_w = width / u32::try_from(columns).map_err(|_| too_small())?;
+    let cell_h = height / u32::try_from(rows).map_err(|_| too_small())?;
+    if cell_w < MIN_PANEL.0 || cell_h < MIN_PANEL.1 {
+        return Err(too_small());
+    }
+
+    // Check every series and find the shared x range.
+    let mut x_lo = f64::INFINITY;
+    let mut x_hi = f64::NEG_INFINITY;
+    for panel in &fig.panels {
+        if let Some((min, max)) = panel.y_range
+            && !(min.is_finite() && max.is_finite() && min < max)
+        {
+            return Err(VizError::BadRange { panel: panel.title.clone(), min, max });
+        }
+        for s in &panel.series {
+            if s.x.len() != s.y.len() {
+                return Err(VizError::LengthMismatch {
+                    panel: panel.title.clone(),
+                    series: s.label.clone(),
+                    x_len: s.x.len(),
+                    y_len: s.y.len(),
+                });
+            }
+            let mut any = false;
+            for (&x, &y) in s.x.iter().zip(s.y.iter()) {
+                if x.is_finite() && y.is_finite() {
+                    any = true;
+                    x_lo = x_lo.min(x);
+                    x_hi = x_hi.max(x);
+                }
+            }
+            if !any {
+                return Err(VizError::NoFiniteData {
+                    panel: panel.title.clone(),
+                    series: s.label.clone(),
+                    len: s.x.len(),
+                });
+            }
+        }
+    }
+    let x_range = if x_lo.is_finite() { widen_if_flat(x_lo, x_hi) } else { (0.0, 1.0) };
+
+    let sizes = choose_sizes(fig, width, height, columns);
+    let plot_w = cell_w.saturating_sub(sizes.y_area + 2 * sizes.margin).max(1) as usize;
+    let buckets = plot_w.min(MAX_BUCKETS);
+
+    let panels = fig
+        .panels
+        .iter()
+        .map(|panel| {
+            let points: Vec<Vec<(f64, f64)>> =
+                panel.series.iter().map(|s| decimate_min_max(&s.x, &s.y, buckets)).collect();
+            let y_range = match panel.y_range {
+                Some(r) => r,
+                None => {
+                    let (lo, hi) = points
+                        .iter()
+                        .flatten()
+                        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), p| (lo.min(p.1), hi.max(p.1)));
+                    if lo.is_finite() {
+                        let (lo, hi) = widen_if_flat(lo, hi);
+                        let pad = 0.06 * (hi - lo);
+                        (lo - pad, hi + pad)
+                    } else {
+                        (-1.0, 1.0)
+                    }
+                }
+            };
+            PreparedPanel { y_range, points }
+        })
+        .collect();
+    Ok(Prepared { width, height, x_range, panels, sizes })
+}
+
+/// A range of zero width becomes c ± 5 % of |c| (± 1 around zero).
+fn widen_if_flat(lo: f64, hi: f64) -> (f64, f64) {
+    if hi > lo {
+        return (lo, hi);
+    }
+    let half = if lo == 0.0 { 1.0 } else { 0.05 * lo.abs() };
+    (lo - half, hi + half)
+}
+
+fn choose_sizes(fig: &Figure, width: u32, height: u32, columns: usize) -> Sizes {
+    let (w, h) = (f64::from(width), f64::from(height));
+    let weights: f64 = row_weights(fig, columns).iter().sum::<f64>().max(0.1);
+    let cell_w = w / columns as f64;
+    let unit_row_h = h * 0.94 / weights;
+    let tick = (cell_w / 34.0).min(unit_row_h / 12.0).min(w.min(h) / 52.0).clamp(9.0, 40.0);
+    let widest_tick = if fig.panels.iter().any(|p| p.y_ticks == TickFormat::Scientific) { 8.5 } else { 6.5 };
+    let label = tick * 1.08;
+    let y_area = (widest_tick * 0.62 * tick + 1.9 * label) as u32;
+    Sizes {
+        tick,
+        label,
+        panel_title: tick * 1.12,
+        figure_title: tick * 1.45,
+        line_scale: (w / 1600.0).min(h / 1200.0).clamp(0.4, 4.0),
+        y_area,
+        margin: (tick * 0.9) as u32,
+    }
+}
+
+fn row_weights(fig: &Figure, columns: usize) -> Vec<f64> {
+    fig.panels
+        .chunks(columns.max(1))
+        .map(|row| {
+            row.iter()
+                .filter(|p| !p.is_blank())
+                .map(|p| if p.relative_height.is_finite() { p.relative_height.clamp(0.1, 10.0) } else { 1.0 })
+                .fold(0.0_f64, f64::max)
+                .max(0.1)
+        })
+        .collect()
+}
+
+fn draw_err<E: std::error::Error + Send + Sync>(e: DrawingAreaErrorKind<E>) -> VizError {
+    VizError::Draw(e.to_string())
+}
+
+fn color(index: usize) -> RGBColor {
+    let (r, g, b) = PALETTE[index % PALETTE.len()];
+    RGBColor(r, g, b)
+}
+
+fn font(size: f64) -> TextStyle<'static> {
+    (FAMILY, size).into_font().color(&BLACK)
+}
+
+fn bold(size: f64) -> TextStyle<'static> {
+    (FAMILY, size, FontStyle::Bold).into_font().color(&BLACK)
+}
+
+/// Draw a prepared figure onto `root` (the whole image).
+pub(crate) fn draw<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    fig: &Figure,
+    prep: &Prepared,
+) -> Result<(), VizError> {
+    ensure_fonts()?;
+    root.fill(&WHITE).map_err(draw_err)?;
+    let sizes = prep.sizes;
+    let body = if fig.title.is_empty() {
+        root.clone()
+    } else {
+        root.titled(&fig.title, bold(sizes.figure_title)).map_err(draw_err)?
+    };
+
+    let columns = fig.columns.min(fig.panels.len()).max(1);
+    let weights = row_weights(fig, columns);
+    let total: f64 = weights.iter().sum();
+    let (body_w, body_h) = body.dim_in_pixel();
+    let mut y_breaks = Vec::new();
+    let mut acc = 0.0;
+    for w in &weights[..weights.len().saturating_sub(1)] {
+        acc += w;
+        y_breaks.push((acc / total * f64::from(body_h)).round() as i32);
+    }
+    let x_breaks: Vec<i32> =
+        (1..columns).map(|c| (c as f64 / columns as f64 * f64::from(body_w)).round() as i32).collect();
+    let cells = body.split_by_breakpoints(x_breaks, y_breaks);
+
+    let rows = weights.len();
+    for (i, (panel, cell)) in fig.panels.iter().zip(cells.iter()).enumerate() {
+        if panel.is_blank() {
+            continue;
+        }
+        // The x label goes under the lowest non-blank panel of each column.
+        let below_is_empty = fig.panels.iter().skip(i + columns).step_by(columns).all(Panel::is_blank);
+        let bottom = i / columns + 1 == rows || below_is_empty;
+        let x_label = if bottom { fig.x_label.as_str() } else { "" };
+        draw_panel(cell, panel, &prep.panels[i], prep.x_range, x_label, sizes)?;
+    }
+    Ok(())
+}
+
+fn draw_panel<DB: DrawingBackend>(
+    cell: &DrawingArea<DB, Shift>,
+    panel: &Panel,
+    prep: &PreparedPanel,
+    x_range: (f64, f64),
+    x_label: &str,
+    sizes: Sizes,
+) -> Result<(), VizError> {
+    let x_area = (sizes.tick * 1.7 + if x_label.is_empty() { 0.0 } else { sizes.label * 1.5 }) as u32;
+    let (y0, y1) = prep.y_range;
+    let mut builder = ChartBuilder::on(cell);
+    builder
+        .margin_top((sizes.margin / 2).max(2))
+        .margin_bottom((sizes.margin / 2).max(2))
+        .margin_left(sizes.margin / 2)
+        .margin_right(sizes.margin * 2)
+        .x_label_area_size(x_area)
+        .y_label_area_size(sizes.y_area);
+    if !panel.title.is_empty() {
+        builder.caption(&panel.title, bold(sizes.panel_title));
+    }
+    let (x_ticks, x_step) = ticks(x_range, 8);
+    let (y_ticks, y_step) = ticks(prep.y_range, 6);
+    let mut chart = builder
+        .build_cartesian_2d(
+            Axis { lo: x_range.0, hi: x_range.1, ticks: x_ticks },
+            Axis { lo: y0, hi: y1, ticks: y_ticks },
+        )
+        .map_err(draw_err)?;
+
+    let x_fmt = tick_formatter(x_range, x_step, TickFormat::Auto);
+    let y_fmt = tick_formatter(prep.y_range, y_step, panel.y_ticks);
+    let grid = RGBColor(215, 215, 215);
+    chart
+        .configure_mesh()
+        .x_label_formatter(&x_fmt)
+        .y_label_formatter(&y_fmt)
+        .x_desc(x_label)
+        .y_desc(panel.y_label.as_str())
+        .label_style(font(sizes.tick))
+        .axis_desc_style(font(sizes.label))
+        .bold_line_style(grid.stroke_width(1))
+        .max_light_lines(0)
+        .axis_style(RGBColor(90, 90, 90).stroke_width(1))
+        .draw()
+        .map_err(draw_err)?;
+
+    let labelled = panel.series.iter().filter(|s| !s.label.is_empty()).count();
+    let legend = labelled > 1;
+    for (s, pts) in panel.series.iter().zip(&prep.points) {
+        let c = color(s.style.color);
+        let stroke = ((s.style.width * sizes.line_scale).round() as u32).max(1);
+        let style = ShapeStyle { color: c.to_rgba(), filled: false, stroke_width: stroke };
+        let dash = (stroke * 5).max(8) as i32;
+        let gap = (stroke * 3).max(5) as i32;
+        if pts.len() == 1 {
+            let r = (stroke * 2 + 2) as i32;
+            chart
+                .draw_series(pts.iter().map(|&p| Circle::new(p, r, c.filled())))
+                .map_err(draw_err)?;
+            continue;
+        }
+        let anno = if s.style.dashed {
+            chart
+                .draw_series(DashedLineSeries::new(pts.iter().copied(), dash, gap, style))
+                .map_err(draw_err)?
+        } else {
+            chart.draw_series(LineSeries::new(pts.iter().copied(), style)).map_err(draw_err)?
+        };
+        if legend && !s.label.is_empty() {
+            let len = (sizes.tick * 2.4) as i32;
+            if s.style.dashed {
+                let (d, g) = (len / 3, len / 6);
+                anno.label(s.label.as_str())
+                    .legend(move |(x, y)| DashedPathElement::new(vec![(x, y), (x + len, y)], d, g, style));
+            } else {
+                anno.label(s.label.as_str()).legend(move |(x, y)| PathElement::new(vec![(x, y), (x + len, y)], style));
+            }
+        }
+    }
+
+    let plot = chart.plotting_area().strip_coord_spec();
+    let (pw, ph) = plot.dim_in_pixel();
+    let note_font = font(sizes.tick * 0.95);
+    if let Some(note) = &panel.note {
+        let (tw, th) = plot.estimate_text_size(note, &note_font).map_err(draw_err)?;
+        let pad = (sizes.tick * 0.4) as i32;
+        let (tw, th) = (tw as i32, th as i32);
+        plot.draw(&Rectangle::new([(pad / 2, pad / 2), (tw + 2 * pad, th + 2 * pad)], WHITE.mix(0.85).filled()))
+            .map_err(draw_err)?;
+        plot.draw(&Text::new(note.clone(), (pad, pad + pad / 2), note_font)).map_err(draw_err)?;
+    }
+
+    if legend {
+        let position = legend_corner(panel, prep, x_range, (pw, ph), sizes);
+        chart
+            .configure_series_labels()
+            .position(position)
+            .margin((sizes.tick * 0.5) as u32)
+            .legend_area_size((sizes.tick * 3.0) as u32)
+            .label_font(font(sizes.tick))
+            .background_style(WHITE.mix(0.88))
+            .border_style(RGBColor(160, 160, 160))
+            .draw()
+            .map_err(draw_err)?;
+    }
+    Ok(())
+}
+
+/// The plot corner that the fewest drawn points fall in, for the legend box.
+fn legend_corner(
+    panel: &Panel,
+    prep: &PreparedPanel,
+    x_range: (f64, f64),
+    plot_px: (u32, u32),
+    sizes: Sizes,
+) -> SeriesLabelPosition {
+    let chars = panel.series.iter().map(|s| s.label.chars().count()).max().unwrap_or(0) as f64;
+    let box_w = (chars * 0.6 * sizes.tick + 5.0 * sizes.tick) / f64::from(plot_px.0.max(1));
+    let box_h = (panel.series.len() as f64 * 1.5 * sizes.tick + sizes.tick) / f64::from(plot_px.1.max(1));
+    let (box_w, box_h) = (box_w.min(1.0), box_h.min(1.0));
+    let (x0, x1) = x_range;
+    let (y0, y1) = prep.y_range;
+    let mut corners = vec![
+        (SeriesLabelPosition::UpperRight, true, true),
+        (SeriesLabelPosition::LowerRight, true, false),
+        (SeriesLabelPosition::UpperLeft, false, true),
+        (SeriesLabelPosition::LowerLeft, false, false),
+    ];
+    if panel.note.is_some() {
+        corners.retain(|c| !matches!(c.0, SeriesLabelPosition::UpperLeft));
+    }
+    let mut best = (SeriesLabelPosition::UpperRight, usize::MAX);
+    for (pos, right, upper) in corners {
+        let count = prep
+            .points
+            .iter()
+            .flatten()
+            .filter(|p| {
+                let u = (p.0 - x0) / (x1 - x0);
+                let v = (p.1 - y0) / (y1 - y0);
+                let in_x = if right { u >= 1.0 - box_w } else { u <= box_w };
+                let in_y = if upper { v >= 1.0 - box_h } else { v <= box_h };
+                in_x && in_y
+            })
+            .count();
+        if count < best.1 {
+            best = (pos, count);
+        }
+    }
+    best.0
+}
+
+/// A linear f64 axis whose ticks are given (so their labels can be formatted
+/// with the decimals their step needs).
+struct Axis {
+    lo: f64,
+    hi: f64,
+    ticks: Vec<f64>,
+}
+
+impl Ranged for Axis {
+    type FormatOption = DefaultFormatting;
+    type ValueType = f64;
+
+    fn map(&self, value: &f64, limit: (i32, i32)) -> i32 {
+        // Far-off values are clamped so the pixel stays representable.
+        let t = ((value - self.lo) / (self.hi - self.lo)).clamp(-10.0, 11.0);
+        (f64::from(limit.0) + t * f64::from(limit.1 - limit.0)).round() as i32
+    }
+
+    fn key_points<H: KeyPointHint>(&self, hint: H) -> Vec<f64> {
+        if hint.max_num_points() == 0 { Vec::new() } else { self.ticks.clone() }
+    }
+
+    fn range(&self) -> std::ops::Range<f64> {
+        self.lo..self.hi
+    }
+}
+
+/// Tick positions for `range`: multiples of a 1-2-5 step, at most `max` of them; and the step.
+fn ticks(range: (f64, f64), max: usize) -> (Vec<f64>, f64) {
+    let (lo, hi) = range;
+    let span = hi - lo;
+    if !(span.is_finite() && span > 0.0) || max < 2 {
+        return (vec![lo], 0.0);
+    }
+    let mut exp = (span / max as f64).log10().floor() as i32 - 1;
+    for _ in 0..8 {
+        for m in [1.0, 2.0, 5.0] {
+            let step = m * 10f64.powi(exp);
+            let first = (lo / step - 1e-9).ceil();
+            let last = (hi / step + 1e-9).floor();
+            let count = last - first + 1.0;
+            if count <= max as f64 {
+                let values = (0..count.max(0.0) as usize).map(|i| (first + i as f64) * step).collect();
+                return (values, step);
+            }
+        }
+        exp += 1;
+    }
+    (vec![lo, hi], span)
+}
+
+/// A tick label formatter for ticks `step` apart on an axis spanning `range`.
+fn tick_formatter(range: (f64, f64), step: f64, format: TickFormat) -> impl Fn(&f64) -> String {
+    let magnitude = range.0.abs().max(range.1.abs());
+    let scientific = format == TickFormat::Scientific || magnitude >= 1e5 || (magnitude > 0.0 && magnitude < 1e-3);
+    let step_exp = if step > 0.0 { (step.log10() + 1e-9).floor() } else { 0.0 };
+    let decimals = if scientific {
+        let largest_tick = (magnitude / step).floor() * step;
+        let mag_exp = if largest_tick > 0.0 { (largest_tick.log10() + 1e-9).floor() } else { step_exp };
+        (mag_exp - step_exp).clamp(0.0, 4.0) as usize
+    } else {
+        (-step_exp).clamp(0.0, 12.0) as usize
+    };
+    move |v: &f64| {
+        // A tick meant to be zero can come out as round-off such as 1e-17.
+        let v = if v.abs() < step * 1e-6 { 0.0 } else { *v };
+        if v == 0.0 {
+            "0".to_string()
+        } else if scientific {
+            format!("{v:.decimals$e}")
+        } else {
+            format!("{v:.decimals$}")
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn formats_ticks() {
+        let (t, step) = ticks((-3e-12, 3e-12), 6);
+        assert_eq!(t.len(), 3, "{t:?}");
+        let f = tick_formatter((-3e-12, 3e-12), step, TickFormat::Scientific);
+        assert_eq!(f(&2e-12), "2e-12");
+        assert_eq!(f(&0.0), "0");
+        let (t, step) = ticks((-1.53, -1.41), 6);
+        assert!(t.len() <= 6, "{t:?} {step}");
+        let f = tick_formatter((-1.53, -1.41), step, TickFormat::Auto);
+        assert_eq!(f(&-1.5), "-1.50");
+        let (_, step) = ticks((0.0, 1.0), 8);
+        let f = tick_formatter((0.0, 1.0), step, TickFormat::Auto);
+        assert_eq!(f(&0.30000000000000004), "0.3");
+        assert_eq!(f(&1.0), "1.0");
+    }
+
+    #[test]
+    fn flat_ranges_are_widened() {
+        assert_eq!(widen_if_flat(0.0, 0.0), (-1.0, 1.0));
+        let (lo, hi) = widen_if_flat(2.0, 2.0);
+        assert!(lo < 2.0 && hi > 2.0);
+    }
+}

@@ -1,0 +1,132 @@
+//! PNG and SVG files, written to a temporary name and renamed into place.
+
+use std::ffi::OsString;
+use std::fs;
+use std::io::{BufWriter, Write};
+use std::path::{Path, PathBuf};
+
+use plotters::prelude::{BitMapBackend, IntoDrawingArea, SVGBackend};
+
+use crate::error::VizError;
+use crate::figure::Figure;
+use crate::render::{self, Prepared};
+
+/// Default image width in pixels (for a figure of about four panels).
+pub const DEFAULT_WIDTH: u32 = 1600;
+/// Default image height in pixels.
+pub const DEFAULT_HEIGHT: u32 = 1200;
+
+/// Draw `fig` as a `width` x `height` RGB PNG at `path`.
+///
+/// The file appears complete or not at all: it is written under a temporary
+/// name in the same folder and renamed over `path`.
+pub fn write_png(fig: &Figure, path: &Path, width: u32, height: u32) -> Result<(), VizError> {
+    let prep = render::prepare(fig, width, height)?;
+    png_file(fig, &prep, path)
+}
+
+/// Draw `fig` as an SVG of `width` x `height` user units (pixels) at `path`,
+/// written to a temporary name and renamed into place like [`write_png`].
+pub fn write_svg(fig: &Figure, path: &Path, width: u32, height: u32) -> Result<(), VizError> {
+    let prep = render::prepare(fig, width, height)?;
+    svg_file(fig, &prep, path)
+}
+
+/// Write `stem.png` and `stem.svg` (the extensions are appended, so
+/// `out/fig6.torques` gives `out/fig6.torques.png`); the data is checked and
+/// decimated once for both. Returns the two paths.
+pub fn write_both(fig: &Figure, stem: &Path, width: u32, height: u32) -> Result<(PathBuf, PathBuf), VizError> {
+    let prep = render::prepare(fig, width, height)?;
+    let png = with_suffix(stem, ".png");
+    let svg = with_suffix(stem, ".svg");
+    png_file(fig, &prep, &png)?;
+    svg_file(fig, &prep, &svg)?;
+    Ok((png, svg))
+}
+
+/// The figure as PNG bytes, without touching the file system.
+pub fn render_png(fig: &Figure, width: u32, height: u32) -> Result<Vec<u8>, VizError> {
+    let prep = render::prepare(fig, width, height)?;
+    let mut out = Vec::new();
+    encode_png(fig, &prep, &mut out, Path::new("<memory>"))?;
+    Ok(out)
+}
+
+/// The figure as an SVG document, without touching the file system.
+pub fn render_svg(fig: &Figure, width: u32, height: u32) -> Result<String, VizError> {
+    let prep = render::prepare(fig, width, height)?;
+    svg_string(fig, &prep)
+}
+
+fn with_suffix(stem: &Path, suffix: &str) -> PathBuf {
+    let mut s = OsString::from(stem.as_os_str());
+    s.push(suffix);
+    PathBuf::from(s)
+}
+
+fn encode_png(fig: &Figure, prep: &Prepared, out: &mut dyn Write, path: &Path) -> Result<(), VizError> {
+    let (w, h) = prep.size();
+    let len = (w as usize) * (h as usize) * 3;
+    let mut buf = vec![0u8; len];
+    {
+        let root = BitMapBackend::with_buffer(&mut buf, (w, h)).into_drawing_area();
+        render::draw(&root, fig, prep)?;
+        root.present().map_err(|e| VizError::Draw(e.to_string()))?;
+    }
+    let png_err = |e: png::EncodingError| VizError::Png { path: path.to_path_buf(), msg: e.to_string() };
+    let mut encoder = png::Encoder::new(out, w, h);
+    encoder.set_color(png::ColorType::Rgb);
+    encoder.set_depth(png::BitDepth::Eight);
+    encoder.set_compression(png::Compression::Fast);
+    let mut writer = encoder.write_header().map_err(png_err)?;
+    writer.write_image_data(&buf).map_err(png_err)?;
+    writer.finish().map_err(png_err)
+}
+
+fn svg_string(fig: &Figure, prep: &Prepared) -> Result<String, VizError> {
+    let mut s = String::new();
+    {
+        let root = SVGBackend::with_string(&mut s, prep.size()).into_drawing_area();
+        render::draw(&root, fig, prep)?;
+        root.present().map_err(|e| VizError::Draw(e.to_string()))?;
+    }
+    Ok(s)
+}
+
+fn png_file(fig: &Figure, prep: &Prepared, path: &Path) -> Result<(), VizError> {
+    atomic_write(path, |file| {
+        let mut w = BufWriter::new(file);
+        encode_png(fig, prep, &mut w, path)?;
+        w.flush().map_err(|source| VizError::Io { path: path.to_path_buf(), source })
+    })
+}
+
+fn svg_file(fig: &Figure, prep: &Prepared, path: &Path) -> Result<(), VizError> {
+    let s = svg_string(fig, prep)?;
+    atomic_write(path, |file| {
+        file.write_all(s.as_bytes()).map_err(|source| VizError::Io { path: path.to_path_buf(), source })
+    })
+}
+
+/// Create `path`'s temporary sibling, let `fill` write it, sync, and rename it over `path`.
+fn atomic_write(path: &Path, fill: impl FnOnce(&mut fs::File) -> Result<(), VizError>) -> Result<(), VizError> {
+    let io_err = |source| VizError::Io { path: path.to_path_buf(), source };
+    let name = path.file_name().ok_or_else(|| {
+        io_err(std::io::Error::new(std::io::ErrorKind::InvalidInput, "the path has no file name"))
+    })?;
+    let mut tmp_name = OsString::from(".");
+    tmp_name.push(name);
+    tmp_name.push(format!(".{}.tmp", std::process::id()));
+    let tmp = path.with_file_name(tmp_name);
+    let result = (|| {
+        let mut file = fs::File::create(&tmp).map_err(io_err)?;
+        fill(&mut file)?;
+        file.sync_all().map_err(io_err)?;
+        drop(file);
+        fs::rename(&tmp, path).map_err(io_err)
+    })();
+    if result.is_err() {
+        let _ = fs::remove_file(&tmp);
+    }
+    result
+}
