@@ -67,21 +67,27 @@ pub fn decimate_min_max(x: &[f64], y: &[f64], buckets: usize) -> Vec<(f64, f64)>
 
     let mut current = bucket_of(x0);
     let (mut imin, mut imax) = (first, first);
-    for i in (first..=last).filter(|&i| finite(i)) {
-        let b = bucket_of(x[i]);
+    let (mut ymin, mut ymax) = (y[first], y[first]);
+    let xs = &x[first..=last];
+    let ys = &y[first..=last];
+    for (k, (&xi, &yi)) in xs.iter().zip(ys).enumerate() {
+        if !(xi.is_finite() && yi.is_finite()) {
+            continue;
+        }
+        let i = first + k;
+        let b = bucket_of(xi);
         if b != current {
             let (a, c) = if imin <= imax { (imin, imax) } else { (imax, imin) };
             push(a, &mut out);
             push(c, &mut out);
             current = b;
-            imin = i;
-            imax = i;
+            (imin, imax, ymin, ymax) = (i, i, yi, yi);
         } else {
-            if y[i] < y[imin] {
-                imin = i;
+            if yi < ymin {
+                (imin, ymin) = (i, yi);
             }
-            if y[i] > y[imax] {
-                imax = i;
+            if yi > ymax {
+                (imax, ymax) = (i, yi);
             }
         }
     }

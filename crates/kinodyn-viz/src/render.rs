@@ -6,9 +6,10 @@ use plotters::coord::Shift;
 use plotters::coord::ranged1d::{DefaultFormatting, KeyPointHint, Ranged};
 use plotters::element::{Circle, DashedPathElement, PathElement, Rectangle, Text};
 use plotters::prelude::{
-    ChartBuilder, DashedLineSeries, DrawingArea, DrawingAreaErrorKind, DrawingBackend, IntoFont, LineSeries,
+    ChartBuilder, DashedLineSeries, DrawingArea, DrawingAreaErrorKind, DrawingBackend, IntoFont,
     SeriesLabelPosition,
 };
+use plotters::style::text_anchor::{HPos, Pos, VPos};
 use plotters::style::{Color, FontStyle, RGBColor, ShapeStyle, TextStyle, BLACK, WHITE};
 
 use crate::decimate::decimate_min_max;
@@ -21,6 +22,12 @@ const FAMILY: &str = "sans-serif";
 /// Most decimation buckets per series (each keeps up to two points).
 const MAX_BUCKETS: usize = 2000;
 
+/// The largest supersampling factor `draw` is used with.
+pub(crate) const MAX_SCALE: u32 = 2;
+
+/// Points per piece of a solid line (see `draw_panel`).
+const PIECE: usize = 32;
+
 /// Smallest panel that is still drawn readably.
 pub(crate) const MIN_PANEL: (u32, u32) = (160, 90);
 
@@ -29,6 +36,8 @@ impl Prepared {
     pub(crate) fn size(&self) -> (u32, u32) {
         (self.width, self.height)
     }
+
+
 }
 
 /// Register DejaVu Sans (regular and bold) as `sans-serif`, once per process.
@@ -69,7 +78,8 @@ struct Sizes {
     margin: u32,
 }
 
-/// Check a figure, find its ranges and decimate its series for an image of `width` x `height`.
+/// Check a figure, find its ranges and decimate its series for an image of
+/// `width` x `height` (enough points to be drawn up to [`MAX_SCALE`] times larger).
 pub(crate) fn prepare(fig: &Figure, width: u32, height: u32) -> Result<Prepared, VizError> {
     if fig.panels.is_empty() {
         return Err(VizError::NoPanels { figure: fig.title.clone() });
@@ -130,7 +140,7 @@ pub(crate) fn prepare(fig: &Figure, width: u32, height: u32) -> Result<Prepared,
 
     let sizes = choose_sizes(fig, width, height, columns);
     let plot_w = cell_w.saturating_sub(sizes.y_area + 2 * sizes.margin).max(1) as usize;
-    let buckets = plot_w.min(MAX_BUCKETS);
+    let buckets = (plot_w * MAX_SCALE as usize).min(MAX_BUCKETS);
 
     let panels = fig
         .panels
@@ -167,6 +177,21 @@ fn widen_if_flat(lo: f64, hi: f64) -> (f64, f64) {
     }
     let half = if lo == 0.0 { 1.0 } else { 0.05 * lo.abs() };
     (lo - half, hi + half)
+}
+
+impl Sizes {
+    fn scaled(self, k: u32) -> Self {
+        let f = f64::from(k);
+        Self {
+            tick: self.tick * f,
+            label: self.label * f,
+            panel_title: self.panel_title * f,
+            figure_title: self.figure_title * f,
+            line_scale: self.line_scale * f,
+            y_area: self.y_area * k,
+            margin: self.margin * k,
+        }
+    }
 }
 
 fn choose_sizes(fig: &Figure, width: u32, height: u32, columns: usize) -> Sizes {
@@ -219,19 +244,29 @@ fn bold(size: f64) -> TextStyle<'static> {
     (FAMILY, size, FontStyle::Bold).into_font().color(&BLACK)
 }
 
-/// Draw a prepared figure onto `root` (the whole image).
+/// Draw a prepared figure onto `root`, the whole image, which is `scale`
+/// (1 to [`MAX_SCALE`]) times the prepared size.
 pub(crate) fn draw<DB: DrawingBackend>(
     root: &DrawingArea<DB, Shift>,
     fig: &Figure,
     prep: &Prepared,
+    scale: u32,
 ) -> Result<(), VizError> {
     ensure_fonts()?;
     root.fill(&WHITE).map_err(draw_err)?;
-    let sizes = prep.sizes;
+    let sizes = prep.sizes.scaled(scale.clamp(1, MAX_SCALE));
     let body = if fig.title.is_empty() {
         root.clone()
     } else {
-        root.titled(&fig.title, bold(sizes.figure_title)).map_err(draw_err)?
+        let style = bold(sizes.figure_title);
+        let (_, text_h) = root.estimate_text_size(&fig.title, &style).map_err(draw_err)?;
+        let strip = text_h + (sizes.figure_title * 0.9) as u32;
+        let (top, body) = root.split_vertically(strip);
+        let (top_w, top_h) = top.dim_in_pixel();
+        let centre = ((top_w / 2) as i32, (top_h / 2) as i32);
+        top.draw(&Text::new(fig.title.clone(), centre, style.pos(Pos::new(HPos::Center, VPos::Center))))
+            .map_err(draw_err)?;
+        body
     };
 
     let columns = fig.columns.min(fig.panels.len()).max(1);
@@ -329,7 +364,13 @@ fn draw_panel<DB: DrawingBackend>(
                 .draw_series(DashedLineSeries::new(pts.iter().copied(), dash, gap, style))
                 .map_err(draw_err)?
         } else {
-            chart.draw_series(LineSeries::new(pts.iter().copied(), style)).map_err(draw_err)?
+            // Short overlapping pieces: plotters fills a wide line as one
+            // polygon, and filling one polygon of thousands of vertices is slow.
+            let pieces = (0..pts.len().saturating_sub(1)).step_by(PIECE).map(|start| {
+                let end = (start + PIECE + 1).min(pts.len());
+                PathElement::new(pts[start..end].to_vec(), style)
+            });
+            chart.draw_series(pieces).map_err(draw_err)?
         };
         if legend && !s.label.is_empty() {
             let len = (sizes.tick * 2.4) as i32;

@@ -58,6 +58,29 @@ pub fn render_svg(fig: &Figure, width: u32, height: u32) -> Result<String, VizEr
     svg_string(fig, &prep)
 }
 
+/// PNGs are drawn this many times larger and averaged down, which smooths
+/// the edges of lines (plotters' bitmap backend draws them without anti-aliasing).
+fn supersampling(width: u32, height: u32) -> u32 {
+    if u64::from(width) * u64::from(height) <= 8_000_000 { render::MAX_SCALE } else { 1 }
+}
+
+/// Average 2 x 2 blocks of an RGB image of `w` x `h` pixels.
+fn halve(buf: &[u8], w: usize, h: usize) -> Vec<u8> {
+    let (ow, oh) = (w / 2, h / 2);
+    let mut out = vec![0u8; ow * oh * 3];
+    for (oy, line) in out.chunks_exact_mut(ow * 3).enumerate() {
+        let top = &buf[2 * oy * w * 3..(2 * oy + 1) * w * 3];
+        let bottom = &buf[(2 * oy + 1) * w * 3..(2 * oy + 2) * w * 3];
+        for ((o, t), b) in line.chunks_exact_mut(3).zip(top.chunks_exact(6)).zip(bottom.chunks_exact(6)) {
+            for c in 0..3 {
+                let sum = u16::from(t[c]) + u16::from(t[c + 3]) + u16::from(b[c]) + u16::from(b[c + 3]);
+                o[c] = ((sum + 2) / 4) as u8;
+            }
+        }
+    }
+    out
+}
+
 fn with_suffix(stem: &Path, suffix: &str) -> PathBuf {
     let mut s = OsString::from(stem.as_os_str());
     s.push(suffix);
@@ -66,12 +89,16 @@ fn with_suffix(stem: &Path, suffix: &str) -> PathBuf {
 
 fn encode_png(fig: &Figure, prep: &Prepared, out: &mut dyn Write, path: &Path) -> Result<(), VizError> {
     let (w, h) = prep.size();
-    let len = (w as usize) * (h as usize) * 3;
-    let mut buf = vec![0u8; len];
+    let k = supersampling(w, h);
+    let (big_w, big_h) = (w * k, h * k);
+    let mut buf = vec![0u8; (big_w as usize) * (big_h as usize) * 3];
     {
-        let root = BitMapBackend::with_buffer(&mut buf, (w, h)).into_drawing_area();
-        render::draw(&root, fig, prep)?;
+        let root = BitMapBackend::with_buffer(&mut buf, (big_w, big_h)).into_drawing_area();
+        render::draw(&root, fig, prep, k)?;
         root.present().map_err(|e| VizError::Draw(e.to_string()))?;
+    }
+    if k == 2 {
+        buf = halve(&buf, big_w as usize, big_h as usize);
     }
     let png_err = |e: png::EncodingError| VizError::Png { path: path.to_path_buf(), msg: e.to_string() };
     let mut encoder = png::Encoder::new(out, w, h);
@@ -87,7 +114,7 @@ fn svg_string(fig: &Figure, prep: &Prepared) -> Result<String, VizError> {
     let mut s = String::new();
     {
         let root = SVGBackend::with_string(&mut s, prep.size()).into_drawing_area();
-        render::draw(&root, fig, prep)?;
+        render::draw(&root, fig, prep, 1)?;
         root.present().map_err(|e| VizError::Draw(e.to_string()))?;
     }
     Ok(s)
@@ -108,7 +135,9 @@ fn svg_file(fig: &Figure, prep: &Prepared, path: &Path) -> Result<(), VizError> 
     })
 }
 
-/// Create `path`'s temporary sibling, let `fill` write it, sync, and rename it over `path`.
+/// Create `path`'s temporary sibling, let `fill` write it, and rename it over
+/// `path`: readers see the old file or the whole new one. (No fsync: a plot
+/// is cheap to redraw, and an fsync costs more than drawing it.)
 fn atomic_write(path: &Path, fill: impl FnOnce(&mut fs::File) -> Result<(), VizError>) -> Result<(), VizError> {
     let io_err = |source| VizError::Io { path: path.to_path_buf(), source };
     let name = path.file_name().ok_or_else(|| {
@@ -121,7 +150,6 @@ fn atomic_write(path: &Path, fill: impl FnOnce(&mut fs::File) -> Result<(), VizE
     let result = (|| {
         let mut file = fs::File::create(&tmp).map_err(io_err)?;
         fill(&mut file)?;
-        file.sync_all().map_err(io_err)?;
         drop(file);
         fs::rename(&tmp, path).map_err(io_err)
     })();
