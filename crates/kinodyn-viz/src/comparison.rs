@@ -24,7 +24,7 @@ pub const ZERO_DIFFERENCE_HALF_RANGE: f64 = 1e-15;
 /// Build the figure that compares methods A and B: for every quantity a panel
 /// with A (solid, thick) and B (dashed, thin, on top) overlaid, and directly
 /// beneath it a smaller panel with A − B on its own axis with scientific tick
-/// labels and a note giving max |A − B|, or "identically 0" (then the range is
+/// labels and a note giving max |A − B| (in the unit of the y label), or "identically 0" (then the range is
 /// ±[`ZERO_DIFFERENCE_HALF_RANGE`]).
 ///
 /// `columns` quantities sit side by side; an incomplete last row is padded
@@ -102,17 +102,17 @@ fn difference_panel<'a>(q: &Compared<'a>, x: &'a [f64], method_a: &str, method_b
     let max_abs = diff.iter().filter(|d| d.is_finite()).fold(0.0_f64, |m, d| m.max(d.abs()));
     let label = format!("{method_a} − {method_b}");
     let mut panel = Panel::new(
-        format!("{}: difference {label}", q.name),
+        format!("{}: {label}", q.name),
         format!("Δ [{}]", q.unit),
         vec![Series::new(label, x, Cow::Owned(diff), SeriesStyle::solid(2))],
     );
     panel.y_ticks = TickFormat::Scientific;
-    panel.relative_height = 0.55;
+    panel.relative_height = 0.6;
     if max_abs == 0.0 {
         panel.y_range = Some((-ZERO_DIFFERENCE_HALF_RANGE, ZERO_DIFFERENCE_HALF_RANGE));
         panel.note = Some("identically 0".to_string());
     } else {
-        panel.note = Some(format!("max |Δ| = {max_abs:.2e} {}", q.unit));
+        panel.note = Some(format!("max |Δ| = {max_abs:.1e}"));
     }
     panel
 }

@@ -4,7 +4,7 @@ use std::sync::OnceLock;
 
 use plotters::coord::Shift;
 use plotters::coord::ranged1d::{DefaultFormatting, KeyPointHint, Ranged};
-use plotters::element::{Circle, DashedPathElement, PathElement, Rectangle, Text};
+use plotters::element::{Circle, DashedPathElement, PathElement, Text};
 use plotters::prelude::{
     ChartBuilder, DashedLineSeries, DrawingArea, DrawingAreaErrorKind, DrawingBackend, IntoFont,
     SeriesLabelPosition,
@@ -14,7 +14,7 @@ use plotters::style::{Color, FontStyle, RGBColor, ShapeStyle, TextStyle, BLACK, 
 
 use crate::decimate::decimate_min_max;
 use crate::error::VizError;
-use crate::figure::{Figure, Panel, TickFormat, PALETTE};
+use crate::figure::{Figure, PALETTE, Panel, SeriesStyle, TickFormat};
 
 /// The font family every text uses; registered once with the DejaVu Sans bytes.
 const FAMILY: &str = "sans-serif";
@@ -30,6 +30,12 @@ const PIECE: usize = 32;
 
 /// Smallest panel that is still drawn readably.
 pub(crate) const MIN_PANEL: (u32, u32) = (160, 90);
+
+/// Height of the shared legend row, in tick font sizes.
+const LEGEND_ROW: f64 = 2.4;
+
+/// Height of a panel's caption row, in panel title font sizes.
+const CAPTION_ROW: f64 = 1.7;
 
 impl Prepared {
     /// The image size this figure was prepared for.
@@ -55,12 +61,17 @@ pub(crate) struct Prepared {
     width: u32,
     height: u32,
     x_range: (f64, f64),
+    x_ticks: (Vec<f64>, f64),
+    /// One legend for the whole figure, when every panel with a legend would show the same one.
+    shared_legend: Option<Vec<(String, SeriesStyle)>>,
     panels: Vec<PreparedPanel>,
     sizes: Sizes,
 }
 
 struct PreparedPanel {
     y_range: (f64, f64),
+    /// y tick positions and their step.
+    y_ticks: (Vec<f64>, f64),
     /// Decimated finite points of each series, in the panel's order.
     points: Vec<Vec<(f64, f64)>>,
 }
@@ -138,14 +149,41 @@ pub(crate) fn prepare(fig: &Figure, width: u32, height: u32) -> Result<Prepared,
     }
     let x_range = if x_lo.is_finite() { widen_if_flat(x_lo, x_hi) } else { (0.0, 1.0) };
 
-    let sizes = choose_sizes(fig, width, height, columns);
-    let plot_w = cell_w.saturating_sub(sizes.y_area + 2 * sizes.margin).max(1) as usize;
-    let buckets = (plot_w * MAX_SCALE as usize).min(MAX_BUCKETS);
+    ensure_fonts()?;
+    let mut sizes = choose_sizes(fig, width, height, columns);
+    let shared_legend = shared_legend(fig);
 
-    let panels = fig
+    // Estimated layout, for tick counts and decimation.
+    let weights = row_weights(fig, columns);
+    let total: f64 = weights.iter().sum();
+    let mut body_h = f64::from(height);
+    if !fig.title.is_empty() {
+        body_h -= sizes.figure_title * 1.9;
+    }
+    if shared_legend.is_some() {
+        body_h -= sizes.tick * LEGEND_ROW;
+    }
+    let rows = weights.len();
+    let plot_h = |i: usize, panel: &Panel| {
+        let row = i / columns;
+        let mut h = body_h * weights[row] / total - sizes.tick * 1.7 - f64::from(sizes.margin);
+        if !(panel.title.is_empty() && panel.note.is_none()) {
+            h -= sizes.panel_title * CAPTION_ROW;
+        }
+        if row + 1 == rows {
+            h -= sizes.label * 1.5;
+        }
+        h
+    };
+    let plot_w_est = f64::from(cell_w) - f64::from(sizes.y_area) - 2.5 * f64::from(sizes.margin);
+    let x_ticks = ticks(x_range, (plot_w_est / (sizes.tick * 3.6)).clamp(3.0, 11.0) as usize);
+    let buckets = ((plot_w_est.max(1.0) as usize) * MAX_SCALE as usize).min(MAX_BUCKETS);
+
+    let panels: Vec<PreparedPanel> = fig
         .panels
         .iter()
-        .map(|panel| {
+        .enumerate()
+        .map(|(i, panel)| {
             let points: Vec<Vec<(f64, f64)>> =
                 panel.series.iter().map(|s| decimate_min_max(&s.x, &s.y, buckets)).collect();
             let y_range = match panel.y_range {
@@ -164,10 +202,36 @@ pub(crate) fn prepare(fig: &Figure, width: u32, height: u32) -> Result<Prepared,
                     }
                 }
             };
-            PreparedPanel { y_range, points }
+            let max_ticks = (plot_h(i, panel) / (sizes.tick * 1.7)).clamp(3.0, 7.0) as usize;
+            let y_ticks = ticks(y_range, max_ticks);
+            PreparedPanel { y_range, y_ticks, points }
         })
         .collect();
-    Ok(Prepared { width, height, x_range, panels, sizes })
+
+    // The y label area fits the widest tick label of the figure, so all plots line up.
+    let mut widest = 0u32;
+    for (panel, prep) in fig.panels.iter().zip(&panels) {
+        let fmt = tick_formatter(prep.y_range, prep.y_ticks.1, panel.y_ticks);
+        for t in &prep.y_ticks.0 {
+            let (w, _) = (FAMILY, sizes.tick).into_font().box_size(&fmt(t)).map_err(|_| VizError::Font)?;
+            widest = widest.max(w);
+        }
+    }
+    sizes.y_area = widest + (sizes.label * 1.5 + sizes.tick * 0.9) as u32;
+    Ok(Prepared { width, height, x_range, x_ticks, shared_legend, panels, sizes })
+}
+
+/// The legend entries of a panel: its labelled series, when there are two or more.
+fn legend_entries(panel: &Panel) -> Option<Vec<(String, SeriesStyle)>> {
+    let entries: Vec<_> =
+        panel.series.iter().filter(|s| !s.label.is_empty()).map(|s| (s.label.clone(), s.style)).collect();
+    (entries.len() > 1).then_some(entries)
+}
+
+fn shared_legend(fig: &Figure) -> Option<Vec<(String, SeriesStyle)>> {
+    let mut all = fig.panels.iter().filter_map(legend_entries);
+    let first = all.next()?;
+    all.all(|e| e == first).then_some(first)
 }
 
 /// A range of zero width becomes c ± 5 % of |c| (± 1 around zero).
@@ -200,9 +264,9 @@ fn choose_sizes(fig: &Figure, width: u32, height: u32, columns: usize) -> Sizes 
     let cell_w = w / columns as f64;
     let unit_row_h = h * 0.94 / weights;
     let tick = (cell_w / 34.0).min(unit_row_h / 12.0).min(w.min(h) / 52.0).clamp(9.0, 40.0);
-    let widest_tick = if fig.panels.iter().any(|p| p.y_ticks == TickFormat::Scientific) { 8.5 } else { 6.5 };
     let label = tick * 1.08;
-    let y_area = (widest_tick * 0.62 * tick + 1.9 * label) as u32;
+    // A first guess; `prepare` measures the tick labels.
+    let y_area = (6.0 * 0.62 * tick + 1.9 * label) as u32;
     Sizes {
         tick,
         label,
@@ -268,6 +332,14 @@ pub(crate) fn draw<DB: DrawingBackend>(
             .map_err(draw_err)?;
         body
     };
+    let body = match &prep.shared_legend {
+        Some(entries) => {
+            let (top, body) = body.split_vertically((sizes.tick * LEGEND_ROW) as u32);
+            draw_legend_row(&top, entries, sizes)?;
+            body
+        }
+        None => body,
+    };
 
     let columns = fig.columns.min(fig.panels.len()).max(1);
     let weights = row_weights(fig, columns);
@@ -292,22 +364,88 @@ pub(crate) fn draw<DB: DrawingBackend>(
         let below_is_empty = fig.panels.iter().skip(i + columns).step_by(columns).all(Panel::is_blank);
         let bottom = i / columns + 1 == rows || below_is_empty;
         let x_label = if bottom { fig.x_label.as_str() } else { "" };
-        draw_panel(cell, panel, &prep.panels[i], prep.x_range, x_label, sizes)?;
+        let legend = prep.shared_legend.is_none();
+        draw_panel(cell, panel, &prep.panels[i], prep, x_label, legend, scale, sizes)?;
     }
     Ok(())
 }
 
+/// One row of legend entries (line sample and label), centred in `area`.
+fn draw_legend_row<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    entries: &[(String, SeriesStyle)],
+    sizes: Sizes,
+) -> Result<(), VizError> {
+    let text = font(sizes.tick);
+    let sample = (sizes.tick * 2.6) as i32;
+    let gap = (sizes.tick * 0.5) as i32;
+    let spacing = (sizes.tick * 1.8) as i32;
+    let mut widths = Vec::new();
+    for (label, _) in entries {
+        widths.push(area.estimate_text_size(label, &text).map_err(draw_err)?.0 as i32);
+    }
+    let total: i32 = widths.iter().map(|w| sample + gap + w).sum::<i32>() + spacing * (entries.len() as i32 - 1);
+    let (w, h) = area.dim_in_pixel();
+    let mut x = (w as i32 - total) / 2;
+    let y = h as i32 / 2;
+    for ((label, style), tw) in entries.iter().zip(widths) {
+        let shape = line_style(style, sizes);
+        if style.dashed {
+            let (d, g) = dash_pattern(shape.stroke_width);
+            area.draw(&DashedPathElement::new(vec![(x, y), (x + sample, y)], d, g, shape)).map_err(draw_err)?;
+        } else {
+            area.draw(&PathElement::new(vec![(x, y), (x + sample, y)], shape)).map_err(draw_err)?;
+        }
+        let anchored = text.pos(Pos::new(HPos::Left, VPos::Center));
+        area.draw(&Text::new(label.clone(), (x + sample + gap, y), anchored)).map_err(draw_err)?;
+        x += sample + gap + tw + spacing;
+    }
+    Ok(())
+}
+
+fn line_style(style: &SeriesStyle, sizes: Sizes) -> ShapeStyle {
+    let stroke = ((style.width * sizes.line_scale).round() as u32).max(1);
+    ShapeStyle { color: color(style.color).to_rgba(), filled: false, stroke_width: stroke }
+}
+
+/// Dash and gap lengths in pixels for a line of the given width.
+fn dash_pattern(stroke: u32) -> (i32, i32) {
+    ((stroke * 5).max(8) as i32, (stroke * 3).max(5) as i32)
+}
+
+#[allow(clippy::too_many_arguments)]
 fn draw_panel<DB: DrawingBackend>(
     cell: &DrawingArea<DB, Shift>,
     panel: &Panel,
     prep: &PreparedPanel,
-    x_range: (f64, f64),
+    fig_prep: &Prepared,
     x_label: &str,
+    own_legend: bool,
+    scale: u32,
     sizes: Sizes,
 ) -> Result<(), VizError> {
+    let x_range = fig_prep.x_range;
     let x_area = (sizes.tick * 1.7 + if x_label.is_empty() { 0.0 } else { sizes.label * 1.5 }) as u32;
     let (y0, y1) = prep.y_range;
-    let mut builder = ChartBuilder::on(cell);
+
+    // Caption row: title left-aligned over the plot, note right-aligned.
+    let cell = if panel.title.is_empty() && panel.note.is_none() {
+        cell.clone()
+    } else {
+        let (top, rest) = cell.split_vertically((sizes.panel_title * CAPTION_ROW) as u32);
+        let (w, h) = top.dim_in_pixel();
+        let y = h as i32 / 2 + (sizes.panel_title * 0.15) as i32;
+        let left = (sizes.y_area + sizes.margin / 2) as i32;
+        let title = bold(sizes.panel_title).pos(Pos::new(HPos::Left, VPos::Center));
+        top.draw(&Text::new(panel.title.clone(), (left, y), title)).map_err(draw_err)?;
+        if let Some(note) = &panel.note {
+            let style = font(sizes.tick).color(&RGBColor(60, 60, 60)).pos(Pos::new(HPos::Right, VPos::Center));
+            let right = w as i32 - (sizes.margin * 2) as i32;
+            top.draw(&Text::new(note.clone(), (right, y), style)).map_err(draw_err)?;
+        }
+        rest
+    };
+    let mut builder = ChartBuilder::on(&cell);
     builder
         .margin_top((sizes.margin / 2).max(2))
         .margin_bottom((sizes.margin / 2).max(2))
@@ -315,11 +453,8 @@ fn draw_panel<DB: DrawingBackend>(
         .margin_right(sizes.margin * 2)
         .x_label_area_size(x_area)
         .y_label_area_size(sizes.y_area);
-    if !panel.title.is_empty() {
-        builder.caption(&panel.title, bold(sizes.panel_title));
-    }
-    let (x_ticks, x_step) = ticks(x_range, 8);
-    let (y_ticks, y_step) = ticks(prep.y_range, 6);
+    let (x_ticks, x_step) = fig_prep.x_ticks.clone();
+    let (y_ticks, y_step) = prep.y_ticks.clone();
     let mut chart = builder
         .build_cartesian_2d(
             Axis { lo: x_range.0, hi: x_range.1, ticks: x_ticks },
@@ -338,20 +473,19 @@ fn draw_panel<DB: DrawingBackend>(
         .y_desc(panel.y_label.as_str())
         .label_style(font(sizes.tick))
         .axis_desc_style(font(sizes.label))
-        .bold_line_style(grid.stroke_width(1))
+        .bold_line_style(grid.stroke_width(scale))
         .max_light_lines(0)
-        .axis_style(RGBColor(90, 90, 90).stroke_width(1))
+        .axis_style(RGBColor(90, 90, 90).stroke_width(scale))
+        .set_all_tick_mark_size((sizes.tick * 0.3) as u32)
         .draw()
         .map_err(draw_err)?;
 
-    let labelled = panel.series.iter().filter(|s| !s.label.is_empty()).count();
-    let legend = labelled > 1;
+    let legend = own_legend && legend_entries(panel).is_some();
     for (s, pts) in panel.series.iter().zip(&prep.points) {
         let c = color(s.style.color);
-        let stroke = ((s.style.width * sizes.line_scale).round() as u32).max(1);
-        let style = ShapeStyle { color: c.to_rgba(), filled: false, stroke_width: stroke };
-        let dash = (stroke * 5).max(8) as i32;
-        let gap = (stroke * 3).max(5) as i32;
+        let style = line_style(&s.style, sizes);
+        let stroke = style.stroke_width;
+        let (dash, gap) = dash_pattern(stroke);
         if pts.len() == 1 {
             let r = (stroke * 2 + 2) as i32;
             chart
@@ -384,18 +518,7 @@ fn draw_panel<DB: DrawingBackend>(
         }
     }
 
-    let plot = chart.plotting_area().strip_coord_spec();
-    let (pw, ph) = plot.dim_in_pixel();
-    let note_font = font(sizes.tick * 0.95);
-    if let Some(note) = &panel.note {
-        let (tw, th) = plot.estimate_text_size(note, &note_font).map_err(draw_err)?;
-        let pad = (sizes.tick * 0.4) as i32;
-        let (tw, th) = (tw as i32, th as i32);
-        plot.draw(&Rectangle::new([(pad / 2, pad / 2), (tw + 2 * pad, th + 2 * pad)], WHITE.mix(0.85).filled()))
-            .map_err(draw_err)?;
-        plot.draw(&Text::new(note.clone(), (pad, pad + pad / 2), note_font)).map_err(draw_err)?;
-    }
-
+    let (pw, ph) = chart.plotting_area().dim_in_pixel();
     if legend {
         let position = legend_corner(panel, prep, x_range, (pw, ph), sizes);
         chart
@@ -426,15 +549,12 @@ fn legend_corner(
     let (box_w, box_h) = (box_w.min(1.0), box_h.min(1.0));
     let (x0, x1) = x_range;
     let (y0, y1) = prep.y_range;
-    let mut corners = vec![
+    let corners = [
         (SeriesLabelPosition::UpperRight, true, true),
         (SeriesLabelPosition::LowerRight, true, false),
         (SeriesLabelPosition::UpperLeft, false, true),
         (SeriesLabelPosition::LowerLeft, false, false),
     ];
-    if panel.note.is_some() {
-        corners.retain(|c| !matches!(c.0, SeriesLabelPosition::UpperLeft));
-    }
     let mut best = (SeriesLabelPosition::UpperRight, usize::MAX);
     for (pos, right, upper) in corners {
         let count = prep
@@ -490,17 +610,25 @@ fn ticks(range: (f64, f64), max: usize) -> (Vec<f64>, f64) {
     if !(span.is_finite() && span > 0.0) || max < 2 {
         return (vec![lo], 0.0);
     }
+    let make = |step: f64| {
+        let first = (lo / step - 1e-9).ceil();
+        let last = (hi / step + 1e-9).floor();
+        let count = (last - first + 1.0).max(0.0) as usize;
+        ((0..count).map(|i| (first + i as f64) * step).collect::<Vec<f64>>(), step)
+    };
     let mut exp = (span / max as f64).log10().floor() as i32 - 1;
+    let mut previous: Option<(Vec<f64>, f64)> = None;
     for _ in 0..8 {
-        for m in [1.0, 2.0, 5.0] {
-            let step = m * 10f64.powi(exp);
-            let first = (lo / step - 1e-9).ceil();
-            let last = (hi / step + 1e-9).floor();
-            let count = last - first + 1.0;
-            if count <= max as f64 {
-                let values = (0..count.max(0.0) as usize).map(|i| (first + i as f64) * step).collect();
-                return (values, step);
+        for m in [1.0, 2.0, 2.5, 5.0] {
+            let candidate = make(m * 10f64.powi(exp));
+            if candidate.0.len() <= max {
+                // Prefer a step that shows at least two ticks, even if one too many.
+                return match previous {
+                    Some(p) if candidate.0.len() < 2 && p.0.len() <= max + 2 => p,
+                    _ => candidate,
+                };
             }
+            previous = Some(candidate);
         }
         exp += 1;
     }
@@ -512,6 +640,10 @@ fn tick_formatter(range: (f64, f64), step: f64, format: TickFormat) -> impl Fn(&
     let magnitude = range.0.abs().max(range.1.abs());
     let scientific = format == TickFormat::Scientific || magnitude >= 1e5 || (magnitude > 0.0 && magnitude < 1e-3);
     let step_exp = if step > 0.0 { (step.log10() + 1e-9).floor() } else { 0.0 };
+    // A step of 2.5 x 10^k needs one digit more than 1, 2 or 5 x 10^k.
+    let mantissa = step / 10f64.powf(step_exp);
+    let extra = if (mantissa - mantissa.round()).abs() > 1e-6 { 1.0 } else { 0.0 };
+    let step_exp = step_exp - extra;
     let decimals = if scientific {
         let largest_tick = (magnitude / step).floor() * step;
         let mag_exp = if largest_tick > 0.0 { (largest_tick.log10() + 1e-9).floor() } else { step_exp };
