@@ -52,10 +52,14 @@ pub fn comparison_figure<'a>(
     columns: usize,
 ) -> Result<Figure<'a>, VizError> {
     if quantities.is_empty() {
-        return Err(VizError::BadInput(format!("comparison figure '{title}' has no quantities")));
+        return Err(VizError::BadInput(format!(
+            "comparison figure '{title}' has no quantities"
+        )));
     }
     if columns == 0 {
-        return Err(VizError::NoColumns { figure: title.to_string() });
+        return Err(VizError::NoColumns {
+            figure: title.to_string(),
+        });
     }
     for q in quantities {
         if q.a.len() != x.len() || q.b.len() != x.len() {
@@ -97,14 +101,27 @@ fn overlay_panel<'a>(q: &Compared<'a>, x: &'a [f64], method_a: &str, method_b: &
     )
 }
 
-fn difference_panel<'a>(q: &Compared<'a>, x: &'a [f64], method_a: &str, method_b: &str) -> Panel<'a> {
+fn difference_panel<'a>(
+    q: &Compared<'a>,
+    x: &'a [f64],
+    method_a: &str,
+    method_b: &str,
+) -> Panel<'a> {
     let diff: Vec<f64> = q.a.iter().zip(q.b).map(|(a, b)| a - b).collect();
-    let max_abs = diff.iter().filter(|d| d.is_finite()).fold(0.0_f64, |m, d| m.max(d.abs()));
+    let max_abs = diff
+        .iter()
+        .filter(|d| d.is_finite())
+        .fold(0.0_f64, |m, d| m.max(d.abs()));
     let label = format!("{method_a} − {method_b}");
     let mut panel = Panel::new(
         format!("{}: {label}", q.name),
         format!("Δ [{}]", q.unit),
-        vec![Series::new(label, x, Cow::Owned(diff), SeriesStyle::solid(2))],
+        vec![Series::new(
+            label,
+            x,
+            Cow::Owned(diff),
+            SeriesStyle::solid(2),
+        )],
     );
     panel.y_ticks = TickFormat::Scientific;
     panel.relative_height = 0.6;

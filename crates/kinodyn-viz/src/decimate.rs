@@ -47,12 +47,19 @@ pub fn decimate_min_max(x: &[f64], y: &[f64], buckets: usize) -> Vec<(f64, f64)>
         return Vec::new();
     };
     if buckets == 0 || !sorted || count <= 2 * buckets + 2 {
-        return (0..n).filter(|&i| finite(i)).map(|i| (x[i], y[i])).collect();
+        return (0..n)
+            .filter(|&i| finite(i))
+            .map(|i| (x[i], y[i]))
+            .collect();
     }
 
     let x0 = x[first];
     let span = x[last] - x0;
-    let scale = if span > 0.0 { buckets as f64 / span } else { 0.0 };
+    let scale = if span > 0.0 {
+        buckets as f64 / span
+    } else {
+        0.0
+    };
     let bucket_of = |xi: f64| (((xi - x0) * scale) as usize).min(buckets - 1);
 
     let mut out = Vec::with_capacity(2 * buckets + 2);
@@ -77,7 +84,11 @@ pub fn decimate_min_max(x: &[f64], y: &[f64], buckets: usize) -> Vec<(f64, f64)>
         let i = first + k;
         let b = bucket_of(xi);
         if b != current {
-            let (a, c) = if imin <= imax { (imin, imax) } else { (imax, imin) };
+            let (a, c) = if imin <= imax {
+                (imin, imax)
+            } else {
+                (imax, imin)
+            };
             push(a, &mut out);
             push(c, &mut out);
             current = b;
@@ -91,7 +102,11 @@ pub fn decimate_min_max(x: &[f64], y: &[f64], buckets: usize) -> Vec<(f64, f64)>
             }
         }
     }
-    let (a, c) = if imin <= imax { (imin, imax) } else { (imax, imin) };
+    let (a, c) = if imin <= imax {
+        (imin, imax)
+    } else {
+        (imax, imin)
+    };
     push(a, &mut out);
     push(c, &mut out);
     push(last, &mut out);

@@ -19,7 +19,9 @@ pub enum VizError {
         figure: String,
     },
     /// The requested image is too small to hold the figure readably.
-    #[error("image size {width}x{height} is too small; each panel needs at least {min_panel_width}x{min_panel_height} pixels")]
+    #[error(
+        "image size {width}x{height} is too small; each panel needs at least {min_panel_width}x{min_panel_height} pixels"
+    )]
     ImageTooSmall {
         /// Requested width in pixels.
         width: u32,
@@ -43,7 +45,9 @@ pub enum VizError {
         y_len: usize,
     },
     /// A series has no point whose x and y are both finite (it is empty, or all NaN/inf).
-    #[error("series '{series}' in panel '{panel}' has no point with finite x and y ({len} values given)")]
+    #[error(
+        "series '{series}' in panel '{panel}' has no point with finite x and y ({len} values given)"
+    )]
     NoFiniteData {
         /// The panel's title.
         panel: String,

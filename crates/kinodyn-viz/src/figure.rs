@@ -31,17 +31,29 @@ pub struct SeriesStyle {
 impl SeriesStyle {
     /// A solid line of the normal width (2.5 px at 1600 x 1200).
     pub fn solid(color: usize) -> Self {
-        Self { color, dashed: false, width: 2.5 }
+        Self {
+            color,
+            dashed: false,
+            width: 2.5,
+        }
     }
 
     /// A thick solid line (5 px), meant to lie under a dashed one.
     pub fn solid_thick(color: usize) -> Self {
-        Self { color, dashed: false, width: 5.0 }
+        Self {
+            color,
+            dashed: false,
+            width: 5.0,
+        }
     }
 
     /// A dashed line of the normal width (2.5 px).
     pub fn dashed(color: usize) -> Self {
-        Self { color, dashed: true, width: 2.5 }
+        Self {
+            color,
+            dashed: true,
+            width: 2.5,
+        }
     }
 }
 
@@ -76,7 +88,12 @@ impl<'a> Series<'a> {
         y: impl Into<Cow<'a, [f64]>>,
         style: SeriesStyle,
     ) -> Self {
-        Self { label: label.into(), x: x.into(), y: y.into(), style }
+        Self {
+            label: label.into(),
+            x: x.into(),
+            y: y.into(),
+            style,
+        }
     }
 }
 
@@ -112,7 +129,11 @@ pub struct Panel<'a> {
 
 impl<'a> Panel<'a> {
     /// A panel with automatic y range, plain ticks, no note and normal height.
-    pub fn new(title: impl Into<String>, y_label: impl Into<String>, series: Vec<Series<'a>>) -> Self {
+    pub fn new(
+        title: impl Into<String>,
+        y_label: impl Into<String>,
+        series: Vec<Series<'a>>,
+    ) -> Self {
         Self {
             title: title.into(),
             y_label: y_label.into(),
@@ -131,7 +152,10 @@ impl<'a> Panel<'a> {
 
     /// True for a panel made by [`Panel::blank`] (no series, no title, no label, no note).
     pub fn is_blank(&self) -> bool {
-        self.series.is_empty() && self.title.is_empty() && self.y_label.is_empty() && self.note.is_none()
+        self.series.is_empty()
+            && self.title.is_empty()
+            && self.y_label.is_empty()
+            && self.note.is_none()
     }
 }
 
@@ -150,8 +174,18 @@ pub struct Figure<'a> {
 
 impl<'a> Figure<'a> {
     /// A figure with the given title, x label, panels and column count.
-    pub fn new(title: impl Into<String>, x_label: impl Into<String>, panels: Vec<Panel<'a>>, columns: usize) -> Self {
-        Self { title: title.into(), x_label: x_label.into(), panels, columns }
+    pub fn new(
+        title: impl Into<String>,
+        x_label: impl Into<String>,
+        panels: Vec<Panel<'a>>,
+        columns: usize,
+    ) -> Self {
+        Self {
+            title: title.into(),
+            x_label: x_label.into(),
+            panels,
+            columns,
+        }
     }
 
     /// Number of panel rows.

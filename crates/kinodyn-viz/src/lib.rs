@@ -28,4 +28,6 @@ pub use comparison::{Compared, ZERO_DIFFERENCE_HALF_RANGE, comparison_figure};
 pub use decimate::decimate_min_max;
 pub use error::VizError;
 pub use figure::{Figure, PALETTE, Panel, Series, SeriesStyle, TickFormat};
-pub use write::{DEFAULT_HEIGHT, DEFAULT_WIDTH, render_png, render_svg, write_both, write_png, write_svg};
+pub use write::{
+    DEFAULT_HEIGHT, DEFAULT_WIDTH, render_png, render_svg, write_both, write_png, write_svg,
+};

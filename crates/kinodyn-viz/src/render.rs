@@ -10,7 +10,7 @@ use plotters::prelude::{
     SeriesLabelPosition,
 };
 use plotters::style::text_anchor::{HPos, Pos, VPos};
-use plotters::style::{Color, FontStyle, RGBColor, ShapeStyle, TextStyle, BLACK, WHITE};
+use plotters::style::{BLACK, Color, FontStyle, RGBColor, ShapeStyle, TextStyle, WHITE};
 
 use crate::decimate::decimate_min_max;
 use crate::error::VizError;
@@ -42,8 +42,6 @@ impl Prepared {
     pub(crate) fn size(&self) -> (u32, u32) {
         (self.width, self.height)
     }
-
-
 }
 
 /// Register DejaVu Sans (regular and bold) as `sans-serif`, once per process.
@@ -93,10 +91,14 @@ struct Sizes {
 /// `width` x `height` (enough points to be drawn up to [`MAX_SCALE`] times larger).
 pub(crate) fn prepare(fig: &Figure, width: u32, height: u32) -> Result<Prepared, VizError> {
     if fig.panels.is_empty() {
-        return Err(VizError::NoPanels { figure: fig.title.clone() });
+        return Err(VizError::NoPanels {
+            figure: fig.title.clone(),
+        });
     }
     if fig.columns == 0 {
-        return Err(VizError::NoColumns { figure: fig.title.clone() });
+        return Err(VizError::NoColumns {
+            figure: fig.title.clone(),
+        });
     }
     let columns = fig.columns.min(fig.panels.len());
     let rows = fig.panels.len().div_ceil(columns);
@@ -119,7 +121,11 @@ pub(crate) fn prepare(fig: &Figure, width: u32, height: u32) -> Result<Prepared,
         if let Some((min, max)) = panel.y_range
             && !(min.is_finite() && max.is_finite() && min < max)
         {
-            return Err(VizError::BadRange { panel: panel.title.clone(), min, max });
+            return Err(VizError::BadRange {
+                panel: panel.title.clone(),
+                min,
+                max,
+            });
         }
         for s in &panel.series {
             if s.x.len() != s.y.len() {
@@ -147,7 +153,11 @@ pub(crate) fn prepare(fig: &Figure, width: u32, height: u32) -> Result<Prepared,
             }
         }
     }
-    let x_range = if x_lo.is_finite() { widen_if_flat(x_lo, x_hi) } else { (0.0, 1.0) };
+    let x_range = if x_lo.is_finite() {
+        widen_if_flat(x_lo, x_hi)
+    } else {
+        (0.0, 1.0)
+    };
 
     ensure_fonts()?;
     let mut sizes = choose_sizes(fig, width, height, columns);
@@ -176,7 +186,10 @@ pub(crate) fn prepare(fig: &Figure, width: u32, height: u32) -> Result<Prepared,
         h
     };
     let plot_w_est = f64::from(cell_w) - f64::from(sizes.y_area) - 2.5 * f64::from(sizes.margin);
-    let x_ticks = ticks(x_range, (plot_w_est / (sizes.tick * 3.6)).clamp(3.0, 11.0) as usize);
+    let x_ticks = ticks(
+        x_range,
+        (plot_w_est / (sizes.tick * 3.6)).clamp(3.0, 11.0) as usize,
+    );
     let buckets = ((plot_w_est.max(1.0) as usize) * MAX_SCALE as usize).min(MAX_BUCKETS);
 
     let panels: Vec<PreparedPanel> = fig
@@ -184,15 +197,20 @@ pub(crate) fn prepare(fig: &Figure, width: u32, height: u32) -> Result<Prepared,
         .iter()
         .enumerate()
         .map(|(i, panel)| {
-            let points: Vec<Vec<(f64, f64)>> =
-                panel.series.iter().map(|s| decimate_min_max(&s.x, &s.y, buckets)).collect();
+            let points: Vec<Vec<(f64, f64)>> = panel
+                .series
+                .iter()
+                .map(|s| decimate_min_max(&s.x, &s.y, buckets))
+                .collect();
             let y_range = match panel.y_range {
                 Some(r) => r,
                 None => {
                     let (lo, hi) = points
                         .iter()
                         .flatten()
-                        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), p| (lo.min(p.1), hi.max(p.1)));
+                        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), p| {
+                            (lo.min(p.1), hi.max(p.1))
+                        });
                     if lo.is_finite() {
                         let (lo, hi) = widen_if_flat(lo, hi);
                         let pad = 0.06 * (hi - lo);
@@ -204,7 +222,11 @@ pub(crate) fn prepare(fig: &Figure, width: u32, height: u32) -> Result<Prepared,
             };
             let max_ticks = (plot_h(i, panel) / (sizes.tick * 1.7)).clamp(3.0, 7.0) as usize;
             let y_ticks = ticks(y_range, max_ticks);
-            PreparedPanel { y_range, y_ticks, points }
+            PreparedPanel {
+                y_range,
+                y_ticks,
+                points,
+            }
         })
         .collect();
 
@@ -213,18 +235,33 @@ pub(crate) fn prepare(fig: &Figure, width: u32, height: u32) -> Result<Prepared,
     for (panel, prep) in fig.panels.iter().zip(&panels) {
         let fmt = tick_formatter(prep.y_range, prep.y_ticks.1, panel.y_ticks);
         for t in &prep.y_ticks.0 {
-            let (w, _) = (FAMILY, sizes.tick).into_font().box_size(&fmt(t)).map_err(|_| VizError::Font)?;
+            let (w, _) = (FAMILY, sizes.tick)
+                .into_font()
+                .box_size(&fmt(t))
+                .map_err(|_| VizError::Font)?;
             widest = widest.max(w);
         }
     }
     sizes.y_area = widest + (sizes.label * 1.5 + sizes.tick * 0.9) as u32;
-    Ok(Prepared { width, height, x_range, x_ticks, shared_legend, panels, sizes })
+    Ok(Prepared {
+        width,
+        height,
+        x_range,
+        x_ticks,
+        shared_legend,
+        panels,
+        sizes,
+    })
 }
 
 /// The legend entries of a panel: its labelled series, when there are two or more.
 fn legend_entries(panel: &Panel) -> Option<Vec<(String, SeriesStyle)>> {
-    let entries: Vec<_> =
-        panel.series.iter().filter(|s| !s.label.is_empty()).map(|s| (s.label.clone(), s.style)).collect();
+    let entries: Vec<_> = panel
+        .series
+        .iter()
+        .filter(|s| !s.label.is_empty())
+        .map(|s| (s.label.clone(), s.style))
+        .collect();
     (entries.len() > 1).then_some(entries)
 }
 
@@ -263,7 +300,10 @@ fn choose_sizes(fig: &Figure, width: u32, height: u32, columns: usize) -> Sizes 
     let weights: f64 = row_weights(fig, columns).iter().sum::<f64>().max(0.1);
     let cell_w = w / columns as f64;
     let unit_row_h = h * 0.94 / weights;
-    let tick = (cell_w / 34.0).min(unit_row_h / 12.0).min(w.min(h) / 52.0).clamp(9.0, 40.0);
+    let tick = (cell_w / 34.0)
+        .min(unit_row_h / 12.0)
+        .min(w.min(h) / 52.0)
+        .clamp(9.0, 40.0);
     let label = tick * 1.08;
     // A first guess; `prepare` measures the tick labels.
     let y_area = (6.0 * 0.62 * tick + 1.9 * label) as u32;
@@ -284,7 +324,13 @@ fn row_weights(fig: &Figure, columns: usize) -> Vec<f64> {
         .map(|row| {
             row.iter()
                 .filter(|p| !p.is_blank())
-                .map(|p| if p.relative_height.is_finite() { p.relative_height.clamp(0.1, 10.0) } else { 1.0 })
+                .map(|p| {
+                    if p.relative_height.is_finite() {
+                        p.relative_height.clamp(0.1, 10.0)
+                    } else {
+                        1.0
+                    }
+                })
                 .fold(0.0_f64, f64::max)
                 .max(0.1)
         })
@@ -323,13 +369,19 @@ pub(crate) fn draw<DB: DrawingBackend>(
         root.clone()
     } else {
         let style = bold(sizes.figure_title);
-        let (_, text_h) = root.estimate_text_size(&fig.title, &style).map_err(draw_err)?;
+        let (_, text_h) = root
+            .estimate_text_size(&fig.title, &style)
+            .map_err(draw_err)?;
         let strip = text_h + (sizes.figure_title * 0.9) as u32;
         let (top, body) = root.split_vertically(strip);
         let (top_w, top_h) = top.dim_in_pixel();
         let centre = ((top_w / 2) as i32, (top_h / 2) as i32);
-        top.draw(&Text::new(fig.title.clone(), centre, style.pos(Pos::new(HPos::Center, VPos::Center))))
-            .map_err(draw_err)?;
+        top.draw(&Text::new(
+            fig.title.clone(),
+            centre,
+            style.pos(Pos::new(HPos::Center, VPos::Center)),
+        ))
+        .map_err(draw_err)?;
         body
     };
     let body = match &prep.shared_legend {
@@ -351,8 +403,9 @@ pub(crate) fn draw<DB: DrawingBackend>(
         acc += w;
         y_breaks.push((acc / total * f64::from(body_h)).round() as i32);
     }
-    let x_breaks: Vec<i32> =
-        (1..columns).map(|c| (c as f64 / columns as f64 * f64::from(body_w)).round() as i32).collect();
+    let x_breaks: Vec<i32> = (1..columns)
+        .map(|c| (c as f64 / columns as f64 * f64::from(body_w)).round() as i32)
+        .collect();
     let cells = body.split_by_breakpoints(x_breaks, y_breaks);
 
     let rows = weights.len();
@@ -361,11 +414,25 @@ pub(crate) fn draw<DB: DrawingBackend>(
             continue;
         }
         // The x label goes under the lowest non-blank panel of each column.
-        let below_is_empty = fig.panels.iter().skip(i + columns).step_by(columns).all(Panel::is_blank);
+        let below_is_empty = fig
+            .panels
+            .iter()
+            .skip(i + columns)
+            .step_by(columns)
+            .all(Panel::is_blank);
         let bottom = i / columns + 1 == rows || below_is_empty;
         let x_label = if bottom { fig.x_label.as_str() } else { "" };
         let legend = prep.shared_legend.is_none();
-        draw_panel(cell, panel, &prep.panels[i], prep, x_label, legend, scale, sizes)?;
+        draw_panel(
+            cell,
+            panel,
+            &prep.panels[i],
+            prep,
+            x_label,
+            legend,
+            scale,
+            sizes,
+        )?;
     }
     Ok(())
 }
@@ -384,7 +451,8 @@ fn draw_legend_row<DB: DrawingBackend>(
     for (label, _) in entries {
         widths.push(area.estimate_text_size(label, &text).map_err(draw_err)?.0 as i32);
     }
-    let total: i32 = widths.iter().map(|w| sample + gap + w).sum::<i32>() + spacing * (entries.len() as i32 - 1);
+    let total: i32 =
+        widths.iter().map(|w| sample + gap + w).sum::<i32>() + spacing * (entries.len() as i32 - 1);
     let (w, h) = area.dim_in_pixel();
     let mut x = (w as i32 - total) / 2;
     let y = h as i32 / 2;
@@ -392,12 +460,20 @@ fn draw_legend_row<DB: DrawingBackend>(
         let shape = line_style(style, sizes);
         if style.dashed {
             let (d, g) = dash_pattern(shape.stroke_width);
-            area.draw(&DashedPathElement::new(vec![(x, y), (x + sample, y)], d, g, shape)).map_err(draw_err)?;
+            area.draw(&DashedPathElement::new(
+                vec![(x, y), (x + sample, y)],
+                d,
+                g,
+                shape,
+            ))
+            .map_err(draw_err)?;
         } else {
-            area.draw(&PathElement::new(vec![(x, y), (x + sample, y)], shape)).map_err(draw_err)?;
+            area.draw(&PathElement::new(vec![(x, y), (x + sample, y)], shape))
+                .map_err(draw_err)?;
         }
         let anchored = text.pos(Pos::new(HPos::Left, VPos::Center));
-        area.draw(&Text::new(label.clone(), (x + sample + gap, y), anchored)).map_err(draw_err)?;
+        area.draw(&Text::new(label.clone(), (x + sample + gap, y), anchored))
+            .map_err(draw_err)?;
         x += sample + gap + tw + spacing;
     }
     Ok(())
@@ -405,7 +481,11 @@ fn draw_legend_row<DB: DrawingBackend>(
 
 fn line_style(style: &SeriesStyle, sizes: Sizes) -> ShapeStyle {
     let stroke = ((style.width * sizes.line_scale).round() as u32).max(1);
-    ShapeStyle { color: color(style.color).to_rgba(), filled: false, stroke_width: stroke }
+    ShapeStyle {
+        color: color(style.color).to_rgba(),
+        filled: false,
+        stroke_width: stroke,
+    }
 }
 
 /// Dash and gap lengths in pixels for a line of the given width.
@@ -425,7 +505,12 @@ fn draw_panel<DB: DrawingBackend>(
     sizes: Sizes,
 ) -> Result<(), VizError> {
     let x_range = fig_prep.x_range;
-    let x_area = (sizes.tick * 1.7 + if x_label.is_empty() { 0.0 } else { sizes.label * 1.5 }) as u32;
+    let x_area = (sizes.tick * 1.7
+        + if x_label.is_empty() {
+            0.0
+        } else {
+            sizes.label * 1.5
+        }) as u32;
     let (y0, y1) = prep.y_range;
 
     // Caption row: title left-aligned over the plot, note right-aligned.
@@ -437,11 +522,15 @@ fn draw_panel<DB: DrawingBackend>(
         let y = h as i32 / 2 + (sizes.panel_title * 0.15) as i32;
         let left = (sizes.y_area + sizes.margin / 2) as i32;
         let title = bold(sizes.panel_title).pos(Pos::new(HPos::Left, VPos::Center));
-        top.draw(&Text::new(panel.title.clone(), (left, y), title)).map_err(draw_err)?;
+        top.draw(&Text::new(panel.title.clone(), (left, y), title))
+            .map_err(draw_err)?;
         if let Some(note) = &panel.note {
-            let style = font(sizes.tick).color(&RGBColor(60, 60, 60)).pos(Pos::new(HPos::Right, VPos::Center));
+            let style = font(sizes.tick)
+                .color(&RGBColor(60, 60, 60))
+                .pos(Pos::new(HPos::Right, VPos::Center));
             let right = w as i32 - (sizes.margin * 2) as i32;
-            top.draw(&Text::new(note.clone(), (right, y), style)).map_err(draw_err)?;
+            top.draw(&Text::new(note.clone(), (right, y), style))
+                .map_err(draw_err)?;
         }
         rest
     };
@@ -457,8 +546,16 @@ fn draw_panel<DB: DrawingBackend>(
     let (y_ticks, y_step) = prep.y_ticks.clone();
     let mut chart = builder
         .build_cartesian_2d(
-            Axis { lo: x_range.0, hi: x_range.1, ticks: x_ticks },
-            Axis { lo: y0, hi: y1, ticks: y_ticks },
+            Axis {
+                lo: x_range.0,
+                hi: x_range.1,
+                ticks: x_ticks,
+            },
+            Axis {
+                lo: y0,
+                hi: y1,
+                ticks: y_ticks,
+            },
         )
         .map_err(draw_err)?;
 
@@ -500,20 +597,24 @@ fn draw_panel<DB: DrawingBackend>(
         } else {
             // Short overlapping pieces: plotters fills a wide line as one
             // polygon, and filling one polygon of thousands of vertices is slow.
-            let pieces = (0..pts.len().saturating_sub(1)).step_by(PIECE).map(|start| {
-                let end = (start + PIECE + 1).min(pts.len());
-                PathElement::new(pts[start..end].to_vec(), style)
-            });
+            let pieces = (0..pts.len().saturating_sub(1))
+                .step_by(PIECE)
+                .map(|start| {
+                    let end = (start + PIECE + 1).min(pts.len());
+                    PathElement::new(pts[start..end].to_vec(), style)
+                });
             chart.draw_series(pieces).map_err(draw_err)?
         };
         if legend && !s.label.is_empty() {
             let len = (sizes.tick * 2.4) as i32;
             if s.style.dashed {
                 let (d, g) = (len / 3, len / 6);
-                anno.label(s.label.as_str())
-                    .legend(move |(x, y)| DashedPathElement::new(vec![(x, y), (x + len, y)], d, g, style));
+                anno.label(s.label.as_str()).legend(move |(x, y)| {
+                    DashedPathElement::new(vec![(x, y), (x + len, y)], d, g, style)
+                });
             } else {
-                anno.label(s.label.as_str()).legend(move |(x, y)| PathElement::new(vec![(x, y), (x + len, y)], style));
+                anno.label(s.label.as_str())
+                    .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + len, y)], style));
             }
         }
     }
@@ -543,9 +644,15 @@ fn legend_corner(
     plot_px: (u32, u32),
     sizes: Sizes,
 ) -> SeriesLabelPosition {
-    let chars = panel.series.iter().map(|s| s.label.chars().count()).max().unwrap_or(0) as f64;
+    let chars = panel
+        .series
+        .iter()
+        .map(|s| s.label.chars().count())
+        .max()
+        .unwrap_or(0) as f64;
     let box_w = (chars * 0.6 * sizes.tick + 5.0 * sizes.tick) / f64::from(plot_px.0.max(1));
-    let box_h = (panel.series.len() as f64 * 1.5 * sizes.tick + sizes.tick) / f64::from(plot_px.1.max(1));
+    let box_h =
+        (panel.series.len() as f64 * 1.5 * sizes.tick + sizes.tick) / f64::from(plot_px.1.max(1));
     let (box_w, box_h) = (box_w.min(1.0), box_h.min(1.0));
     let (x0, x1) = x_range;
     let (y0, y1) = prep.y_range;
@@ -595,7 +702,11 @@ impl Ranged for Axis {
     }
 
     fn key_points<H: KeyPointHint>(&self, hint: H) -> Vec<f64> {
-        if hint.max_num_points() == 0 { Vec::new() } else { self.ticks.clone() }
+        if hint.max_num_points() == 0 {
+            Vec::new()
+        } else {
+            self.ticks.clone()
+        }
     }
 
     fn range(&self) -> std::ops::Range<f64> {
@@ -614,11 +725,16 @@ fn ticks(range: (f64, f64), max: usize) -> (Vec<f64>, f64) {
         let first = (lo / step - 1e-9).ceil();
         let last = (hi / step + 1e-9).floor();
         let count = (last - first + 1.0).max(0.0) as usize;
-        ((0..count).map(|i| (first + i as f64) * step).collect::<Vec<f64>>(), step)
+        (
+            (0..count)
+                .map(|i| (first + i as f64) * step)
+                .collect::<Vec<f64>>(),
+            step,
+        )
     };
-    let mut exp = (span / max as f64).log10().floor() as i32 - 1;
+    let first_exp = (span / max as f64).log10().floor() as i32 - 1;
     let mut previous: Option<(Vec<f64>, f64)> = None;
-    for _ in 0..8 {
+    for exp in first_exp..first_exp + 8 {
         for m in [1.0, 2.0, 2.5, 5.0] {
             let candidate = make(m * 10f64.powi(exp));
             if candidate.0.len() <= max {
@@ -630,7 +746,6 @@ fn ticks(range: (f64, f64), max: usize) -> (Vec<f64>, f64) {
             }
             previous = Some(candidate);
         }
-        exp += 1;
     }
     (vec![lo, hi], span)
 }
@@ -638,15 +753,29 @@ fn ticks(range: (f64, f64), max: usize) -> (Vec<f64>, f64) {
 /// A tick label formatter for ticks `step` apart on an axis spanning `range`.
 fn tick_formatter(range: (f64, f64), step: f64, format: TickFormat) -> impl Fn(&f64) -> String {
     let magnitude = range.0.abs().max(range.1.abs());
-    let scientific = format == TickFormat::Scientific || magnitude >= 1e5 || (magnitude > 0.0 && magnitude < 1e-3);
-    let step_exp = if step > 0.0 { (step.log10() + 1e-9).floor() } else { 0.0 };
+    let scientific = format == TickFormat::Scientific
+        || magnitude >= 1e5
+        || (magnitude > 0.0 && magnitude < 1e-3);
+    let step_exp = if step > 0.0 {
+        (step.log10() + 1e-9).floor()
+    } else {
+        0.0
+    };
     // A step of 2.5 x 10^k needs one digit more than 1, 2 or 5 x 10^k.
     let mantissa = step / 10f64.powf(step_exp);
-    let extra = if (mantissa - mantissa.round()).abs() > 1e-6 { 1.0 } else { 0.0 };
+    let extra = if (mantissa - mantissa.round()).abs() > 1e-6 {
+        1.0
+    } else {
+        0.0
+    };
     let step_exp = step_exp - extra;
     let decimals = if scientific {
         let largest_tick = (magnitude / step).floor() * step;
-        let mag_exp = if largest_tick > 0.0 { (largest_tick.log10() + 1e-9).floor() } else { step_exp };
+        let mag_exp = if largest_tick > 0.0 {
+            (largest_tick.log10() + 1e-9).floor()
+        } else {
+            step_exp
+        };
         (mag_exp - step_exp).clamp(0.0, 4.0) as usize
     } else {
         (-step_exp).clamp(0.0, 12.0) as usize

@@ -35,7 +35,12 @@ pub fn write_svg(fig: &Figure, path: &Path, width: u32, height: u32) -> Result<(
 /// Write `stem.png` and `stem.svg` (the extensions are appended, so
 /// `out/fig6.torques` gives `out/fig6.torques.png`); the data is checked and
 /// decimated once for both. Returns the two paths.
-pub fn write_both(fig: &Figure, stem: &Path, width: u32, height: u32) -> Result<(PathBuf, PathBuf), VizError> {
+pub fn write_both(
+    fig: &Figure,
+    stem: &Path,
+    width: u32,
+    height: u32,
+) -> Result<(PathBuf, PathBuf), VizError> {
     let prep = render::prepare(fig, width, height)?;
     let png = with_suffix(stem, ".png");
     let svg = with_suffix(stem, ".svg");
@@ -61,7 +66,11 @@ pub fn render_svg(fig: &Figure, width: u32, height: u32) -> Result<String, VizEr
 /// PNGs are drawn this many times larger and averaged down, which smooths
 /// the edges of lines (plotters' bitmap backend draws them without anti-aliasing).
 fn supersampling(width: u32, height: u32) -> u32 {
-    if u64::from(width) * u64::from(height) <= 8_000_000 { render::MAX_SCALE } else { 1 }
+    if u64::from(width) * u64::from(height) <= 8_000_000 {
+        render::MAX_SCALE
+    } else {
+        1
+    }
 }
 
 /// Average 2 x 2 blocks of an RGB image of `w` x `h` pixels.
@@ -71,9 +80,14 @@ fn halve(buf: &[u8], w: usize, h: usize) -> Vec<u8> {
     for (oy, line) in out.chunks_exact_mut(ow * 3).enumerate() {
         let top = &buf[2 * oy * w * 3..(2 * oy + 1) * w * 3];
         let bottom = &buf[(2 * oy + 1) * w * 3..(2 * oy + 2) * w * 3];
-        for ((o, t), b) in line.chunks_exact_mut(3).zip(top.chunks_exact(6)).zip(bottom.chunks_exact(6)) {
+        for ((o, t), b) in line
+            .chunks_exact_mut(3)
+            .zip(top.chunks_exact(6))
+            .zip(bottom.chunks_exact(6))
+        {
             for c in 0..3 {
-                let sum = u16::from(t[c]) + u16::from(t[c + 3]) + u16::from(b[c]) + u16::from(b[c + 3]);
+                let sum =
+                    u16::from(t[c]) + u16::from(t[c + 3]) + u16::from(b[c]) + u16::from(b[c + 3]);
                 o[c] = ((sum + 2) / 4) as u8;
             }
         }
@@ -87,7 +101,12 @@ fn with_suffix(stem: &Path, suffix: &str) -> PathBuf {
     PathBuf::from(s)
 }
 
-fn encode_png(fig: &Figure, prep: &Prepared, out: &mut dyn Write, path: &Path) -> Result<(), VizError> {
+fn encode_png(
+    fig: &Figure,
+    prep: &Prepared,
+    out: &mut dyn Write,
+    path: &Path,
+) -> Result<(), VizError> {
     let (w, h) = prep.size();
     let k = supersampling(w, h);
     let (big_w, big_h) = (w * k, h * k);
@@ -100,7 +119,10 @@ fn encode_png(fig: &Figure, prep: &Prepared, out: &mut dyn Write, path: &Path) -
     if k == 2 {
         buf = halve(&buf, big_w as usize, big_h as usize);
     }
-    let png_err = |e: png::EncodingError| VizError::Png { path: path.to_path_buf(), msg: e.to_string() };
+    let png_err = |e: png::EncodingError| VizError::Png {
+        path: path.to_path_buf(),
+        msg: e.to_string(),
+    };
     let mut encoder = png::Encoder::new(out, w, h);
     encoder.set_color(png::ColorType::Rgb);
     encoder.set_depth(png::BitDepth::Eight);
@@ -124,24 +146,39 @@ fn png_file(fig: &Figure, prep: &Prepared, path: &Path) -> Result<(), VizError> 
     atomic_write(path, |file| {
         let mut w = BufWriter::new(file);
         encode_png(fig, prep, &mut w, path)?;
-        w.flush().map_err(|source| VizError::Io { path: path.to_path_buf(), source })
+        w.flush().map_err(|source| VizError::Io {
+            path: path.to_path_buf(),
+            source,
+        })
     })
 }
 
 fn svg_file(fig: &Figure, prep: &Prepared, path: &Path) -> Result<(), VizError> {
     let s = svg_string(fig, prep)?;
     atomic_write(path, |file| {
-        file.write_all(s.as_bytes()).map_err(|source| VizError::Io { path: path.to_path_buf(), source })
+        file.write_all(s.as_bytes()).map_err(|source| VizError::Io {
+            path: path.to_path_buf(),
+            source,
+        })
     })
 }
 
 /// Create `path`'s temporary sibling, let `fill` write it, and rename it over
 /// `path`: readers see the old file or the whole new one. (No fsync: a plot
 /// is cheap to redraw, and an fsync costs more than drawing it.)
-fn atomic_write(path: &Path, fill: impl FnOnce(&mut fs::File) -> Result<(), VizError>) -> Result<(), VizError> {
-    let io_err = |source| VizError::Io { path: path.to_path_buf(), source };
+fn atomic_write(
+    path: &Path,
+    fill: impl FnOnce(&mut fs::File) -> Result<(), VizError>,
+) -> Result<(), VizError> {
+    let io_err = |source| VizError::Io {
+        path: path.to_path_buf(),
+        source,
+    };
     let name = path.file_name().ok_or_else(|| {
-        io_err(std::io::Error::new(std::io::ErrorKind::InvalidInput, "the path has no file name"))
+        io_err(std::io::Error::new(
+            std::io::ErrorKind::InvalidInput,
+            "the path has no file name",
+        ))
     })?;
     let mut tmp_name = OsString::from(".");
     tmp_name.push(name);
