@@ -1,0 +1,197 @@
+//! PNG and SVG files, written to a temporary name and renamed into place.
+
+use std::ffi::OsString;
+use std::fs;
+use std::io::{BufWriter, Write};
+use std::path::{Path, PathBuf};
+
+use plotters::prelude::{BitMapBackend, IntoDrawingArea, SVGBackend};
+
+use crate::error::VizError;
+use crate::figure::Figure;
+use crate::render::{self, Prepared};
+
+/// Default image width in pixels (for a figure of about four panels).
+pub const DEFAULT_WIDTH: u32 = 1600;
+/// Default image height in pixels.
+pub const DEFAULT_HEIGHT: u32 = 1200;
+
+/// Draw `fig` as a `width` x `height` RGB PNG at `path`.
+///
+/// The file appears complete or not at all: it is written under a temporary
+/// name in the same folder and renamed over `path`.
+pub fn write_png(fig: &Figure, path: &Path, width: u32, height: u32) -> Result<(), VizError> {
+    let prep = render::prepare(fig, width, height)?;
+    png_file(fig, &prep, path)
+}
+
+/// Draw `fig` as an SVG of `width` x `height` user units (pixels) at `path`,
+/// written to a temporary name and renamed into place like [`write_png`].
+pub fn write_svg(fig: &Figure, path: &Path, width: u32, height: u32) -> Result<(), VizError> {
+    let prep = render::prepare(fig, width, height)?;
+    svg_file(fig, &prep, path)
+}
+
+/// Write `stem.png` and `stem.svg` (the extensions are appended, so
+/// `out/fig6.torques` gives `out/fig6.torques.png`); the data is checked and
+/// decimated once for both. Returns the two paths.
+pub fn write_both(
+    fig: &Figure,
+    stem: &Path,
+    width: u32,
+    height: u32,
+) -> Result<(PathBuf, PathBuf), VizError> {
+    let prep = render::prepare(fig, width, height)?;
+    let png = with_suffix(stem, ".png");
+    let svg = with_suffix(stem, ".svg");
+    png_file(fig, &prep, &png)?;
+    svg_file(fig, &prep, &svg)?;
+    Ok((png, svg))
+}
+
+/// The figure as PNG bytes, without touching the file system.
+pub fn render_png(fig: &Figure, width: u32, height: u32) -> Result<Vec<u8>, VizError> {
+    let prep = render::prepare(fig, width, height)?;
+    let mut out = Vec::new();
+    encode_png(fig, &prep, &mut out, Path::new("<memory>"))?;
+    Ok(out)
+}
+
+/// The figure as an SVG document, without touching the file system.
+pub fn render_svg(fig: &Figure, width: u32, height: u32) -> Result<String, VizError> {
+    let prep = render::prepare(fig, width, height)?;
+    svg_string(fig, &prep)
+}
+
+/// PNGs are drawn this many times larger and averaged down, which smooths
+/// the edges of lines (plotters' bitmap backend draws them without anti-aliasing).
+fn supersampling(width: u32, height: u32) -> u32 {
+    if u64::from(width) * u64::from(height) <= 8_000_000 {
+        render::MAX_SCALE
+    } else {
+        1
+    }
+}
+
+/// Average 2 x 2 blocks of an RGB image of `w` x `h` pixels.
+fn halve(buf: &[u8], w: usize, h: usize) -> Vec<u8> {
+    let (ow, oh) = (w / 2, h / 2);
+    let mut out = vec![0u8; ow * oh * 3];
+    for (oy, line) in out.chunks_exact_mut(ow * 3).enumerate() {
+        let top = &buf[2 * oy * w * 3..(2 * oy + 1) * w * 3];
+        let bottom = &buf[(2 * oy + 1) * w * 3..(2 * oy + 2) * w * 3];
+        for ((o, t), b) in line
+            .chunks_exact_mut(3)
+            .zip(top.chunks_exact(6))
+            .zip(bottom.chunks_exact(6))
+        {
+            for c in 0..3 {
+                let sum =
+                    u16::from(t[c]) + u16::from(t[c + 3]) + u16::from(b[c]) + u16::from(b[c + 3]);
+                o[c] = ((sum + 2) / 4) as u8;
+            }
+        }
+    }
+    out
+}
+
+fn with_suffix(stem: &Path, suffix: &str) -> PathBuf {
+    let mut s = OsString::from(stem.as_os_str());
+    s.push(suffix);
+    PathBuf::from(s)
+}
+
+fn encode_png(
+    fig: &Figure,
+    prep: &Prepared,
+    out: &mut dyn Write,
+    path: &Path,
+) -> Result<(), VizError> {
+    let (w, h) = prep.size();
+    let k = supersampling(w, h);
+    let (big_w, big_h) = (w * k, h * k);
+    let mut buf = vec![0u8; (big_w as usize) * (big_h as usize) * 3];
+    {
+        let root = BitMapBackend::with_buffer(&mut buf, (big_w, big_h)).into_drawing_area();
+        render::draw(&root, fig, prep, k)?;
+        root.present().map_err(|e| VizError::Draw(e.to_string()))?;
+    }
+    if k == 2 {
+        buf = halve(&buf, big_w as usize, big_h as usize);
+    }
+    let png_err = |e: png::EncodingError| VizError::Png {
+        path: path.to_path_buf(),
+        msg: e.to_string(),
+    };
+    let mut encoder = png::Encoder::new(out, w, h);
+    encoder.set_color(png::ColorType::Rgb);
+    encoder.set_depth(png::BitDepth::Eight);
+    encoder.set_compression(png::Compression::Fast);
+    let mut writer = encoder.write_header().map_err(png_err)?;
+    writer.write_image_data(&buf).map_err(png_err)?;
+    writer.finish().map_err(png_err)
+}
+
+fn svg_string(fig: &Figure, prep: &Prepared) -> Result<String, VizError> {
+    let mut s = String::new();
+    {
+        let root = SVGBackend::with_string(&mut s, prep.size()).into_drawing_area();
+        render::draw(&root, fig, prep, 1)?;
+        root.present().map_err(|e| VizError::Draw(e.to_string()))?;
+    }
+    Ok(s)
+}
+
+fn png_file(fig: &Figure, prep: &Prepared, path: &Path) -> Result<(), VizError> {
+    atomic_write(path, |file| {
+        let mut w = BufWriter::new(file);
+        encode_png(fig, prep, &mut w, path)?;
+        w.flush().map_err(|source| VizError::Io {
+            path: path.to_path_buf(),
+            source,
+        })
+    })
+}
+
+fn svg_file(fig: &Figure, prep: &Prepared, path: &Path) -> Result<(), VizError> {
+    let s = svg_string(fig, prep)?;
+    atomic_write(path, |file| {
+        file.write_all(s.as_bytes()).map_err(|source| VizError::Io {
+            path: path.to_path_buf(),
+            source,
+        })
+    })
+}
+
+/// Create `path`'s temporary sibling, let `fill` write it, and rename it over
+/// `path`: readers see the old file or the whole new one. (No fsync: a plot
+/// is cheap to redraw, and an fsync costs more than drawing it.)
+fn atomic_write(
+    path: &Path,
+    fill: impl FnOnce(&mut fs::File) -> Result<(), VizError>,
+) -> Result<(), VizError> {
+    let io_err = |source| VizError::Io {
+        path: path.to_path_buf(),
+        source,
+    };
+    let name = path.file_name().ok_or_else(|| {
+        io_err(std::io::Error::new(
+            std::io::ErrorKind::InvalidInput,
+            "the path has no file name",
+        ))
+    })?;
+    let mut tmp_name = OsString::from(".");
+    tmp_name.push(name);
+    tmp_name.push(format!(".{}.tmp", std::process::id()));
+    let tmp = path.with_file_name(tmp_name);
+    let result = (|| {
+        let mut file = fs::File::create(&tmp).map_err(io_err)?;
+        fill(&mut file)?;
+        drop(file);
+        fs::rename(&tmp, path).map_err(io_err)
+    })();
+    if result.is_err() {
+        let _ = fs::remove_file(&tmp);
+    }
+    result
+}
