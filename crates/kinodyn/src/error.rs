@@ -103,6 +103,19 @@ pub enum Error {
         /// Number of starts tried.
         restarts: usize,
     },
+    /// A sample of a Cartesian path that inverse kinematics cannot reach
+    /// (out of reach, outside the joint limits, or not converged).
+    #[error("the Cartesian path is unreachable at t = {time} s (sample {sample}): {pose}: {cause}")]
+    UnreachablePathSample {
+        /// 0-based sample index.
+        sample: usize,
+        /// Time of the sample, s.
+        time: f64,
+        /// The target of that sample, e.g. `tool at x = 0.4 m, ...` (SI).
+        pose: String,
+        /// Why inverse kinematics failed there.
+        cause: Box<Error>,
+    },
     /// The requested operation does not apply to this model.
     #[error("{0}")]
     Unsupported(String),
