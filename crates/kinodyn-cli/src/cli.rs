@@ -12,6 +12,7 @@ use clap::{Args, Parser, Subcommand, ValueEnum};
     "  kinodyn jacobian --q 800mm,30deg,90deg,100mm --json\n",
     "  kinodyn ik --task x=400mm,y=-157.7mm,z=1050mm,phi=90deg\n",
     "  kinodyn model --robot scara\n",
+    "  kinodyn traj --profile 4567 --duration 1s --samples 100001\n",
     "  kinodyn robots"))]
 pub struct Cli {
     /// What to do.
@@ -55,6 +56,23 @@ pub enum Command {
         "or x,y,z,qw,qx,qy,qz (tool pose in the base frame). Exit status: 0 solved, 1 no solution (out of reach, ",
         "outside the limits, or not converged), 2 invalid input."))]
     Ik(IkArgs),
+    /// Joint trajectories: point-to-point profiles (4-5-6-7, 3-4-5, cubic, trapezoidal/LSPB), via points, Cartesian straight lines; summary or CSV file.
+    #[command(after_help = concat!(
+        "Examples:\n",
+        "  kinodyn traj\n",
+        "  kinodyn traj --from 0,0,0,0 --to 500mm,60deg,-30deg,-50mm --profile 4567 --duration 1s --samples 100001 --out traj.csv\n",
+        "  kinodyn traj --profile 345 --duration 500ms --json\n",
+        "  kinodyn traj --profile lspb --duration auto --max-vel 1m/s,90deg/s,90deg/s,0.5m/s --max-acc 2m/s^2,180deg/s^2,180deg/s^2,1m/s^2\n",
+        "  kinodyn traj --profile cubic --duration 2s --via 250mm,30deg,0,-20mm\n",
+        "  kinodyn traj --from 500mm,30deg,60deg,0 --to 700mm,50deg,40deg,50mm --cartesian --samples 1001\n\n",
+        "Units: --from, --to and --via take one value per joint, a length for a prismatic joint and an angle for a revolute one ",
+        "(800mm, 60deg; bare numbers are m and rad). --duration is a time (1s, 500ms) or `auto`: the shortest duration within ",
+        "--max-vel (m/s, mm/s; rad/s, deg/s, rpm; default: the model's velocity limits) and --max-acc (m/s^2, mm/s^2; rad/s^2, ",
+        "deg/s^2), `inf` for no limit. Without --duration: auto when --max-vel or --max-acc is given, else 1 s. Samples are at ",
+        "t_k = k T / (N - 1). The defaults for the built-in SCARA are the report's motion: from 0,0,0,0 to 500mm,60deg,-30deg,-50mm. ",
+        "--out writes a CSV file (SI: s, m, rad and their rates; header `t [s],q1 b1 [m],...`, see docs/file-formats.md) and ",
+        "refuses to replace a file unless --force. The summary prints mm and deg unless --si; --json is SI."))]
+    Traj(TrajArgs),
 }
 
 /// `--robot`, shared by the commands that take a model.
@@ -203,6 +221,66 @@ pub struct IkArgs {
     pub ignore_limits: bool,
     #[command(flatten)]
     pub out: OutputArgs,
+}
+
+/// The time law of `kinodyn traj`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum ProfileArg {
+    /// 4-5-6-7 polynomial: zero velocity, acceleration and jerk at both ends (the report's eq 25).
+    #[value(name = "4567")]
+    P4567,
+    /// 3-4-5 quintic: zero velocity and acceleration at both ends.
+    #[value(name = "345")]
+    P345,
+    /// Cubic: zero velocity at both ends (the only profile with --via).
+    Cubic,
+    /// Trapezoidal velocity (linear segment with parabolic blends), synchronised joints; needs --max-acc.
+    Lspb,
+}
+
+/// Arguments of `kinodyn traj`.
+#[derive(Debug, Args)]
+pub struct TrajArgs {
+    #[command(flatten)]
+    pub robot: RobotArg,
+    /// Start configuration, one value per joint (default for the built-in SCARA: 0,0,0,0).
+    #[arg(long, value_name = "Q", allow_hyphen_values = true)]
+    pub from: Option<String>,
+    /// End configuration, one value per joint (default for the built-in SCARA: 500mm,60deg,-30deg,-50mm).
+    #[arg(long, value_name = "Q", allow_hyphen_values = true)]
+    pub to: Option<String>,
+    /// A via point between --from and --to (repeat for more; cubic segments of equal duration).
+    #[arg(long, value_name = "Q", allow_hyphen_values = true)]
+    pub via: Vec<String>,
+    /// Time law (default 4567; cubic with --via).
+    #[arg(long, value_enum)]
+    pub profile: Option<ProfileArg>,
+    /// Duration with a unit (`1s`, `500ms`), or `auto` for the shortest within the limits.
+    #[arg(long, value_name = "TIME|auto", allow_hyphen_values = true)]
+    pub duration: Option<String>,
+    /// Joint speed limits, one per joint (`1m/s,90deg/s,...`; `inf` for none); default: the model's.
+    #[arg(long, value_name = "LIST", allow_hyphen_values = true)]
+    pub max_vel: Option<String>,
+    /// Joint acceleration limits, one per joint (`2m/s^2,180deg/s^2,...`; `inf` for none).
+    #[arg(long, value_name = "LIST", allow_hyphen_values = true)]
+    pub max_acc: Option<String>,
+    /// Number of samples, evenly over [0, T], at least 2.
+    #[arg(long, default_value_t = 100001, allow_hyphen_values = true)]
+    pub samples: i64,
+    /// Move the tool on a straight line between its poses at --from and --to (IK at every sample).
+    #[arg(long)]
+    pub cartesian: bool,
+    /// Write the samples as CSV to this file.
+    #[arg(long, value_name = "FILE")]
+    pub out: Option<std::path::PathBuf>,
+    /// Allow --out to replace an existing file.
+    #[arg(long, requires = "out")]
+    pub force: bool,
+    /// Accept --from/--to/--via outside the joint position limits (and Cartesian samples outside them).
+    #[arg(long)]
+    pub ignore_limits: bool,
+    #[command(flatten)]
+    pub output: OutputArgs,
 }
 
 #[cfg(test)]

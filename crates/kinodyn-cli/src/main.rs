@@ -1,7 +1,7 @@
 //! The `kinodyn` command: parse, run, map errors to exit codes.
 //!
 //! Exit status: 0 success; 1 no solution (IK out of reach, outside the limits,
-//! not converged); 2 invalid input or any other error. A broken pipe exits 0.
+//! not converged, a Cartesian path through an unreachable pose); 2 invalid input or any other error. A broken pipe exits 0.
 
 mod cli;
 mod cmd;
@@ -35,7 +35,8 @@ fn exit_code(err: &anyhow::Error) -> u8 {
             kinodyn::Error::OutOfReach { .. }
             | kinodyn::Error::NoSolutionWithinLimits { .. }
             | kinodyn::Error::IkNotConverged { .. }
-            | kinodyn::Error::UnreachableOrientation { .. },
+            | kinodyn::Error::UnreachableOrientation { .. }
+            | kinodyn::Error::UnreachablePathSample { .. },
         ) => 1,
         _ => 2,
     }

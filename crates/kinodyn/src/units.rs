@@ -36,6 +36,8 @@ pub enum Dimension {
     Inertia,
     /// m/s^2.
     Acceleration,
+    /// rad/s^2.
+    AngularAcceleration,
     /// m/s.
     LinearVelocity,
     /// rad/s.
@@ -59,6 +61,7 @@ impl Dimension {
             Dimension::Mass => "a mass",
             Dimension::Inertia => "a moment of inertia",
             Dimension::Acceleration => "an acceleration",
+            Dimension::AngularAcceleration => "an angular acceleration",
             Dimension::LinearVelocity => "a linear velocity",
             Dimension::AngularVelocity => "an angular velocity",
             Dimension::Force => "a force",
@@ -76,6 +79,7 @@ impl Dimension {
             Dimension::Mass => "kg",
             Dimension::Inertia => "kg m^2",
             Dimension::Acceleration => "m/s^2",
+            Dimension::AngularAcceleration => "rad/s^2",
             Dimension::LinearVelocity => "m/s",
             Dimension::AngularVelocity => "rad/s",
             Dimension::Force => "N",
@@ -161,6 +165,8 @@ const UNITS: &[UnitDef] = &[
     u("rad/s", &["rad/s"], D::AngularVelocity, Pow10(0)),
     u("deg/s", &["deg/s", "°/s"], D::AngularVelocity, Degrees),
     u("rpm", &["rpm"], D::AngularVelocity, Rpm),
+    u("rad/s^2", &["rad/s2"], D::AngularAcceleration, Pow10(0)),
+    u("deg/s^2", &["deg/s2", "°/s2"], D::AngularAcceleration, Degrees),
     u("N", &["N"], D::Force, Pow10(0)),
     u("kN", &["kN"], D::Force, Pow10(3)),
     u("N m", &["Nm"], D::Torque, Pow10(0)),
@@ -399,6 +405,7 @@ fn example(dim: Dimension) -> &'static str {
         Dimension::Mass => "4 kg",
         Dimension::Inertia => "0.0167 kg m^2",
         Dimension::Acceleration => "9.81 m/s^2",
+        Dimension::AngularAcceleration => "360 deg/s^2",
         Dimension::LinearVelocity => "0.5 m/s",
         Dimension::AngularVelocity => "180 deg/s",
         Dimension::Force => "10 N",

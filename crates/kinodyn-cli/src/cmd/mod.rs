@@ -5,6 +5,7 @@ mod ik;
 mod jacobian;
 mod model;
 mod robots;
+mod traj;
 
 use crate::cli::{Cli, Command};
 use anyhow::Context;
@@ -17,6 +18,7 @@ pub fn run(cli: Cli) -> anyhow::Result<()> {
         Command::Fk(a) => fk::run(&a),
         Command::Jacobian(a) => jacobian::run(&a),
         Command::Ik(a) => ik::run(&a),
+        Command::Traj(a) => traj::run(&a),
     }
 }
 
@@ -64,6 +66,10 @@ pub fn hint(err: &anyhow::Error) -> Option<String> {
         kinodyn::Error::Io { cause, .. } if cause.kind() == std::io::ErrorKind::AlreadyExists => {
             Some("--force replaces it".into())
         }
+        kinodyn::Error::UnreachablePathSample { .. } => Some(
+            "the straight line leaves the workspace or the joint limits; without --cartesian the joints are interpolated"
+                .into(),
+        ),
         kinodyn::Error::JointLimit { .. } => {
             Some("`kinodyn model` shows the limits; --ignore-limits accepts the value anyway".into())
         }

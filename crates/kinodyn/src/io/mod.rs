@@ -1,13 +1,19 @@
 //! Input and output at the edges: the TOML model format ([`model_file`]),
-//! command-line values with units ([`values`]) and [`load_robot`], which
-//! resolves a `--robot` argument. These produce models or errors; they never
+//! command-line values with units ([`values`]), trajectory and time-series
+//! CSV files ([`trajectory_csv`]) and [`load_robot`], which resolves a
+//! `--robot` argument. These produce models or errors; they never
 //! call algorithms.
 
 pub mod model_file;
+pub mod trajectory_csv;
 pub mod values;
 
 pub use model_file::{model_to_toml, parse_model_str, read_model_file, write_model_file};
-pub use values::{joint_dimension, parse_joint_vector, parse_pose, parse_task_target, parse_vec3};
+pub use trajectory_csv::{
+    TimeSeries, read_time_series_csv, read_trajectory_csv, write_trajectory_csv,
+};
+pub use values::{
+    joint_dimension, parse_joint_rates, parse_joint_vector, parse_pose, parse_task_target, parse_vec3};
 
 use crate::error::{Error, Result};
 use crate::model::Model;
@@ -58,6 +64,65 @@ pub fn load_robot(spec: &str) -> Result<Model> {
         "unknown robot \"{spec}\": not a built-in ({}) and no file of that name{hint}",
         names.join(", ")
     )))
+}
+
+/// Writes a file through `write` (given a buffered writer and the file's
+/// name for errors) into a temporary file in the same directory, then moves
+/// it to `path`. Refuses to replace an existing file unless `overwrite`
+/// (without it, a file that appears meanwhile is not replaced either).
+pub(crate) fn write_atomically(
+    path: &Path,
+    overwrite: bool,
+    write: impl FnOnce(&mut dyn std::io::Write, &str) -> Result<()>,
+) -> Result<()> {
+    use std::io::Write as _;
+    let shown = path.display().to_string();
+    let io_err = |cause| Error::Io {
+        path: shown.clone(),
+        cause,
+    };
+    if !overwrite && path.exists() {
+        return Err(io_err(std::io::Error::new(
+            std::io::ErrorKind::AlreadyExists,
+            "the file exists and was left unchanged",
+        )));
+    }
+    let file_name = path
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_else(|| "output".into());
+    let dir = path
+        .parent()
+        .filter(|d| !d.as_os_str().is_empty())
+        .unwrap_or_else(|| Path::new("."));
+    let tmp = dir.join(format!(".{file_name}.{}.tmp", std::process::id()));
+    let result = (|| {
+        let file = std::fs::File::create(&tmp).map_err(|cause| Error::Io {
+            path: tmp.display().to_string(),
+            cause,
+        })?;
+        let mut w = std::io::BufWriter::with_capacity(1 << 20, file);
+        write(&mut w, &shown)?;
+        w.flush().map_err(io_err)?;
+        w.into_inner().map_err(|e| io_err(e.into_error()))?;
+        Ok(())
+    })();
+    if let Err(e) = result {
+        let _ = std::fs::remove_file(&tmp);
+        return Err(e);
+    }
+    let moved = if overwrite {
+        std::fs::rename(&tmp, path)
+    } else {
+        // a hard link does not replace a file that appeared meanwhile
+        std::fs::hard_link(&tmp, path).or_else(|e| match e.kind() {
+            std::io::ErrorKind::AlreadyExists => Err(e),
+            _ if !path.exists() => std::fs::rename(&tmp, path),
+            _ => Err(e),
+        })
+    };
+    let _ = std::fs::remove_file(&tmp);
+    moved.map_err(io_err)
 }
 
 #[cfg(test)]

@@ -73,6 +73,44 @@ pub fn parse_joint_vector(input: &str, model: &Model) -> Result<DVec> {
     Ok(q)
 }
 
+/// Parses joint rates: one value per joint, the `order`-th time derivative
+/// of the joint variable: 1 a speed (`m/s`, `mm/s` for a prismatic joint;
+/// `rad/s`, `deg/s`, `rpm` for a revolute one), 2 an acceleration (`m/s^2`,
+/// `mm/s^2`, `g0`; `rad/s^2`, `deg/s^2`). Bare numbers are SI. `inf` means
+/// unlimited where the caller allows it.
+///
+/// ```
+/// let m = kinodyn::model::library::scara();
+/// let v = kinodyn::io::parse_joint_rates("1m/s,180deg/s,180deg/s,500mm/s", &m, 1).unwrap();
+/// assert_eq!(v.as_slice(), &[1.0, std::f64::consts::PI, std::f64::consts::PI, 0.5]);
+/// ```
+///
+/// Errors: [`Error::JointCount`]; an [`Error::Quantity`] naming the joint;
+/// [`Error::InvalidArgument`] for an `order` other than 1 or 2.
+pub fn parse_joint_rates(input: &str, model: &Model, order: u8) -> Result<DVec> {
+    let dim = |kind: JointKind| match (order, kind) {
+        (1, JointKind::Prismatic) => Ok(Dimension::LinearVelocity),
+        (1, JointKind::Revolute) => Ok(Dimension::AngularVelocity),
+        (2, JointKind::Prismatic) => Ok(Dimension::Acceleration),
+        (2, JointKind::Revolute) => Ok(Dimension::AngularAcceleration),
+        _ => Err(Error::InvalidArgument(format!(
+            "joint rates of order {order} are not supported (1: speed, 2: acceleration)"
+        ))),
+    };
+    let parts = items(input);
+    model.check_len(parts.len())?;
+    let mut v = DVec::zeros(parts.len());
+    for (i, (text, joint)) in parts.iter().zip(model.joints()).enumerate() {
+        let what = format!("joint {} ({})", i + 1, joint.name);
+        v[i] = if matches!(text.to_ascii_lowercase().as_str(), "inf" | "infinity" | "none") {
+            f64::INFINITY
+        } else {
+            value(text, dim(joint.kind)?, input, &what)?
+        };
+    }
+    Ok(v)
+}
+
 /// Parses a task-space target `"x=400mm,y=-157.7mm,z=1050mm,phi=90deg"` into
 /// a vector in the model's task-space order (angles for angle coordinates,
 /// lengths for the others). Every coordinate must be given exactly once.

@@ -225,9 +225,10 @@ pub(crate) fn scale_into(q0: &DVec, d: &DVec, f: [f64; 4], out: &mut TrajectoryP
     for i in 0..q0.len() {
         let di = d[i];
         out.q[i] = q0[i] + f[0] * di;
-        out.qd[i] = f[1] * di;
-        out.qdd[i] = f[2] * di;
-        out.jerk[i] = f[3] * di;
+        // `+ 0.0` turns the -0.0 of a zero rate on a falling joint into 0.0
+        out.qd[i] = f[1] * di + 0.0;
+        out.qdd[i] = f[2] * di + 0.0;
+        out.jerk[i] = f[3] * di + 0.0;
     }
 }
 
