@@ -18,6 +18,10 @@ fn main() -> kinodyn::Result<()> {
     let t0 = Instant::now();
     sample_into(&traj, &mut samples)?;
     let t_resample = t0.elapsed();
+    let t0 = Instant::now();
+    let mut mem: Vec<u8> = Vec::new();
+    kinodyn::io::trajectory_csv::write_trajectory_csv_to(&samples, &model, &mut mem, "<memory>")?;
+    let t_format = t0.elapsed();
     let path = std::env::temp_dir().join(format!("kinodyn-example-{}.csv", std::process::id()));
     let t0 = Instant::now();
     write_trajectory_csv(&samples, &model, &path, true)?;
@@ -31,11 +35,12 @@ fn main() -> kinodyn::Result<()> {
     #[allow(clippy::print_stdout)]
     {
         println!(
-            "{} samples over {} s: sample {:.2?}, sample_into {:.2?}, write CSV {:.2?} ({:.1} MB), read CSV {:.2?}; round trip exact",
+            "{} samples over {} s: sample {:.2?}, sample_into {:.2?}, format CSV in memory {:.2?}, write CSV file {:.2?} ({:.1} MB), read CSV {:.2?}; round trip exact",
             samples.len(),
             samples.duration(),
             t_sample,
             t_resample,
+            t_format,
             t_write,
             bytes as f64 / 1e6,
             t_read

@@ -166,7 +166,12 @@ const UNITS: &[UnitDef] = &[
     u("deg/s", &["deg/s", "°/s"], D::AngularVelocity, Degrees),
     u("rpm", &["rpm"], D::AngularVelocity, Rpm),
     u("rad/s^2", &["rad/s2"], D::AngularAcceleration, Pow10(0)),
-    u("deg/s^2", &["deg/s2", "°/s2"], D::AngularAcceleration, Degrees),
+    u(
+        "deg/s^2",
+        &["deg/s2", "°/s2"],
+        D::AngularAcceleration,
+        Degrees,
+    ),
     u("N", &["N"], D::Force, Pow10(0)),
     u("kN", &["kN"], D::Force, Pow10(3)),
     u("N m", &["Nm"], D::Torque, Pow10(0)),

@@ -5,6 +5,7 @@ use super::load_robot;
 use crate::cli::{ProfileArg, TrajArgs};
 use crate::output::{Display, Table, num, print, print_json};
 use anyhow::{Context, bail};
+use kinodyn::Model;
 use kinodyn::io::{parse_joint_rates, parse_joint_vector};
 use kinodyn::math::DVec;
 use kinodyn::trajectory::{
@@ -12,7 +13,6 @@ use kinodyn::trajectory::{
     TrajectorySpec, plan,
 };
 use kinodyn::units::{Dimension, parse as parse_quantity};
-use kinodyn::Model;
 use serde_json::json;
 
 /// The report's motion on the built-in SCARA (shared/case-study/SCARA.md).
@@ -27,7 +27,9 @@ pub fn run(args: &TrajArgs) -> anyhow::Result<()> {
         if args.ignore_limits {
             model.check_q(q.as_slice())?;
         } else {
-            model.check_q_limits(q.as_slice()).with_context(|| flag.to_string())?;
+            model
+                .check_q_limits(q.as_slice())
+                .with_context(|| flag.to_string())?;
         }
         Ok(q)
     };
@@ -39,7 +41,10 @@ pub fn run(args: &TrajArgs) -> anyhow::Result<()> {
     let to = match (&args.to, builtin_scara) {
         (Some(t), _) => joints("--to", t)?,
         (None, true) => joints("--to", SCARA_TO)?,
-        (None, false) => bail!("give the end configuration with --to (one value per joint: {})", model.joint_names()),
+        (None, false) => bail!(
+            "give the end configuration with --to (one value per joint: {})",
+            model.joint_names()
+        ),
     };
     let via = args
         .via
@@ -65,7 +70,9 @@ pub fn run(args: &TrajArgs) -> anyhow::Result<()> {
         .map(|t| parse_joint_rates(t, &model, 2).context("--max-acc"))
         .transpose()?;
     if profile == ProfileKind::Lspb && max_acceleration.is_none() {
-        bail!("--profile lspb needs --max-acc (one acceleration limit per joint, e.g. 2m/s^2,180deg/s^2,...)");
+        bail!(
+            "--profile lspb needs --max-acc (one acceleration limit per joint, e.g. 2m/s^2,180deg/s^2,...)"
+        );
     }
     let limits_given = max_velocity.is_some() || max_acceleration.is_some();
     let duration = match args.duration.as_deref().map(str::trim) {
@@ -151,7 +158,11 @@ fn summary(
 ) -> String {
     let d = Display::new(si);
     let dt = traj.duration() / (traj.len() - 1) as f64;
-    let mut s = format!("{}: {kind} trajectory, profile {}\n", header(model), profile.name());
+    let mut s = format!(
+        "{}: {kind} trajectory, profile {}\n",
+        header(model),
+        profile.name()
+    );
     s += &format!(
         "duration {} s, {} samples, dt {} s{}\n\n",
         traj.duration(),

@@ -13,7 +13,9 @@ pub use trajectory_csv::{
     TimeSeries, read_time_series_csv, read_trajectory_csv, write_trajectory_csv,
 };
 pub use values::{
-    joint_dimension, parse_joint_rates, parse_joint_vector, parse_pose, parse_task_target, parse_vec3};
+    joint_dimension, parse_joint_rates, parse_joint_vector, parse_pose, parse_task_target,
+    parse_vec3,
+};
 
 use crate::error::{Error, Result};
 use crate::model::Model;
@@ -101,7 +103,7 @@ pub(crate) fn write_atomically(
             path: tmp.display().to_string(),
             cause,
         })?;
-        let mut w = std::io::BufWriter::with_capacity(1 << 20, file);
+        let mut w = std::io::BufWriter::with_capacity(1 << 16, file);
         write(&mut w, &shown)?;
         w.flush().map_err(io_err)?;
         w.into_inner().map_err(|e| io_err(e.into_error()))?;

@@ -76,20 +76,26 @@ pub fn write_trajectory_csv_to(
         path: file.to_string(),
         cause,
     };
+    // rows are formatted into one reused chunk, written when it fills
+    const CHUNK: usize = 1 << 20;
+    let mut chunk: Vec<u8> = Vec::with_capacity(CHUNK + 64 * cols.len());
     let mut buf = ryu::Buffer::new();
-    out.write_all(trajectory_csv_header(model).as_bytes())
-        .map_err(io)?;
-    out.write_all(b"\n").map_err(io)?;
+    chunk.extend_from_slice(trajectory_csv_header(model).as_bytes());
+    chunk.push(b'\n');
     for k in 0..traj.len() {
         for (c, col) in cols.iter().enumerate() {
             if c > 0 {
-                out.write_all(b",").map_err(io)?;
+                chunk.push(b',');
             }
-            out.write_all(buf.format_finite(col[k]).as_bytes())
-                .map_err(io)?;
+            chunk.extend_from_slice(buf.format_finite(col[k]).as_bytes());
         }
-        out.write_all(b"\n").map_err(io)?;
+        chunk.push(b'\n');
+        if chunk.len() >= CHUNK {
+            out.write_all(&chunk).map_err(io)?;
+            chunk.clear();
+        }
     }
+    out.write_all(&chunk).map_err(io)?;
     Ok(())
 }
 
@@ -191,7 +197,11 @@ fn parse_table<'a>(text: &'a str, file: &'a str) -> Result<Table<'a>> {
                 parse_err(
                     file,
                     line,
-                    format!("column {} (`{}`): `{cell}` is not a number", c + 1, header[c]),
+                    format!(
+                        "column {} (`{}`): `{cell}` is not a number",
+                        c + 1,
+                        header[c]
+                    ),
                 )
             })?;
             if !v.is_finite() {
@@ -284,11 +294,15 @@ pub fn parse_trajectory_csv(text: &str, file: &str, model: &Model) -> Result<Sam
     let mut slot: Vec<Vec<Option<usize>>> = vec![vec![None; n]; 4];
     for (c, text) in table.header.iter().enumerate().skip(1) {
         let h = header_cell(text);
-        let parsed = QUANTITIES.iter().enumerate().rev().find_map(|(k, (key, _))| {
-            let num = h.key.strip_prefix(key)?;
-            let i: usize = num.parse().ok()?;
-            (i >= 1 && i <= n).then_some((k, i - 1))
-        });
+        let parsed = QUANTITIES
+            .iter()
+            .enumerate()
+            .rev()
+            .find_map(|(k, (key, _))| {
+                let num = h.key.strip_prefix(key)?;
+                let i: usize = num.parse().ok()?;
+                (i >= 1 && i <= n).then_some((k, i - 1))
+            });
         let Some((k, i)) = parsed else {
             return Err(table.err(format!(
                 "column {} (`{}`) is not a trajectory column: expected t, q1..q{n}, qd1..qd{n}, qdd1..qdd{n} or jerk1..jerk{n} \
@@ -442,7 +456,11 @@ impl TimeSeries {
 }
 
 /// Parses time-series CSV text (see [`read_time_series_csv`]); `file` names it in errors.
-pub fn parse_time_series_csv(text: &str, file: &str, expected_columns: usize) -> Result<TimeSeries> {
+pub fn parse_time_series_csv(
+    text: &str,
+    file: &str,
+    expected_columns: usize,
+) -> Result<TimeSeries> {
     let table = parse_table(text, file)?;
     table.check_time_column()?;
     let got = table.header.len() - 1;

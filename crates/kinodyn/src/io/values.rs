@@ -102,7 +102,10 @@ pub fn parse_joint_rates(input: &str, model: &Model, order: u8) -> Result<DVec> 
     let mut v = DVec::zeros(parts.len());
     for (i, (text, joint)) in parts.iter().zip(model.joints()).enumerate() {
         let what = format!("joint {} ({})", i + 1, joint.name);
-        v[i] = if matches!(text.to_ascii_lowercase().as_str(), "inf" | "infinity" | "none") {
+        v[i] = if matches!(
+            text.to_ascii_lowercase().as_str(),
+            "inf" | "infinity" | "none"
+        ) {
             f64::INFINITY
         } else {
             value(text, dim(joint.kind)?, input, &what)?
