@@ -281,6 +281,7 @@ fn help_examples_work_as_printed() {
         Some("fk"),
         Some("jacobian"),
         Some("ik"),
+        Some("traj"),
     ] {
         let args: Vec<&str> = sub.into_iter().chain(["--help"]).collect();
         let help = stdout(&kinodyn(&args));
@@ -341,4 +342,209 @@ fn model_file_errors_name_the_file_line_and_key() {
         "link 2 (upper_arm): mass must be > 0 kg, got -2",
     );
     assert!(err.contains("bad2.toml"), "{err}");
+}
+
+#[test]
+fn traj_defaults_are_the_reports_motion() {
+    let v = json(&["traj", "--json"]);
+    assert_eq!(v["profile"], "4567");
+    assert_eq!(v["duration"].as_f64(), Some(1.0));
+    assert_eq!(v["samples"].as_u64(), Some(100_001));
+    assert_eq!(v["dt"].as_f64(), Some(1e-5));
+    let to: Vec<f64> = v["to"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|x| x.as_f64().unwrap())
+        .collect();
+    let want = [
+        0.5,
+        std::f64::consts::FRAC_PI_3,
+        -std::f64::consts::FRAC_PI_6,
+        -0.05,
+    ];
+    assert!(
+        to.iter().zip(want).all(|(a, b)| (a - b).abs() < 1e-15),
+        "{to:?}"
+    );
+    // peak speed of the 4-5-6-7 profile: 35/16 dq / T
+    assert_eq!(v["peak_velocity"][0].as_f64(), Some(35.0 / 16.0 * 0.5));
+    let table = stdout(&kinodyn(&["traj"]));
+    assert!(table.contains("duration 1 s, 100001 samples"), "{table}");
+    assert!(
+        table.contains("1093.7500 mm/s") && table.contains("131.2500 deg/s"),
+        "{table}"
+    );
+    assert!(
+        table.contains("mm/s^2") && table.contains("deg/s^2"),
+        "{table}"
+    );
+}
+
+#[test]
+fn traj_writes_csv_and_never_overwrites_without_force() {
+    let dir = tmpdir("traj-out");
+    let args = ["traj", "--samples", "101", "--out", "t.csv"];
+    let o = kinodyn_in(&dir, &args);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(
+        stdout(&o).starts_with("wrote 101 samples"),
+        "{}",
+        stdout(&o)
+    );
+    let text = std::fs::read_to_string(dir.join("t.csv")).unwrap();
+    assert!(
+        text.starts_with("t [s],q1 b1 [m],q2 theta2 [rad]"),
+        "{text}"
+    );
+    assert_eq!(text.lines().count(), 102);
+    assert_eq!(text.lines().nth(51).unwrap().split(',').next(), Some("0.5"));
+    let o = kinodyn_in(&dir, &args);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(
+        stderr(&o).contains("exists") && stderr(&o).contains("--force"),
+        "{}",
+        stderr(&o)
+    );
+    let o = kinodyn_in(
+        &dir,
+        &["traj", "--samples", "11", "--out", "t.csv", "--force"],
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert_eq!(
+        std::fs::read_to_string(dir.join("t.csv"))
+            .unwrap()
+            .lines()
+            .count(),
+        12
+    );
+}
+
+#[test]
+fn traj_lspb_and_time_scaling_reach_the_limits() {
+    let v = json(&[
+        "traj",
+        "--profile",
+        "lspb",
+        "--max-vel",
+        "1m/s,90deg/s,90deg/s,0.5m/s",
+        "--max-acc",
+        "2m/s^2,180deg/s^2,180deg/s^2,1m/s^2",
+        "--samples",
+        "20001",
+        "--json",
+    ]);
+    // theta2 binds: T = 60/90 + (60/180)/(60/90) s
+    assert!((v["duration"].as_f64().unwrap() - (2.0 / 3.0 + 0.5)).abs() < 1e-12);
+    let peak_v = v["peak_velocity"][1].as_f64().unwrap();
+    let peak_a = v["peak_acceleration"][1].as_f64().unwrap();
+    assert!(
+        (peak_v - std::f64::consts::FRAC_PI_2).abs() < 1e-9,
+        "{peak_v}"
+    );
+    assert!((peak_a - std::f64::consts::PI).abs() < 1e-9, "{peak_a}");
+    // a polynomial profile, auto duration from the speed limits alone
+    let v = json(&[
+        "traj",
+        "--profile",
+        "cubic",
+        "--max-vel",
+        "1m/s,inf,inf,inf",
+        "--samples",
+        "11",
+        "--json",
+    ]);
+    assert_eq!(v["duration"].as_f64(), Some(0.75));
+}
+
+#[test]
+fn traj_via_points_and_cartesian_paths() {
+    let v = json(&[
+        "traj",
+        "--via",
+        "250mm,30deg,0,-20mm",
+        "--duration",
+        "2s",
+        "--samples",
+        "201",
+        "--json",
+    ]);
+    assert_eq!(v["profile"], "cubic");
+    assert_eq!(v["path"], "via points");
+    fails(
+        &["traj", "--via", "250mm,30deg,0,-20mm", "--profile", "345"],
+        2,
+        "via-point paths use cubic segments",
+    );
+    let v = json(&[
+        "traj",
+        "--from",
+        "500mm,30deg,60deg,0",
+        "--to",
+        "700mm,50deg,40deg,50mm",
+        "--cartesian",
+        "--samples",
+        "101",
+        "--json",
+    ]);
+    assert_eq!(v["path"], "Cartesian straight line");
+    let err = fails(
+        &[
+            "traj",
+            "--from",
+            "500mm,150deg,130deg,0",
+            "--to",
+            "500mm,150deg,-70deg,0",
+            "--cartesian",
+            "--samples",
+            "101",
+        ],
+        1,
+        "the Cartesian path is unreachable at t = ",
+    );
+    assert!(err.contains("out of reach"), "{err}");
+}
+
+#[test]
+fn traj_rejects_bad_durations_samples_and_limits() {
+    fails(&["traj", "--duration", "0s"], 2, "--duration must be > 0");
+    fails(
+        &["traj", "--duration", "-500ms"],
+        2,
+        "--duration must be > 0",
+    );
+    fails(&["traj", "--duration", "1m"], 2, "--duration");
+    fails(
+        &["traj", "--samples", "1"],
+        2,
+        "--samples must be at least 2",
+    );
+    fails(
+        &["traj", "--samples", "-3"],
+        2,
+        "--samples must be at least 2",
+    );
+    fails(&["traj", "--to", "2m,0,0,0"], 2, "outside its limits");
+    fails(&["traj", "--from", "0,0,0"], 2, "expected 4 joint values");
+    fails(
+        &["traj", "--profile", "lspb", "--duration", "1s"],
+        2,
+        "--profile lspb needs --max-acc",
+    );
+    fails(
+        &[
+            "traj",
+            "--profile",
+            "lspb",
+            "--duration",
+            "0.1s",
+            "--max-acc",
+            "1,1,1,1",
+        ],
+        2,
+        "the shortest duration they allow is",
+    );
+    fails(&["traj", "--max-vel", "0,1,1,1"], 2, "limits must be > 0");
+    fails(&["traj", "--max-acc", "1m/s,1,1,1"], 2, "joint 1 (b1)");
+    fails(&["traj", "--duration", "auto"], 2, "no duration to scale");
 }

@@ -1,6 +1,7 @@
 //! Trajectories: boundary conditions, derivatives against finite differences,
 //! the report's sampled motion, via points, LSPB, time scaling, Cartesian
 //! lines, and the CSV files.
+#![allow(clippy::needless_range_loop)] // joint-indexed loops over parallel arrays read clearer
 
 use crate::support::rng;
 use kinodyn::Error;

@@ -79,7 +79,7 @@ pub fn run(args: &TrajArgs) -> anyhow::Result<()> {
         Some("auto") => DurationSpec::Shortest,
         Some(text) => {
             let t = parse_quantity(text, Dimension::Time).context("--duration")?;
-            if !(t > 0.0) {
+            if t.is_nan() || t <= 0.0 {
                 bail!("--duration must be > 0, got {text}");
             }
             DurationSpec::Fixed(t)

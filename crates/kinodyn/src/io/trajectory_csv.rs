@@ -366,9 +366,9 @@ pub fn parse_trajectory_csv(text: &str, file: &str, model: &Model) -> Result<Sam
     let mut cols: [Vec<f64>; 4] = Default::default();
     for (k, col) in cols.iter_mut().enumerate() {
         col.reserve(n * rows);
-        for i in 0..n {
-            match slot[k][i] {
-                Some(c) => col.extend_from_slice(&table.columns[c]),
+        for c in &slot[k] {
+            match c {
+                Some(c) => col.extend_from_slice(&table.columns[*c]),
                 None => col.resize(col.len() + rows, 0.0),
             }
         }
@@ -440,7 +440,7 @@ impl TimeSeries {
     pub fn value_at(&self, t: f64, out: &mut [f64]) {
         assert_eq!(out.len(), self.names.len(), "value_at: wrong output length");
         let n = self.t.len();
-        let (k, u) = if !(t > self.t[0]) {
+        let (k, u) = if t.is_nan() || t <= self.t[0] {
             (0, 0.0)
         } else if t >= self.t[n - 1] {
             (n - 2, 1.0)

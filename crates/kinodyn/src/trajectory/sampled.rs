@@ -175,9 +175,9 @@ impl SampledTrajectory {
         for i in 0..self.dof {
             let a = &self.qdd[i * n..(i + 1) * n];
             let j = &mut self.jerk[i * n..(i + 1) * n];
-            for k in 0..n {
+            for (k, jk) in j.iter_mut().enumerate() {
                 let (ka, kb) = (k.saturating_sub(1), (k + 1).min(n - 1));
-                j[k] = (a[kb] - a[ka]) / (self.t[kb] - self.t[ka]);
+                *jk = (a[kb] - a[ka]) / (self.t[kb] - self.t[ka]);
             }
         }
     }

@@ -69,7 +69,7 @@ pub(crate) fn check_limits(n: usize, max_velocity: &[f64], max_acceleration: &[f
                 v.len()
             )));
         }
-        if let Some((i, x)) = v.iter().enumerate().find(|(_, x)| !(**x > 0.0)) {
+        if let Some((i, x)) = v.iter().enumerate().find(|(_, x)| x.is_nan() || **x <= 0.0) {
             return Err(Error::InvalidArgument(format!(
                 "{what} of joint {} is {x}; limits must be > 0",
                 i + 1
