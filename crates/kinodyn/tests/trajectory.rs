@@ -331,6 +331,8 @@ fn time_scaling_meets_the_binding_limit_exactly() {
             let tr = PolynomialTrajectory::new(p, &a, &b, tt).unwrap();
             let pv = at(&tr, 0.5 * tt);
             let pa = at(&tr, p.peak_acceleration_tau() * tt);
+            // 2001 samples include tau = 1/2 (the speed peak) and tau = 0
+            let peaks = sample(&tr, 2001).unwrap().peaks();
             let mut binding = 0;
             for i in 0..4 {
                 let (rv, ra) = (pv.qd[i].abs() / v[i], pa.qdd[i].abs() / acc[i]);
@@ -338,17 +340,24 @@ fn time_scaling_meets_the_binding_limit_exactly() {
                     rv <= 1.0 + 1e-12 && ra <= 1.0 + 1e-12,
                     "{p:?} joint {i}: {rv} {ra}"
                 );
-                if (rv - 1.0).abs() < 1e-9 || (ra - 1.0).abs() < 1e-9 {
+                if (rv - 1.0).abs() < 1e-9 {
                     binding += 1;
+                    assert!(
+                        (peaks.velocity[i] / v[i] - 1.0).abs() < 1e-9,
+                        "sampled speed peak"
+                    );
                 }
-            }
-            assert!(binding >= 1, "{p:?}: no joint meets its limit");
-            // and the samples never exceed the limits
-            let peaks = sample(&tr, 2001).unwrap().peaks();
-            for i in 0..4 {
+                if (ra - 1.0).abs() < 1e-9 {
+                    binding += 1;
+                    if p == PolynomialProfile::Cubic {
+                        assert!((peaks.acceleration[i] / acc[i] - 1.0).abs() < 1e-9);
+                    }
+                }
+                // the samples never exceed the limits
                 assert!(peaks.velocity[i] <= v[i] * (1.0 + 1e-12));
                 assert!(peaks.acceleration[i] <= acc[i] * (1.0 + 1e-12));
             }
+            assert!(binding >= 1, "{p:?}: no joint meets its limit");
         }
     }
     // unlimited joints are skipped; nothing to bound is an error
@@ -724,4 +733,26 @@ fn time_series_files_for_torque_inputs() {
     std::fs::write(&path, text).unwrap();
     assert_eq!(read_time_series_csv(&path, 2).unwrap(), ts);
     std::fs::remove_file(&path).unwrap();
+}
+
+#[test]
+fn joint_rates_parse_with_their_units() {
+    let m = scara();
+    let a = kinodyn::io::parse_joint_rates("2m/s^2,180deg/s^2,1rad/s^2,500mm/s^2", &m, 2).unwrap();
+    assert_eq!(a.as_slice(), &[2.0, std::f64::consts::PI, 1.0, 0.5]);
+    let v = kinodyn::io::parse_joint_rates("inf,90deg/s,60rpm,0.5", &m, 1).unwrap();
+    assert_eq!(
+        v.as_slice(),
+        &[
+            f64::INFINITY,
+            std::f64::consts::FRAC_PI_2,
+            std::f64::consts::TAU,
+            0.5
+        ]
+    );
+    let e = kinodyn::io::parse_joint_rates("1m/s,1,1,1", &m, 2)
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("joint 1 (b1)"), "{e}");
+    assert!(kinodyn::io::parse_joint_rates("1,1,1", &m, 1).is_err());
 }
