@@ -36,6 +36,8 @@ pub enum Dimension {
     Inertia,
     /// m/s^2.
     Acceleration,
+    /// rad/s^2.
+    AngularAcceleration,
     /// m/s.
     LinearVelocity,
     /// rad/s.
@@ -48,8 +50,6 @@ pub enum Dimension {
     Time,
     /// A pure number (no unit accepted).
     Dimensionless,
-    /// rad/s^2.
-    AngularAcceleration,
 }
 
 impl Dimension {
@@ -61,13 +61,13 @@ impl Dimension {
             Dimension::Mass => "a mass",
             Dimension::Inertia => "a moment of inertia",
             Dimension::Acceleration => "an acceleration",
+            Dimension::AngularAcceleration => "an angular acceleration",
             Dimension::LinearVelocity => "a linear velocity",
             Dimension::AngularVelocity => "an angular velocity",
             Dimension::Force => "a force",
             Dimension::Torque => "a torque",
             Dimension::Time => "a time",
             Dimension::Dimensionless => "a plain number",
-            Dimension::AngularAcceleration => "an angular acceleration",
         }
     }
 
@@ -79,13 +79,13 @@ impl Dimension {
             Dimension::Mass => "kg",
             Dimension::Inertia => "kg m^2",
             Dimension::Acceleration => "m/s^2",
+            Dimension::AngularAcceleration => "rad/s^2",
             Dimension::LinearVelocity => "m/s",
             Dimension::AngularVelocity => "rad/s",
             Dimension::Force => "N",
             Dimension::Torque => "N m",
             Dimension::Time => "s",
             Dimension::Dimensionless => "",
-            Dimension::AngularAcceleration => "rad/s^2",
         }
     }
 
@@ -410,13 +410,13 @@ fn example(dim: Dimension) -> &'static str {
         Dimension::Mass => "4 kg",
         Dimension::Inertia => "0.0167 kg m^2",
         Dimension::Acceleration => "9.81 m/s^2",
+        Dimension::AngularAcceleration => "360 deg/s^2",
         Dimension::LinearVelocity => "0.5 m/s",
         Dimension::AngularVelocity => "180 deg/s",
         Dimension::Force => "10 N",
         Dimension::Torque => "2 N m",
         Dimension::Time => "1.5 s",
         Dimension::Dimensionless => "0.5",
-        Dimension::AngularAcceleration => "90 deg/s^2",
     }
 }
 

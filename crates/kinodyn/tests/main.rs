@@ -10,3 +10,4 @@ mod io_values;
 mod jacobian;
 mod model;
 mod model_file;
+mod trajectory;

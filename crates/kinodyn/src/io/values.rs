@@ -79,18 +79,37 @@ impl JointQuantity {
 /// `"0.5m/s,90deg/s,0,0"`, accelerations `"1m/s^2,2rad/s^2,0,0"`, efforts
 /// `"10N,2Nm,0,0"`); bare numbers are SI. Errors as [`parse_joint_vector`].
 pub fn parse_joint_values(input: &str, model: &Model, quantity: JointQuantity) -> Result<DVec> {
+    joint_values(input, model, quantity, false)
+}
+
+/// One value of `quantity` per joint; `inf`/`infinity`/`none` read as
+/// `f64::INFINITY` (no limit) when `allow_unlimited`.
+fn joint_values(
+    input: &str,
+    model: &Model,
+    quantity: JointQuantity,
+    allow_unlimited: bool,
+) -> Result<DVec> {
     let parts = items(input);
     model.check_len(parts.len())?;
-    let mut q = DVec::zeros(parts.len());
+    let mut v = DVec::zeros(parts.len());
     for (i, (text, joint)) in parts.iter().zip(model.joints()).enumerate() {
-        q[i] = value(
-            text,
-            quantity.dimension(joint.kind),
-            input,
-            &format!("joint {} ({})", i + 1, joint.name),
-        )?;
+        let unlimited = matches!(
+            text.to_ascii_lowercase().as_str(),
+            "inf" | "infinity" | "none"
+        );
+        v[i] = if allow_unlimited && unlimited {
+            f64::INFINITY
+        } else {
+            value(
+                text,
+                quantity.dimension(joint.kind),
+                input,
+                &format!("joint {} ({})", i + 1, joint.name),
+            )?
+        };
     }
-    Ok(q)
+    Ok(v)
 }
 
 /// Parses a joint vector: comma-separated values, one per joint, each a
@@ -107,6 +126,33 @@ pub fn parse_joint_values(input: &str, model: &Model, quantity: JointQuantity) -
 /// (`joint 3 (theta3): "800 mm" is a length, but an angle is expected`).
 pub fn parse_joint_vector(input: &str, model: &Model) -> Result<DVec> {
     parse_joint_values(input, model, JointQuantity::Position)
+}
+
+/// Parses joint rates: one value per joint, the `order`-th time derivative
+/// of the joint variable: 1 a speed (`m/s`, `mm/s` for a prismatic joint;
+/// `rad/s`, `deg/s`, `rpm` for a revolute one), 2 an acceleration (`m/s^2`,
+/// `mm/s^2`, `g0`; `rad/s^2`, `deg/s^2`). Bare numbers are SI. `inf` means
+/// unlimited where the caller allows it.
+///
+/// ```
+/// let m = kinodyn::model::library::scara();
+/// let v = kinodyn::io::parse_joint_rates("1m/s,180deg/s,180deg/s,500mm/s", &m, 1).unwrap();
+/// assert_eq!(v.as_slice(), &[1.0, std::f64::consts::PI, std::f64::consts::PI, 0.5]);
+/// ```
+///
+/// Errors: [`Error::JointCount`]; an [`Error::Quantity`] naming the joint;
+/// [`Error::InvalidArgument`] for an `order` other than 1 or 2.
+pub fn parse_joint_rates(input: &str, model: &Model, order: u8) -> Result<DVec> {
+    let quantity = match order {
+        1 => JointQuantity::Velocity,
+        2 => JointQuantity::Acceleration,
+        _ => {
+            return Err(Error::InvalidArgument(format!(
+                "joint rates of order {order} are not supported (1: speed, 2: acceleration)"
+            )));
+        }
+    };
+    joint_values(input, model, quantity, true)
 }
 
 /// Parses a task-space target `"x=400mm,y=-157.7mm,z=1050mm,phi=90deg"` into
