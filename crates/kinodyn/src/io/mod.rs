@@ -4,6 +4,7 @@
 //! `--robot` argument. These produce models or errors; they never
 //! call algorithms.
 
+pub mod columns;
 pub mod model_file;
 pub mod trajectory_csv;
 pub mod values;

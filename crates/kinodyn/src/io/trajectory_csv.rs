@@ -64,70 +64,7 @@ pub fn write_trajectory_csv_to(
         .chain((0..n).map(|i| traj.qdd(i)))
         .chain((0..n).map(|i| traj.jerk(i)))
         .collect();
-    for (c, col) in cols.iter().enumerate() {
-        if let Some(k) = col.iter().position(|v| !v.is_finite()) {
-            return Err(Error::NotFinite {
-                what: format!("column {} of sample {k}", c + 1),
-                value: col[k],
-            });
-        }
-    }
-    let io = |cause| Error::Io {
-        path: file.to_string(),
-        cause,
-    };
-    out.write_all(trajectory_csv_header(model).as_bytes())
-        .map_err(io)?;
-    out.write_all(b"\n").map_err(io)?;
-    // Rounds of `threads` blocks of rows: each block is formatted into its
-    // own reused buffer (in parallel when the machine has several cores),
-    // then the buffers are written in order.
-    const BLOCK: usize = 8192;
-    let rows = traj.len();
-    let threads = std::thread::available_parallelism()
-        .map_or(1, |t| t.get())
-        .clamp(1, 8)
-        .min(rows.div_ceil(BLOCK));
-    let mut bufs: Vec<Vec<u8>> = (0..threads)
-        .map(|_| Vec::with_capacity(BLOCK * 20 * cols.len()))
-        .collect();
-    let cols = &cols;
-    let mut k0 = 0;
-    while k0 < rows {
-        let ranges = (0..threads).map(|j| {
-            let a = (k0 + j * BLOCK).min(rows);
-            (a, (a + BLOCK).min(rows))
-        });
-        if threads == 1 {
-            format_rows(cols, k0, (k0 + BLOCK).min(rows), &mut bufs[0]);
-        } else {
-            std::thread::scope(|scope| {
-                for (buf, (a, b)) in bufs.iter_mut().zip(ranges) {
-                    scope.spawn(move || format_rows(cols, a, b, buf));
-                }
-            });
-        }
-        for buf in &bufs {
-            out.write_all(buf).map_err(io)?;
-        }
-        k0 += threads * BLOCK;
-    }
-    Ok(())
-}
-
-/// Rows `a..b` of `cols` as CSV lines into `buf` (cleared first).
-fn format_rows(cols: &[&[f64]], a: usize, b: usize, buf: &mut Vec<u8>) {
-    buf.clear();
-    let mut num = ryu::Buffer::new();
-    for k in a..b {
-        for (c, col) in cols.iter().enumerate() {
-            if c > 0 {
-                buf.push(b',');
-            }
-            buf.extend_from_slice(num.format_finite(col[k]).as_bytes());
-        }
-        buf.push(b'\n');
-    }
+    super::columns::write_columns_to(out, &trajectory_csv_header(model), &cols, file)
 }
 
 /// Writes `traj` to `path` as a trajectory CSV file (see the module docs).
