@@ -83,6 +83,16 @@ pub enum Command {
         "--out writes a CSV file (SI: s, m, rad and their rates; header `t [s],q1 b1 [m],...`, see docs/file-formats.md) and ",
         "refuses to replace a file unless --force. The summary prints mm and deg unless --si; --json is SI."))]
     Traj(TrajArgs),
+    /// The report's case study end to end: trajectory, joint forces by Newton-Euler and Euler-Lagrange, their difference, a forward simulation, plots.
+    #[command(after_help = concat!(
+        "Examples:\n  kinodyn study\n  kinodyn study --out study-345 --profile 345 --duration 800ms\n",
+        "  kinodyn study --samples 1001 --json --out study-small\n\n",
+        "Defaults (built-in SCARA): the report's pick-and-place motion, 4-5-6-7 profile from 0,0,0,0 to ",
+        "500mm,60deg,-30deg,-50mm in 1 s with 100001 samples. --from/--to take one value per joint with units (800mm, 60deg; ",
+        "bare numbers are m and rad); --duration a time (1s, 800ms). Writes --out (default study/; refuses a non-empty folder ",
+        "unless --force): trajectory.csv, torques.csv, simulation.csv (SI columns, units in the headers), summary.json, and ",
+        "trajectory, torques (Fig. 6) and tracking plots as PNG and SVG. Forces are N for prismatic joints, N m for revolute ones."))]
+    Study(StudyArgs),
 }
 
 /// `--robot`, shared by the commands that take a model.
@@ -198,6 +208,53 @@ pub struct DynamicsArgs {
     pub wrench: Option<String>,
     #[command(flatten)]
     pub out: OutputArgs,
+}
+
+/// Profiles the study can use.
+#[derive(Clone, Copy, Debug, ValueEnum)]
+pub enum ProfileArg {
+    /// 4-5-6-7 polynomial (the report's eq 25): zero velocity, acceleration and jerk at both ends.
+    #[value(name = "4567")]
+    P4567,
+    /// 3-4-5 quintic: zero velocity and acceleration at both ends.
+    #[value(name = "345")]
+    P345,
+    /// Cubic: zero velocity at both ends.
+    Cubic,
+}
+
+/// Arguments of `kinodyn study`.
+#[derive(Debug, Args)]
+pub struct StudyArgs {
+    #[command(flatten)]
+    pub robot: RobotArg,
+    /// Start configuration, one value per joint (default: the report's 0,0,0,0).
+    #[arg(long, value_name = "Q", allow_hyphen_values = true)]
+    pub from: Option<String>,
+    /// End configuration, one value per joint (default: the report's 500mm,60deg,-30deg,-50mm).
+    #[arg(long, value_name = "Q", allow_hyphen_values = true)]
+    pub to: Option<String>,
+    /// Point-to-point profile.
+    #[arg(long, value_enum, default_value = "4567")]
+    pub profile: ProfileArg,
+    /// Duration of the motion, a time with units (default 1s).
+    #[arg(long, value_name = "T")]
+    pub duration: Option<String>,
+    /// Number of samples over the motion, both ends included.
+    #[arg(long, default_value_t = 100_001, allow_hyphen_values = true)]
+    pub samples: i64,
+    /// Output folder.
+    #[arg(long, default_value = "study", value_name = "DIR")]
+    pub out: std::path::PathBuf,
+    /// Replace a non-empty output folder.
+    #[arg(long)]
+    pub force: bool,
+    /// Skip the plots (CSV and JSON only).
+    #[arg(long)]
+    pub no_plots: bool,
+    /// Print the summary as JSON (SI) instead of a table.
+    #[arg(long)]
+    pub json: bool,
 }
 
 /// Which IK solver to use.

@@ -10,6 +10,7 @@ pub mod math;
 pub mod model;
 pub mod simulation;
 pub mod spatial;
+pub mod study;
 pub mod trajectory;
 pub mod units;
 

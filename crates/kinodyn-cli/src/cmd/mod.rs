@@ -6,6 +6,7 @@ mod ik;
 mod jacobian;
 mod model;
 mod robots;
+mod study;
 mod traj;
 
 use crate::cli::{Cli, Command};
@@ -21,6 +22,7 @@ pub fn run(cli: Cli) -> anyhow::Result<()> {
         Command::Ik(a) => ik::run(&a),
         Command::Dynamics(a) => dynamics::run(&a),
         Command::Traj(a) => traj::run(&a),
+        Command::Study(a) => study::run(&a),
     }
 }
 

@@ -1,0 +1,338 @@
+//! `kinodyn study`: the report's case study end to end, written to a folder.
+//!
+//! Files: `trajectory.csv`, `torques.csv`, `simulation.csv`, `summary.json`,
+//! and plots `trajectory`, `torques` (the report's Fig. 6) and `tracking` as
+//! PNG and SVG. Everything is written into `<out>.partial-<pid>` first and
+//! renamed to `<out>` at the end, so an interrupted run never leaves a
+//! half-written `<out>`.
+
+use super::fk::header;
+use super::load_robot;
+use crate::cli::{ProfileArg, StudyArgs};
+use crate::output::{Table, num, print, print_json, sci};
+use anyhow::Context;
+use kinodyn::io::columns::write_columns_csv;
+use kinodyn::io::parse_joint_vector;
+use kinodyn::io::trajectory_csv::write_trajectory_csv;
+use kinodyn::study::{StudyReport, StudySpec, StudyStage, run_study};
+use kinodyn::trajectory::PolynomialProfile;
+use kinodyn::units::{Dimension, parse};
+use kinodyn::{JointKind, Model};
+use kinodyn_viz::{Compared, DEFAULT_HEIGHT, DEFAULT_WIDTH, Figure, Panel, Series, SeriesStyle, comparison_figure, write_both};
+use serde_json::json;
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+fn effort_unit(kind: JointKind) -> &'static str {
+    match kind {
+        JointKind::Revolute => "N m",
+        JointKind::Prismatic => "N",
+    }
+}
+
+fn tau_name(i: usize, kind: JointKind) -> String {
+    match kind {
+        JointKind::Revolute => format!("tau{}", i + 1),
+        JointKind::Prismatic => format!("f{}", i + 1),
+    }
+}
+
+/// The study's specification from the command line (defaults: SCARA.md).
+fn spec_from_args(model: &Model, args: &StudyArgs) -> anyhow::Result<StudySpec> {
+    let mut spec = StudySpec::report();
+    if model.dof() != spec.q_start.len() && (args.from.is_none() || args.to.is_none()) {
+        anyhow::bail!(
+            "model `{}` has {} joints: give --from and --to (the default motion is the report's, for its 4-joint SCARA)",
+            model.name(),
+            model.dof()
+        );
+    }
+    if let Some(f) = &args.from {
+        spec.q_start = parse_joint_vector(f, model).context("--from")?;
+    }
+    if let Some(t) = &args.to {
+        spec.q_end = parse_joint_vector(t, model).context("--to")?;
+    }
+    spec.profile = match args.profile {
+        ProfileArg::P4567 => PolynomialProfile::Septic4567,
+        ProfileArg::P345 => PolynomialProfile::Quintic345,
+        ProfileArg::Cubic => PolynomialProfile::Cubic,
+    };
+    if let Some(d) = &args.duration {
+        spec.duration = parse(d, Dimension::Time).context("--duration")?;
+        if spec.duration <= 0.0 {
+            anyhow::bail!("--duration must be > 0 s, got {d}");
+        }
+    }
+    if args.samples < 2 {
+        anyhow::bail!("--samples must be at least 2, got {}", args.samples);
+    }
+    spec.samples = args.samples as usize;
+    Ok(spec)
+}
+
+/// A progress bar on stderr (hidden when stderr is not a terminal).
+fn progress_bar() -> indicatif::ProgressBar {
+    let bar = indicatif::ProgressBar::new(1000);
+    let style = indicatif::ProgressStyle::with_template("{spinner} {msg:<12} [{bar:40}] {percent:>3}%  {elapsed_precise}")
+        .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar())
+        .progress_chars("=> ");
+    bar.set_style(style);
+    bar
+}
+
+pub fn run(args: &StudyArgs) -> anyhow::Result<()> {
+    let started = Instant::now();
+    let model = load_robot(&args.robot.robot)?;
+    let spec = spec_from_args(&model, args)?;
+    let out = args.out.clone();
+    if out.exists() {
+        let non_empty = std::fs::read_dir(&out).map(|mut d| d.next().is_some()).unwrap_or(true);
+        if non_empty && !args.force {
+            anyhow::bail!("{} exists and is not empty; pass --force to replace it (or --out another folder)", out.display());
+        }
+    }
+    let bar = progress_bar();
+    let stages = StudyStage::ALL.len() as f64 + 2.0;
+    let mut on_progress = |stage: StudyStage, f: f64| {
+        let k = StudyStage::ALL.iter().position(|s| *s == stage).unwrap_or(0) as f64;
+        bar.set_message(stage.name());
+        bar.set_position((1000.0 * (k + f.clamp(0.0, 1.0)) / stages) as u64);
+    };
+    let report = run_study(&model, &spec, &mut on_progress)?;
+
+    let partial = partial_dir(&out);
+    if partial.exists() {
+        std::fs::remove_dir_all(&partial).with_context(|| format!("removing {}", partial.display()))?;
+    }
+    std::fs::create_dir_all(&partial).with_context(|| format!("creating {}", partial.display()))?;
+    bar.set_message("files");
+    bar.set_position((1000.0 * 5.0 / stages) as u64);
+    let t_files = Instant::now();
+    write_files(&model, &report, &partial)?;
+    let files_s = t_files.elapsed().as_secs_f64();
+    bar.set_message("plots");
+    bar.set_position((1000.0 * 6.0 / stages) as u64);
+    let t_plots = Instant::now();
+    if !args.no_plots {
+        write_plots(&model, &report, &partial)?;
+    }
+    let plots_s = t_plots.elapsed().as_secs_f64();
+    let summary = summary_json(&model, &report, files_s, plots_s, started.elapsed().as_secs_f64());
+    let text = serde_json::to_string_pretty(&summary)? + "\n";
+    std::fs::write(partial.join("summary.json"), text).context("writing summary.json")?;
+    if out.exists() {
+        std::fs::remove_dir_all(&out).with_context(|| format!("replacing {}", out.display()))?;
+    }
+    std::fs::rename(&partial, &out).with_context(|| format!("moving the results to {}", out.display()))?;
+    bar.finish_and_clear();
+    if args.json {
+        return print_json(&summary);
+    }
+    print(&summary_text(&model, &report, &out, files_s, plots_s, started.elapsed().as_secs_f64()))
+}
+
+/// `<out>.partial-<pid>` next to `<out>`.
+fn partial_dir(out: &Path) -> PathBuf {
+    let name = out.file_name().map_or("study".into(), |n| n.to_string_lossy().into_owned());
+    out.with_file_name(format!(".{name}.partial-{}", std::process::id()))
+}
+
+fn write_files(model: &Model, r: &StudyReport, dir: &Path) -> anyhow::Result<()> {
+    let n = model.dof();
+    write_trajectory_csv(&r.trajectory, model, &dir.join("trajectory.csv"), false)?;
+    let len = r.samples();
+    let diffs: Vec<Vec<f64>> =
+        (0..n).map(|j| r.tau_rnea(j).iter().zip(r.tau_lagrange(j)).map(|(a, b)| a - b).collect()).collect();
+    let mut header = vec!["t [s]".to_string()];
+    let mut cols: Vec<&[f64]> = vec![r.trajectory.times()];
+    for (label, get) in [("rnea", 0), ("lagrange", 1), ("difference", 2)] {
+        for (j, joint) in model.joints().iter().enumerate() {
+            header.push(format!("{} {} {label} [{}]", tau_name(j, joint.kind), joint.name, effort_unit(joint.kind)));
+            cols.push(match get {
+                0 => r.tau_rnea(j),
+                1 => r.tau_lagrange(j),
+                _ => &diffs[j],
+            });
+        }
+    }
+    write_columns_csv(&dir.join("torques.csv"), &header.join(","), &cols, false)?;
+    // simulation: sample-major in SimResult; columns per joint here
+    let sim = &r.simulation;
+    let per_joint = |v: &[f64], j: usize| -> Vec<f64> { (0..len).map(|k| v[k * n + j]).collect() };
+    let q: Vec<Vec<f64>> = (0..n).map(|j| per_joint(&sim.q, j)).collect();
+    let qd: Vec<Vec<f64>> = (0..n).map(|j| per_joint(&sim.qd, j)).collect();
+    let tau: Vec<Vec<f64>> = (0..n).map(|j| per_joint(&sim.tau, j)).collect();
+    let mut header = vec!["t [s]".to_string()];
+    let mut cols: Vec<&[f64]> = vec![&sim.times];
+    for (j, joint) in model.joints().iter().enumerate() {
+        header.push(format!("q{} {} [{}]", j + 1, joint.name, joint.kind.si_unit()));
+        cols.push(&q[j]);
+    }
+    for (j, joint) in model.joints().iter().enumerate() {
+        header.push(format!("qd{} {} [{}/s]", j + 1, joint.name, joint.kind.si_unit()));
+        cols.push(&qd[j]);
+    }
+    for (j, joint) in model.joints().iter().enumerate() {
+        header.push(format!("{} {} applied [{}]", tau_name(j, joint.kind), joint.name, effort_unit(joint.kind)));
+        cols.push(&tau[j]);
+    }
+    for (j, joint) in model.joints().iter().enumerate() {
+        header.push(format!("error{} {} [{}]", j + 1, joint.name, joint.kind.si_unit()));
+        cols.push(r.tracking_error(j));
+    }
+    write_columns_csv(&dir.join("simulation.csv"), &header.join(","), &cols, false)?;
+    Ok(())
+}
+
+fn write_plots(model: &Model, r: &StudyReport, dir: &Path) -> anyhow::Result<()> {
+    let t = r.trajectory.times();
+    let mut panels = Vec::new();
+    for (j, joint) in model.joints().iter().enumerate() {
+        let u = joint.kind.si_unit();
+        for (what, y, unit) in [
+            ("position", r.trajectory.q(j), u.to_string()),
+            ("velocity", r.trajectory.qd(j), format!("{u}/s")),
+            ("acceleration", r.trajectory.qdd(j), format!("{u}/s^2")),
+        ] {
+            panels.push(Panel::new(
+                format!("{} {what}", joint.name),
+                format!("{} [{unit}]", joint.name),
+                vec![Series::new(joint.name.clone(), t, y, SeriesStyle::solid(j))],
+            ));
+        }
+    }
+    let profile = r.spec.profile.name();
+    let fig = Figure::new(format!("Planned motion ({profile} profile, {} samples)", r.samples()), "t [s]", panels, 3);
+    write_both(&fig, &dir.join("trajectory"), DEFAULT_WIDTH, DEFAULT_HEIGHT)?;
+
+    let names: Vec<String> = model.joints().iter().enumerate().map(|(j, jt)| tau_name(j, jt.kind)).collect();
+    let quantities: Vec<Compared> = model
+        .joints()
+        .iter()
+        .enumerate()
+        .map(|(j, jt)| Compared { name: &names[j], unit: effort_unit(jt.kind), a: r.tau_lagrange(j), b: r.tau_rnea(j) })
+        .collect();
+    let cols = if model.dof() > 1 { 2 } else { 1 };
+    let fig = comparison_figure(
+        "Joint forces and torques: Euler–Lagrange vs Newton–Euler (RNEA)",
+        "t [s]",
+        t,
+        "Euler–Lagrange",
+        "RNEA",
+        &quantities,
+        cols,
+    )?;
+    write_both(&fig, &dir.join("torques"), DEFAULT_WIDTH, DEFAULT_HEIGHT)?;
+
+    let panels: Vec<Panel> = model
+        .joints()
+        .iter()
+        .enumerate()
+        .map(|(j, joint)| {
+            let mut p = Panel::new(
+                format!("{}: simulated - planned", joint.name),
+                format!("error [{}]", joint.kind.si_unit()),
+                vec![Series::new(joint.name.clone(), &r.simulation.times[..], r.tracking_error(j), SeriesStyle::solid(j))],
+            );
+            p.y_ticks = kinodyn_viz::TickFormat::Scientific;
+            p.note = Some(format!("max |error| = {:.1e}", r.stats.max_tracking_error[j]));
+            p
+        })
+        .collect();
+    let fig = Figure::new(
+        "Forward simulation driven by the feed-forward torques (Dormand–Prince): tracking error",
+        "t [s]",
+        panels,
+        cols,
+    );
+    write_both(&fig, &dir.join("tracking"), DEFAULT_WIDTH, DEFAULT_HEIGHT)?;
+    Ok(())
+}
+
+fn summary_json(model: &Model, r: &StudyReport, files_s: f64, plots_s: f64, total_s: f64) -> serde_json::Value {
+    let s = &r.stats;
+    let mut timings = serde_json::Map::new();
+    for (stage, secs) in &r.timings {
+        timings.insert(stage.name().to_string(), json!(secs));
+    }
+    timings.insert("files".into(), json!(files_s));
+    timings.insert("plots".into(), json!(plots_s));
+    timings.insert("total".into(), json!(total_s));
+    let st = &r.simulation.stats;
+    json!({
+        "robot": model.name(),
+        "joints": model.joints().iter().map(|j| j.name.clone()).collect::<Vec<_>>(),
+        "effort_units": model.joints().iter().map(|j| effort_unit(j.kind)).collect::<Vec<_>>(),
+        "profile": r.spec.profile.name(),
+        "from": r.spec.q_start.as_slice(),
+        "to": r.spec.q_end.as_slice(),
+        "duration": r.spec.duration,
+        "samples": r.samples(),
+        "dt": r.spec.duration / (r.samples() - 1) as f64,
+        "peak_abs_tau": {"rnea": s.peak_abs_tau_rnea, "lagrange": s.peak_abs_tau_lagrange},
+        "rms_tau": {"rnea": s.rms_tau_rnea, "lagrange": s.rms_tau_lagrange},
+        "max_abs_difference": s.max_abs_difference,
+        "max_tracking_error": s.max_tracking_error,
+        "simulation": {
+            "integrator": "Dormand-Prince 5(4), dense output",
+            "rtol": r.spec.rtol,
+            "atol": r.spec.atol,
+            "steps_accepted": st.accepted,
+            "steps_rejected": st.rejected,
+            "limit_events": r.simulation.events.len(),
+        },
+        "wall_time_s": timings,
+    })
+}
+
+fn summary_text(model: &Model, r: &StudyReport, out: &Path, files_s: f64, plots_s: f64, total_s: f64) -> String {
+    let s = &r.stats;
+    let mut text = format!(
+        "{}: {} profile, {} s, {} samples (dt = {} s)\n\n",
+        header(model),
+        r.spec.profile.name(),
+        r.spec.duration,
+        r.samples(),
+        r.spec.duration / (r.samples() - 1) as f64
+    );
+    let mut t = Table::new([
+        "joint", "unit", "peak |tau| RNEA", "peak |tau| Lagrange", "RMS RNEA", "RMS Lagrange", "max |difference|", "max tracking error",
+    ]);
+    for (j, joint) in model.joints().iter().enumerate() {
+        t.row([
+            joint.name.clone(),
+            effort_unit(joint.kind).to_string(),
+            num(s.peak_abs_tau_rnea[j], 6),
+            num(s.peak_abs_tau_lagrange[j], 6),
+            num(s.rms_tau_rnea[j], 6),
+            num(s.rms_tau_lagrange[j], 6),
+            sci(s.max_abs_difference[j]),
+            format!("{} {}", sci(s.max_tracking_error[j]), joint.kind.si_unit()),
+        ]);
+    }
+    text += &t.render();
+    let st = &r.simulation.stats;
+    text += &format!(
+        "\nsimulation: Dormand-Prince 5(4), rtol {:.0e}, atol {:.0e}: {} steps accepted, {} rejected, {} limit events\n",
+        r.spec.rtol,
+        r.spec.atol,
+        st.accepted,
+        st.rejected,
+        r.simulation.events.len()
+    );
+    let mut tt = Table::new(["stage", "wall time [ms]"]);
+    for (stage, secs) in &r.timings {
+        tt.row([stage.name().to_string(), num(secs * 1e3, 1)]);
+    }
+    tt.row(["files".to_string(), num(files_s * 1e3, 1)]);
+    tt.row(["plots".to_string(), num(plots_s * 1e3, 1)]);
+    tt.row(["total".to_string(), num(total_s * 1e3, 1)]);
+    text += "\n";
+    text += &tt.render();
+    text += &format!(
+        "\nwrote {}/: trajectory.csv, torques.csv, simulation.csv, summary.json, trajectory/torques/tracking .png and .svg\n",
+        out.display()
+    );
+    text
+}

@@ -1,0 +1,287 @@
+//! The case study of the seed report as one library call (its Sections
+//! VI–VII): plan a point-to-point trajectory, compute the joint forces along
+//! it by Newton–Euler (RNEA) and by Euler–Lagrange, compare them, and close
+//! the loop with a forward simulation driven by those feed-forward forces.
+//! The CLI's `kinodyn study` only writes the files and plots of the report.
+
+use crate::dynamics::{check_mass, lagrange, rnea};
+use crate::error::{Error, Result};
+use crate::math::DVec;
+use crate::model::Model;
+use crate::simulation::{FeedForward, Integrator, Outputs, SimOptions, SimResult, simulate_with_progress};
+use crate::trajectory::{JointTrajectory, PolynomialProfile, PolynomialTrajectory, SampledTrajectory, TrajectoryPoint, sample};
+use crate::Data;
+use rayon::prelude::*;
+use std::time::Instant;
+
+/// What to study. [`StudySpec::report`] is `shared/case-study/SCARA.md`'s case.
+#[derive(Clone, Debug, PartialEq)]
+pub struct StudySpec {
+    /// Start configuration (SI).
+    pub q_start: DVec,
+    /// End configuration (SI).
+    pub q_end: DVec,
+    /// The point-to-point profile.
+    pub profile: PolynomialProfile,
+    /// Duration of the motion, s (> 0).
+    pub duration: f64,
+    /// Number of samples over `[0, duration]`, both ends included (>= 2).
+    pub samples: usize,
+    /// Relative tolerance of the Dormand–Prince simulation.
+    pub rtol: f64,
+    /// Absolute tolerance of the Dormand–Prince simulation.
+    pub atol: f64,
+}
+
+impl StudySpec {
+    /// The report's pick-and-place motion for a 4-joint model (SCARA.md):
+    /// 4-5-6-7 profile from `(0, 0, 0, 0)` to `(0.5 m, pi/3, -pi/6, -0.05 m)`
+    /// in 1 s, 100001 samples; the simulation at `rtol = 1e-11`, `atol = 1e-13`.
+    pub fn report() -> Self {
+        use std::f64::consts::{FRAC_PI_3, FRAC_PI_6};
+        StudySpec {
+            q_start: DVec::zeros(4),
+            q_end: DVec::from_column_slice(&[0.5, FRAC_PI_3, -FRAC_PI_6, -0.05]),
+            profile: PolynomialProfile::Septic4567,
+            duration: 1.0,
+            samples: 100_001,
+            rtol: 1e-11,
+            atol: 1e-13,
+        }
+    }
+}
+
+/// A stage of the study, for progress reports and timings.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum StudyStage {
+    /// Sampling the trajectory.
+    Trajectory,
+    /// Inverse dynamics by RNEA at every sample.
+    NewtonEuler,
+    /// Inverse dynamics by Euler–Lagrange at every sample.
+    Lagrange,
+    /// The forward simulation.
+    Simulation,
+    /// Peaks, RMS values, differences, tracking errors.
+    Statistics,
+}
+
+impl StudyStage {
+    /// Every stage, in order.
+    pub const ALL: [StudyStage; 5] = [
+        StudyStage::Trajectory,
+        StudyStage::NewtonEuler,
+        StudyStage::Lagrange,
+        StudyStage::Simulation,
+        StudyStage::Statistics,
+    ];
+    /// A short name (`trajectory`, `rnea`, `lagrange`, `simulation`, `statistics`).
+    pub fn name(self) -> &'static str {
+        match self {
+            StudyStage::Trajectory => "trajectory",
+            StudyStage::NewtonEuler => "rnea",
+            StudyStage::Lagrange => "lagrange",
+            StudyStage::Simulation => "simulation",
+            StudyStage::Statistics => "statistics",
+        }
+    }
+}
+
+/// Per-joint statistics of the study.
+#[derive(Clone, Debug, PartialEq)]
+pub struct StudyStats {
+    /// max |tau| per joint, RNEA.
+    pub peak_abs_tau_rnea: Vec<f64>,
+    /// max |tau| per joint, Euler–Lagrange.
+    pub peak_abs_tau_lagrange: Vec<f64>,
+    /// RMS of tau over the samples per joint, RNEA.
+    pub rms_tau_rnea: Vec<f64>,
+    /// RMS of tau over the samples per joint, Euler–Lagrange.
+    pub rms_tau_lagrange: Vec<f64>,
+    /// max |tau_rnea - tau_lagrange| per joint.
+    pub max_abs_difference: Vec<f64>,
+    /// max |q_simulated - q_planned| per joint over the simulation's samples.
+    pub max_tracking_error: Vec<f64>,
+}
+
+/// Everything the study computed. Per-sample columns are joint-major: joint
+/// `j` at sample `k` is `x[j * samples + k]` (use the accessors).
+#[derive(Clone, Debug)]
+pub struct StudyReport {
+    /// The specification studied.
+    pub spec: StudySpec,
+    /// The planned trajectory at the samples.
+    pub trajectory: SampledTrajectory,
+    tau_rnea: Vec<f64>,
+    tau_lagrange: Vec<f64>,
+    /// The forward simulation at the same sample times.
+    pub simulation: SimResult,
+    sim_error: Vec<f64>,
+    /// Summary statistics.
+    pub stats: StudyStats,
+    /// Wall time of each stage, s.
+    pub timings: Vec<(StudyStage, f64)>,
+}
+
+impl StudyReport {
+    /// Number of joints.
+    pub fn dof(&self) -> usize {
+        self.trajectory.dof()
+    }
+    /// Number of samples.
+    pub fn samples(&self) -> usize {
+        self.trajectory.len()
+    }
+    fn column<'a>(&self, v: &'a [f64], j: usize) -> &'a [f64] {
+        let n = self.samples();
+        &v[j * n..(j + 1) * n]
+    }
+    /// RNEA joint forces of joint `j` at every sample (N or N m).
+    pub fn tau_rnea(&self, j: usize) -> &[f64] {
+        self.column(&self.tau_rnea, j)
+    }
+    /// Euler–Lagrange joint forces of joint `j` at every sample.
+    pub fn tau_lagrange(&self, j: usize) -> &[f64] {
+        self.column(&self.tau_lagrange, j)
+    }
+    /// `q_simulated - q_planned` of joint `j` at every sample (m or rad).
+    pub fn tracking_error(&self, j: usize) -> &[f64] {
+        self.column(&self.sim_error, j)
+    }
+    /// Total wall time of the stages, s.
+    pub fn total_time(&self) -> f64 {
+        self.timings.iter().map(|(_, t)| t).sum()
+    }
+}
+
+/// Rows per parallel task of the inverse-dynamics stages.
+const CHUNK: usize = 2048;
+
+/// Inverse dynamics at every sample of `traj`, one `Data` per task, into a
+/// joint-major buffer. `f` is RNEA or Euler–Lagrange.
+fn inverse_dynamics_columns(
+    model: &Model,
+    traj: &SampledTrajectory,
+    f: fn(&Model, &mut Data, &[f64], &[f64], &[f64], &mut [f64]),
+) -> Vec<f64> {
+    let (n, len) = (model.dof(), traj.len());
+    let mut by_sample = vec![0.0; n * len];
+    by_sample.par_chunks_mut(n * CHUNK).enumerate().for_each(|(c, out)| {
+        let mut data = Data::new(model);
+        let mut p = TrajectoryPoint::zeros(n);
+        for (r, row) in out.chunks_mut(n).enumerate() {
+            traj.point(c * CHUNK + r, &mut p);
+            f(model, &mut data, p.q.as_slice(), p.qd.as_slice(), p.qdd.as_slice(), row);
+        }
+    });
+    let mut by_joint = vec![0.0; n * len];
+    for k in 0..len {
+        for j in 0..n {
+            by_joint[j * len + k] = by_sample[k * n + j];
+        }
+    }
+    by_joint
+}
+
+fn rnea_into(m: &Model, d: &mut Data, q: &[f64], qd: &[f64], qdd: &[f64], out: &mut [f64]) {
+    out.copy_from_slice(rnea(m, d, q, qd, qdd).as_slice());
+}
+
+fn lagrange_into(m: &Model, d: &mut Data, q: &[f64], qd: &[f64], qdd: &[f64], out: &mut [f64]) {
+    out.copy_from_slice(lagrange::inverse_dynamics(m, d, q, qd, qdd).as_slice());
+}
+
+/// Runs the study of `spec` on `model`. `progress(stage, fraction)` is called
+/// as stages start, advance and end. Errors: an invalid spec (sizes, limits,
+/// durations, tolerances), a model whose mass matrix is singular, a
+/// simulation that fails (the error says when and why).
+pub fn run_study(model: &Model, spec: &StudySpec, progress: &mut dyn FnMut(StudyStage, f64)) -> Result<StudyReport> {
+    model.check_q_limits(spec.q_start.as_slice())?;
+    model.check_q_limits(spec.q_end.as_slice())?;
+    if spec.samples < 2 {
+        return Err(Error::InvalidArgument(format!("a study needs at least 2 samples, got {}", spec.samples)));
+    }
+    check_mass(model)?;
+    let n = model.dof();
+    let mut timings = Vec::new();
+    let mut clock = Instant::now();
+    let mut lap = |stage: StudyStage, timings: &mut Vec<(StudyStage, f64)>| {
+        timings.push((stage, clock.elapsed().as_secs_f64()));
+        clock = Instant::now();
+    };
+
+    progress(StudyStage::Trajectory, 0.0);
+    let reference =
+        PolynomialTrajectory::new(spec.profile, spec.q_start.as_slice(), spec.q_end.as_slice(), spec.duration)?;
+    let trajectory = sample(&reference, spec.samples)?;
+    progress(StudyStage::Trajectory, 1.0);
+    lap(StudyStage::Trajectory, &mut timings);
+
+    progress(StudyStage::NewtonEuler, 0.0);
+    let tau_rnea = inverse_dynamics_columns(model, &trajectory, rnea_into);
+    progress(StudyStage::NewtonEuler, 1.0);
+    lap(StudyStage::NewtonEuler, &mut timings);
+
+    progress(StudyStage::Lagrange, 0.0);
+    let tau_lagrange = inverse_dynamics_columns(model, &trajectory, lagrange_into);
+    progress(StudyStage::Lagrange, 1.0);
+    lap(StudyStage::Lagrange, &mut timings);
+
+    progress(StudyStage::Simulation, 0.0);
+    let mut controller = FeedForward::new(&reference);
+    let mut options = SimOptions::new(Integrator::dormand_prince(spec.rtol, spec.atol), spec.duration);
+    options.outputs = Outputs::Times(trajectory.times().to_vec());
+    let mut report_sim = |f: f64| progress(StudyStage::Simulation, f);
+    let simulation = simulate_with_progress(
+        model,
+        &mut controller,
+        spec.q_start.as_slice(),
+        &vec![0.0; n],
+        &options,
+        Some(&mut report_sim),
+    )?;
+    progress(StudyStage::Simulation, 1.0);
+    lap(StudyStage::Simulation, &mut timings);
+
+    progress(StudyStage::Statistics, 0.0);
+    let len = trajectory.len();
+    let mut sim_error = vec![0.0; n * len];
+    for k in 0..len {
+        let qs = simulation.q_at(k);
+        for j in 0..n {
+            sim_error[j * len + k] = qs[j] - trajectory.q(j)[k];
+        }
+    }
+    let col = |v: &[f64], j: usize| -> Vec<f64> { v[j * len..(j + 1) * len].to_vec() };
+    let peak = |v: &[f64]| v.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+    let rms = |v: &[f64]| (v.iter().map(|x| x * x).sum::<f64>() / v.len() as f64).sqrt();
+    let stats = StudyStats {
+        peak_abs_tau_rnea: (0..n).map(|j| peak(&col(&tau_rnea, j))).collect(),
+        peak_abs_tau_lagrange: (0..n).map(|j| peak(&col(&tau_lagrange, j))).collect(),
+        rms_tau_rnea: (0..n).map(|j| rms(&col(&tau_rnea, j))).collect(),
+        rms_tau_lagrange: (0..n).map(|j| rms(&col(&tau_lagrange, j))).collect(),
+        max_abs_difference: (0..n)
+            .map(|j| {
+                col(&tau_rnea, j).iter().zip(col(&tau_lagrange, j)).fold(0.0f64, |m, (a, b)| m.max((a - b).abs()))
+            })
+            .collect(),
+        max_tracking_error: (0..n).map(|j| peak(&col(&sim_error, j))).collect(),
+    };
+    progress(StudyStage::Statistics, 1.0);
+    lap(StudyStage::Statistics, &mut timings);
+    Ok(StudyReport {
+        spec: spec.clone(),
+        trajectory,
+        tau_rnea,
+        tau_lagrange,
+        simulation,
+        sim_error,
+        stats,
+        timings,
+    })
+}
+
+/// The reference trajectory of a spec, evaluated exactly at any t.
+pub fn reference_trajectory(spec: &StudySpec) -> Result<Box<dyn JointTrajectory>> {
+    Ok(Box::new(PolynomialTrajectory::new(spec.profile, spec.q_start.as_slice(), spec.q_end.as_slice(), spec.duration)?))
+}
