@@ -103,6 +103,37 @@ pub enum Error {
         /// Number of starts tried.
         restarts: usize,
     },
+    /// An adaptive integrator's step-size controller asked for a step below
+    /// the floor `h_min` (the problem is stiff or the solution is singular).
+    #[error(
+        "integration stopped at t = {t} s: the step size controller wants h = {h:.3e} s, below the minimum step {h_min:.3e} s (stiff or singular problem; lower h_min, loosen the tolerances or use an implicit method)"
+    )]
+    StepTooSmall {
+        /// Time reached, s.
+        t: f64,
+        /// The step the controller asked for, s.
+        h: f64,
+        /// The floor, s.
+        h_min: f64,
+    },
+    /// The integrator reached its step cap before the end time.
+    #[error("integration stopped at t = {t} s after {steps} steps (the maximum); raise max_steps or loosen the tolerances")]
+    TooManySteps {
+        /// Time reached, s.
+        t: f64,
+        /// Steps taken.
+        steps: usize,
+    },
+    /// The integrated state stopped being finite (the motion diverged).
+    #[error("the state became non-finite at t = {t} s: {what} = {value}")]
+    NonFiniteState {
+        /// Time of the step (or evaluation) that produced it, s.
+        t: f64,
+        /// Which component, e.g. `x[3]`, `qd2`, `tau1`.
+        what: String,
+        /// The value (NaN or infinite).
+        value: f64,
+    },
     /// The requested operation does not apply to this model.
     #[error("{0}")]
     Unsupported(String),

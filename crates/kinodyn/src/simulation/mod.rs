@@ -1,1 +1,743 @@
-//! Forward simulation (in progress).
+//! Forward simulation of a robot (or any [`MechanicalSystem`]) under a
+//! [`Controller`], with joint position limits as hard stops.
+//!
+//! The state is `x = (q, qd)` and `xdot = (qd, FD(q, qd, tau(t, q, qd)))`,
+//! integrated by one of the [`Integrator`]s (fixed-step RK4, semi-implicit
+//! Euler, adaptive Dormand–Prince 5(4) with dense output; see
+//! [`integrators`]). Outputs are reported at requested times from each
+//! method's interpolant; steps are never forced onto them.
+//!
+//! # Hard stops
+//! When a free joint crosses a position limit during a step, the crossing time
+//! is located on the step's interpolant (bisection), the state there is taken,
+//! the joint is clamped to the limit and its velocity into the limit removed
+//! by a perfectly plastic impact: the joint-space impulse `M^-1 e_j Lambda`
+//! that zeroes `qd_j` (and keeps already stopped joints at rest), so the other
+//! joints' velocities change as momentum requires (Featherstone, *Rigid Body
+//! Dynamics Algorithms*, sec. 11.2, impulsive dynamics). The integrator then
+//! restarts from the clamped state. While a stopped joint is pressed into its
+//! limit it stays locked: its acceleration is held at zero by the constraint
+//! force that `qdd` is affine in (`qdd = FD(tau) + M^-1 E lambda`, with the
+//! columns of `M^-1` from extra forward-dynamics calls); when that force would
+//! have to pull, the release time is located and the joint is freed. Every
+//! stop and release is a [`LimitEvent`] in the result.
+//!
+//! Crossings are detected at step ends: a joint that crosses a limit and comes
+//! back within one step is not seen (keep `h_max` or `dt` below the shortest
+//! excursion of interest).
+
+pub mod control;
+pub mod integrators;
+mod system;
+
+pub use control::{
+    ComputedTorque, Controller, FeedForward, Pd, SeriesInterpolation, TorqueSeries, ZeroTorque,
+};
+pub use integrators::{
+    DormandPrinceStepper, Integrator, OdeSolution, OdeSystem, Rk4Stepper,
+    SemiImplicitEulerStepper, StepStats, Stepper, solve_ode,
+};
+pub use system::MechanicalSystem;
+
+use crate::error::{Error, Result};
+use crate::trajectory::{JointTrajectory, TrajectoryPoint};
+
+/// Which output times a simulation reports.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Outputs {
+    /// `n >= 2` evenly spaced times from 0 to `t_end`, both included.
+    Count(usize),
+    /// These times (non-decreasing, in `[0, t_end]`).
+    Times(Vec<f64>),
+}
+
+/// Settings of [`simulate_system`].
+#[derive(Clone, Debug, PartialEq)]
+pub struct SimOptions {
+    /// Integration method and its steps or tolerances.
+    pub integrator: Integrator,
+    /// End time, s (> 0); the simulation starts at 0.
+    pub t_end: f64,
+    /// Output times.
+    pub outputs: Outputs,
+    /// Treat position limits as hard stops (`false`: ignore them).
+    pub hard_stops: bool,
+    /// Most accepted steps before [`Error::TooManySteps`].
+    pub max_steps: usize,
+}
+
+impl SimOptions {
+    /// `integrator` until `t_end`, 101 outputs, hard stops on, at most 10^7 steps.
+    pub fn new(integrator: Integrator, t_end: f64) -> Self {
+        SimOptions {
+            integrator,
+            t_end,
+            outputs: Outputs::Count(101),
+            hard_stops: true,
+            max_steps: 10_000_000,
+        }
+    }
+
+    fn output_times(&self) -> Result<Vec<f64>> {
+        if !(self.t_end.is_finite() && self.t_end > 0.0) {
+            return Err(Error::InvalidArgument(format!(
+                "the end time must be finite and > 0 s, got {}",
+                self.t_end
+            )));
+        }
+        let times = match &self.outputs {
+            Outputs::Count(n) => {
+                if *n < 2 {
+                    return Err(Error::InvalidArgument(format!(
+                        "need at least 2 output samples, got {n}"
+                    )));
+                }
+                let last = (*n - 1) as f64;
+                (0..*n)
+                    .map(|k| {
+                        if k == *n - 1 {
+                            self.t_end
+                        } else {
+                            self.t_end * (k as f64 / last)
+                        }
+                    })
+                    .collect()
+            }
+            Outputs::Times(t) => t.clone(),
+        };
+        integrators::check_output_times(0.0, &times)?;
+        if let Some(&last) = times.last() {
+            if last > self.t_end {
+                return Err(Error::InvalidArgument(format!(
+                    "output time {last} s is after the end time {} s",
+                    self.t_end
+                )));
+            }
+        }
+        Ok(times)
+    }
+}
+
+/// Which position limit.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum LimitSide {
+    /// The minimum.
+    Lower,
+    /// The maximum.
+    Upper,
+}
+
+/// What happened at a limit.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum LimitEventKind {
+    /// The joint hit the stop (its velocity into the limit was removed).
+    Stop,
+    /// The joint left the stop (the constraint force would have had to pull).
+    Release,
+}
+
+/// A hard-stop event.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct LimitEvent {
+    /// Joint index, 0-based.
+    pub joint: usize,
+    /// Time, s.
+    pub time: f64,
+    /// Which limit.
+    pub side: LimitSide,
+    /// Stop or release.
+    pub kind: LimitEventKind,
+    /// The limit value, m or rad.
+    pub position: f64,
+    /// The joint velocity just before the event (the impact speed of a stop).
+    pub velocity: f64,
+}
+
+/// A simulation's output samples, limit events and counters. Samples are
+/// stored flat by sample: joint `j` at sample `k` is `q[k * dof + j]`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SimResult {
+    /// Number of joints.
+    pub dof: usize,
+    /// Output times, s.
+    pub times: Vec<f64>,
+    /// Joint positions per sample.
+    pub q: Vec<f64>,
+    /// Joint velocities per sample.
+    pub qd: Vec<f64>,
+    /// The controller's torques per sample (without stop forces).
+    pub tau: Vec<f64>,
+    /// Every stop and release, in time order.
+    pub events: Vec<LimitEvent>,
+    /// Step counters.
+    pub stats: StepStats,
+}
+
+impl SimResult {
+    /// Positions at sample `k`.
+    pub fn q_at(&self, k: usize) -> &[f64] {
+        &self.q[k * self.dof..(k + 1) * self.dof]
+    }
+    /// Velocities at sample `k`.
+    pub fn qd_at(&self, k: usize) -> &[f64] {
+        &self.qd[k * self.dof..(k + 1) * self.dof]
+    }
+    /// Torques at sample `k`.
+    pub fn tau_at(&self, k: usize) -> &[f64] {
+        &self.tau[k * self.dof..(k + 1) * self.dof]
+    }
+    /// Number of output samples.
+    pub fn len(&self) -> usize {
+        self.times.len()
+    }
+    /// `true` when there are no samples.
+    pub fn is_empty(&self) -> bool {
+        self.times.is_empty()
+    }
+
+    /// Largest `|q_j(t_k) - q_ref_j(t_k)|` over the samples, per joint.
+    pub fn tracking_error(&self, reference: &dyn JointTrajectory) -> Result<Vec<f64>> {
+        if reference.dof() != self.dof {
+            return Err(Error::InvalidArgument(format!(
+                "the reference has {} joints, the simulation {}",
+                reference.dof(),
+                self.dof
+            )));
+        }
+        let mut p = TrajectoryPoint::zeros(self.dof);
+        let mut err = vec![0.0_f64; self.dof];
+        for (k, &t) in self.times.iter().enumerate() {
+            reference.eval(t, &mut p);
+            for (j, e) in err.iter_mut().enumerate() {
+                *e = e.max((self.q_at(k)[j] - p.q[j]).abs());
+            }
+        }
+        Ok(err)
+    }
+
+    /// Total energy at every sample, where the system knows it.
+    pub fn energies(&self, system: &mut dyn MechanicalSystem) -> Result<Option<Vec<f64>>> {
+        let mut out = Vec::with_capacity(self.len());
+        for k in 0..self.len() {
+            match system.energy(self.q_at(k), self.qd_at(k))? {
+                Some(e) => out.push(e),
+                None => return Ok(None),
+            }
+        }
+        Ok(Some(out))
+    }
+}
+
+/// The first-order system of a controlled mechanical system with locked
+/// (stopped) joints. Buffers are allocated once.
+struct Plant<'s, 'c> {
+    system: &'s mut dyn MechanicalSystem,
+    controller: &'c mut dyn Controller,
+    n: usize,
+    tau: Vec<f64>,
+    tau_probe: Vec<f64>,
+    qdd: Vec<f64>,
+    qdd_probe: Vec<f64>,
+    /// Lock state per joint.
+    locked: Vec<Option<LimitSide>>,
+    /// Indices of locked joints (capacity n).
+    idx: Vec<usize>,
+    /// Columns of `M^-1` for `idx`, column `l` at `cols[l * n..]`.
+    cols: Vec<f64>,
+    /// The `|idx| x |idx|` block of `M^-1`, row-major.
+    block: Vec<f64>,
+    /// Constraint forces of the locked joints, in `idx` order.
+    lambda: Vec<f64>,
+}
+
+impl Plant<'_, '_> {
+    fn refresh_idx(&mut self) {
+        self.idx.clear();
+        for (j, l) in self.locked.iter().enumerate() {
+            if l.is_some() {
+                self.idx.push(j);
+            }
+        }
+    }
+
+    /// Columns of `M^-1` for the joints in `idx` at `(q, qd)`, from the
+    /// affinity of forward dynamics in `tau` (base `qdd` is `FD(q, qd, tau)`).
+    fn inverse_mass_columns(&mut self, q: &[f64], qd: &[f64]) -> Result<()> {
+        let n = self.n;
+        let scale = self.tau.iter().fold(1.0_f64, |m, v| m.max(v.abs()));
+        for l in 0..self.idx.len() {
+            let j = self.idx[l];
+            self.tau_probe.copy_from_slice(&self.tau);
+            self.tau_probe[j] += scale;
+            self.system
+                .forward_dynamics(q, qd, &self.tau_probe, &mut self.qdd_probe)?;
+            for i in 0..n {
+                self.cols[l * n + i] = (self.qdd_probe[i] - self.qdd[i]) / scale;
+            }
+        }
+        let m = self.idx.len();
+        for a in 0..m {
+            for b in 0..m {
+                self.block[a * m + b] = self.cols[b * n + self.idx[a]];
+            }
+        }
+        Ok(())
+    }
+
+    /// Solves `block * lambda = rhs` (rhs given in `lambda`) in place.
+    fn solve_block(&mut self) -> Result<()> {
+        let m = self.idx.len();
+        if solve_dense(&mut self.block[..m * m], &mut self.lambda[..m], m) {
+            Ok(())
+        } else {
+            Err(Error::Unsupported(
+                "the stopped joints' inverse inertia block is singular".into(),
+            ))
+        }
+    }
+
+    /// `tau`, `qdd` (constrained) and `lambda` at `(t, q, qd)`.
+    fn dynamics(&mut self, t: f64, q: &[f64], qd: &[f64]) -> Result<()> {
+        self.controller
+            .torque(&mut *self.system, t, q, qd, &mut self.tau)?;
+        self.system
+            .forward_dynamics(q, qd, &self.tau, &mut self.qdd)?;
+        if self.idx.is_empty() {
+            return Ok(());
+        }
+        self.inverse_mass_columns(q, qd)?;
+        let m = self.idx.len();
+        for l in 0..m {
+            self.lambda[l] = -self.qdd[self.idx[l]];
+        }
+        self.solve_block()?;
+        let n = self.n;
+        for l in 0..m {
+            for i in 0..n {
+                self.qdd[i] += self.cols[l * n + i] * self.lambda[l];
+            }
+        }
+        for &j in &self.idx {
+            self.qdd[j] = 0.0;
+        }
+        Ok(())
+    }
+
+    /// The locked joint (position in `idx`) whose constraint force pulls, if any.
+    fn pulling(&self) -> Option<usize> {
+        (0..self.idx.len()).find(|&l| {
+            let lam = self.lambda[l];
+            match self.locked[self.idx[l]] {
+                Some(LimitSide::Upper) => lam > 0.0,
+                Some(LimitSide::Lower) => lam < 0.0,
+                None => false,
+            }
+        })
+    }
+
+    /// Plastic impact: zeroes the velocities of all locked joints by a
+    /// joint-space impulse through `M^-1` (qd modified in place).
+    fn impact(&mut self, t: f64, q: &[f64], qd: &mut [f64]) -> Result<()> {
+        self.controller.torque(&mut *self.system, t, q, qd, &mut self.tau)?;
+        self.system.forward_dynamics(q, qd, &self.tau, &mut self.qdd)?;
+        self.inverse_mass_columns(q, qd)?;
+        let m = self.idx.len();
+        for l in 0..m {
+            self.lambda[l] = -qd[self.idx[l]];
+        }
+        self.solve_block()?;
+        let n = self.n;
+        for l in 0..m {
+            for (i, v) in qd.iter_mut().enumerate().take(n) {
+                *v += self.cols[l * n + i] * self.lambda[l];
+            }
+        }
+        for &j in &self.idx {
+            qd[j] = 0.0;
+        }
+        Ok(())
+    }
+}
+
+impl OdeSystem for Plant<'_, '_> {
+    fn dim(&self) -> usize {
+        2 * self.n
+    }
+    fn rhs(&mut self, t: f64, x: &[f64], xdot: &mut [f64]) -> Result<()> {
+        let n = self.n;
+        let (q, qd) = x.split_at(n);
+        self.dynamics(t, q, qd)?;
+        xdot[..n].copy_from_slice(qd);
+        xdot[n..].copy_from_slice(&self.qdd);
+        for &j in &self.idx {
+            xdot[j] = 0.0;
+        }
+        Ok(())
+    }
+}
+
+/// Gaussian elimination with partial pivoting on a row-major `m x m` matrix;
+/// `false` when singular. Allocation-free.
+fn solve_dense(a: &mut [f64], b: &mut [f64], m: usize) -> bool {
+    for c in 0..m {
+        let p = (c..m).fold(c, |best, r| {
+            if a[r * m + c].abs() > a[best * m + c].abs() {
+                r
+            } else {
+                best
+            }
+        });
+        if a[p * m + c] == 0.0 || !a[p * m + c].is_finite() {
+            return false;
+        }
+        if p != c {
+            for k in 0..m {
+                a.swap(c * m + k, p * m + k);
+            }
+            b.swap(c, p);
+        }
+        for r in c + 1..m {
+            let f = a[r * m + c] / a[c * m + c];
+            for k in c..m {
+                a[r * m + k] -= f * a[c * m + k];
+            }
+            b[r] -= f * b[c];
+        }
+    }
+    for c in (0..m).rev() {
+        let mut s = b[c];
+        for k in c + 1..m {
+            s -= a[c * m + k] * b[k];
+        }
+        b[c] = s / a[c * m + c];
+    }
+    true
+}
+
+/// Bisection for the first time in `(a, b]` where `g > 0`, given `g(a) <= 0 < g(b)`.
+/// Returns a time where `g > 0`, within a few ulps of the crossing.
+fn bisect(mut a: f64, mut b: f64, mut g: impl FnMut(f64) -> Result<bool>) -> Result<f64> {
+    for _ in 0..200 {
+        let mid = 0.5 * (a + b);
+        if mid <= a || mid >= b {
+            break;
+        }
+        if g(mid)? {
+            b = mid;
+        } else {
+            a = mid;
+        }
+    }
+    Ok(b)
+}
+
+enum Candidate {
+    Cross(usize, LimitSide, f64),
+    Release(usize),
+}
+
+/// Simulates `system` driven by `controller` from `(q0, qd0)` at t = 0 to
+/// `options.t_end`, reporting the state and the controller's torques at the
+/// output times, and every hard-stop event (see the module docs). `progress`
+/// is called with the fraction of time done (0..=1) about every 1 %.
+pub fn simulate_system(
+    system: &mut dyn MechanicalSystem,
+    controller: &mut dyn Controller,
+    q0: &[f64],
+    qd0: &[f64],
+    options: &SimOptions,
+    mut progress: Option<&mut dyn FnMut(f64)>,
+) -> Result<SimResult> {
+    let n = system.dof();
+    for (what, v) in [("q0", q0), ("qd0", qd0)] {
+        if v.len() != n {
+            return Err(Error::InvalidArgument(format!(
+                "{what} has {} entries, the system {n} joints",
+                v.len()
+            )));
+        }
+        if let Some(j) = v.iter().position(|x| !x.is_finite()) {
+            return Err(Error::NotFinite {
+                what: format!("{what} of joint {}", j + 1),
+                value: v[j],
+            });
+        }
+    }
+    if let Some(m) = controller.dof() {
+        if m != n {
+            return Err(Error::InvalidArgument(format!(
+                "the controller drives {m} joints, the system has {n}"
+            )));
+        }
+    }
+    if options.max_steps == 0 {
+        return Err(Error::InvalidArgument("max_steps must be > 0".into()));
+    }
+    let times = options.output_times()?;
+    let t_end = options.t_end;
+    let limits: Vec<Option<(f64, f64)>> = (0..n)
+        .map(|j| {
+            if options.hard_stops {
+                system.position_limits(j)
+            } else {
+                None
+            }
+        })
+        .collect();
+    for (j, lim) in limits.iter().enumerate() {
+        if let Some((lo, hi)) = *lim {
+            if q0[j] < lo || q0[j] > hi {
+                return Err(Error::JointLimit {
+                    joint: j + 1,
+                    name: format!("joint {}", j + 1),
+                    value: q0[j],
+                    min: lo,
+                    max: hi,
+                });
+            }
+        }
+    }
+    let mut stepper = options.integrator.stepper(2 * n)?;
+    let mut plant = Plant {
+        system,
+        controller,
+        n,
+        tau: vec![0.0; n],
+        tau_probe: vec![0.0; n],
+        qdd: vec![0.0; n],
+        qdd_probe: vec![0.0; n],
+        locked: vec![None; n],
+        idx: Vec::with_capacity(n),
+        cols: vec![0.0; n * n],
+        block: vec![0.0; n * n],
+        lambda: vec![0.0; n],
+    };
+    let mut result = SimResult {
+        dof: n,
+        times: times.clone(),
+        q: vec![0.0; n * times.len()],
+        qd: vec![0.0; n * times.len()],
+        tau: vec![0.0; n * times.len()],
+        events: Vec::new(),
+        stats: StepStats::default(),
+    };
+    let mut x = vec![0.0; 2 * n];
+    let mut xi = vec![0.0; 2 * n];
+    let mut xe = vec![0.0; 2 * n];
+    x[..n].copy_from_slice(q0);
+    x[n..].copy_from_slice(qd0);
+
+    // Joints that start on a stop, moving into it or at rest: stop them.
+    let mut t = 0.0;
+    for (j, lim) in limits.iter().enumerate() {
+        if let Some((lo, hi)) = *lim {
+            let side = if x[j] == hi && x[n + j] >= 0.0 {
+                Some(LimitSide::Upper)
+            } else if x[j] == lo && x[n + j] <= 0.0 {
+                Some(LimitSide::Lower)
+            } else {
+                None
+            };
+            if let Some(side) = side {
+                let v = x[n + j];
+                stop_joint(&mut plant, &mut result.events, t, &mut x, j, side, v, false)?;
+            }
+        }
+    }
+    settle(&mut plant, &mut result.events, t, &mut x)?;
+    stepper.start(&mut plant, t, &x)?;
+
+    let mut k_out = 0;
+    let mut next_progress = 0.01;
+    while k_out < times.len() && times[k_out] <= 0.0 {
+        write_sample(&mut plant, &mut result, k_out, 0.0, &x)?;
+        k_out += 1;
+    }
+    while t < t_end {
+        if stepper.stats().accepted >= options.max_steps {
+            return Err(Error::TooManySteps {
+                t,
+                steps: options.max_steps,
+            });
+        }
+        stepper.step(&mut plant, t_end)?;
+        let (t_a, t_b) = (stepper.t_prev(), stepper.t());
+        // Candidate events in this step.
+        let mut first: Option<(f64, Candidate)> = None;
+        let xb = stepper.x();
+        for (j, lim) in limits.iter().enumerate() {
+            let Some((lo, hi)) = *lim else { continue };
+            if plant.locked[j].is_some() {
+                continue;
+            }
+            let (side, limit) = if xb[j] > hi {
+                (LimitSide::Upper, hi)
+            } else if xb[j] < lo {
+                (LimitSide::Lower, lo)
+            } else {
+                continue;
+            };
+            let beyond = |v: f64| match side {
+                LimitSide::Upper => v > limit,
+                LimitSide::Lower => v < limit,
+            };
+            let tc = bisect(t_a, t_b, |s| {
+                stepper.interpolate(s, &mut xi);
+                Ok(beyond(xi[j]))
+            })?;
+            if first.as_ref().is_none_or(|(tf, _)| tc < *tf) {
+                first = Some((tc, Candidate::Cross(j, side, limit)));
+            }
+        }
+        if !plant.idx.is_empty() {
+            xe.copy_from_slice(stepper.x());
+            plant.dynamics(t_b, &xe[..n], &xe[n..])?;
+            if let Some(l) = plant.pulling() {
+                let j = plant.idx[l];
+                let tr = bisect(t_a, t_b, |s| {
+                    stepper.interpolate(s, &mut xi);
+                    plant.dynamics(s, &xi[..n], &xi[n..])?;
+                    Ok(plant.pulling().is_some())
+                })?;
+                if first.as_ref().is_none_or(|(tf, _)| tr < *tf) {
+                    first = Some((tr, Candidate::Release(j)));
+                }
+            }
+        }
+        let t_valid = first.as_ref().map_or(t_b, |(te, _)| *te);
+        while k_out < times.len() && times[k_out] <= t_valid {
+            stepper.interpolate(times[k_out], &mut xi);
+            write_sample(&mut plant, &mut result, k_out, times[k_out], &xi)?;
+            k_out += 1;
+        }
+        match first {
+            None => {
+                t = t_b;
+            }
+            Some((te, cand)) => {
+                t = te;
+                stepper.interpolate(te, &mut x);
+                match cand {
+                    Candidate::Cross(j, side, limit) => {
+                        x[j] = limit;
+                        let v = x[n + j];
+                        stop_joint(&mut plant, &mut result.events, te, &mut x, j, side, v, true)?;
+                    }
+                    Candidate::Release(j) => {
+                        release_joint(&mut plant, &mut result.events, te, &x, j);
+                    }
+                }
+                settle(&mut plant, &mut result.events, te, &mut x)?;
+                stepper.start(&mut plant, te, &x)?;
+            }
+        }
+        if let Some(cb) = progress.as_deref_mut() {
+            if t / t_end >= next_progress {
+                cb((t / t_end).min(1.0));
+                next_progress = (t / t_end + 0.01).min(1.0);
+            }
+        }
+    }
+    // Output times equal to t_end are written by the last step; guard rounding.
+    while k_out < times.len() {
+        stepper.interpolate(times[k_out], &mut xi);
+        write_sample(&mut plant, &mut result, k_out, times[k_out], &xi)?;
+        k_out += 1;
+    }
+    if let Some(cb) = progress {
+        cb(1.0);
+    }
+    result.stats = stepper.stats();
+    Ok(result)
+}
+
+fn write_sample(
+    plant: &mut Plant<'_, '_>,
+    result: &mut SimResult,
+    k: usize,
+    t: f64,
+    x: &[f64],
+) -> Result<()> {
+    let n = plant.n;
+    let (q, qd) = x.split_at(n);
+    plant
+        .controller
+        .torque(&mut *plant.system, t, q, qd, &mut plant.tau)?;
+    result.q[k * n..(k + 1) * n].copy_from_slice(q);
+    result.qd[k * n..(k + 1) * n].copy_from_slice(qd);
+    result.tau[k * n..(k + 1) * n].copy_from_slice(&plant.tau);
+    Ok(())
+}
+
+/// Locks joint `j` at its limit and applies the plastic impact; records a
+/// stop event when `record` or the joint was moving into the limit.
+#[allow(clippy::too_many_arguments)]
+fn stop_joint(
+    plant: &mut Plant<'_, '_>,
+    events: &mut Vec<LimitEvent>,
+    t: f64,
+    x: &mut [f64],
+    j: usize,
+    side: LimitSide,
+    velocity: f64,
+    record: bool,
+) -> Result<()> {
+    let n = plant.n;
+    plant.locked[j] = Some(side);
+    plant.refresh_idx();
+    let (q, qd) = x.split_at_mut(n);
+    plant.impact(t, q, qd)?;
+    if record || velocity != 0.0 {
+        events.push(LimitEvent {
+            joint: j,
+            time: t,
+            side,
+            kind: LimitEventKind::Stop,
+            position: q[j],
+            velocity,
+        });
+    }
+    Ok(())
+}
+
+fn release_joint(
+    plant: &mut Plant<'_, '_>,
+    events: &mut Vec<LimitEvent>,
+    t: f64,
+    x: &[f64],
+    j: usize,
+) {
+    if let Some(side) = plant.locked[j].take() {
+        events.push(LimitEvent {
+            joint: j,
+            time: t,
+            side,
+            kind: LimitEventKind::Release,
+            position: x[j],
+            velocity: x[plant.n + j],
+        });
+    }
+    plant.refresh_idx();
+}
+
+/// Frees, one at a time, locked joints whose constraint force would pull at
+/// `(t, x)`: right after a stop the joint may be accelerating away already.
+fn settle(
+    plant: &mut Plant<'_, '_>,
+    events: &mut Vec<LimitEvent>,
+    t: f64,
+    x: &mut [f64],
+) -> Result<()> {
+    let n = plant.n;
+    while !plant.idx.is_empty() {
+        plant.dynamics(t, &x[..n], &x[n..])?;
+        match plant.pulling() {
+            Some(l) => {
+                let j = plant.idx[l];
+                release_joint(plant, events, t, x, j);
+            }
+            None => break,
+        }
+    }
+    Ok(())
+}

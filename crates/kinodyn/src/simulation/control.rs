@@ -1,0 +1,325 @@
+//! Joint torques as a function of `(t, q, qd)`: recorded torque series, and
+//! the classical joint-space control laws (Siciliano, Sciavicco, Villani &
+//! Oriolo, *Robotics: Modelling, Planning and Control*, secs. 8.5
+//! (PD with gravity compensation) and 8.5.2 (inverse dynamics control)).
+//!
+//! Every controller allocates its buffers at construction; [`Controller::torque`]
+//! does not allocate.
+
+use super::system::MechanicalSystem;
+use crate::error::{Error, Result};
+use crate::trajectory::{JointTrajectory, TrajectoryPoint};
+
+/// A torque law `tau = u(t, q, qd)`.
+pub trait Controller {
+    /// Number of joints it drives, where fixed (`None`: any).
+    fn dof(&self) -> Option<usize> {
+        None
+    }
+    /// Writes the joint torques (forces for prismatic joints) at `(t, q, qd)`
+    /// into `tau` (length n). `system` gives inverse dynamics to model-based laws.
+    fn torque(
+        &mut self,
+        system: &mut dyn MechanicalSystem,
+        t: f64,
+        q: &[f64],
+        qd: &[f64],
+        tau: &mut [f64],
+    ) -> Result<()>;
+}
+
+/// Zero torque: the passive system.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct ZeroTorque;
+
+impl Controller for ZeroTorque {
+    fn torque(
+        &mut self,
+        _system: &mut dyn MechanicalSystem,
+        _t: f64,
+        _q: &[f64],
+        _qd: &[f64],
+        tau: &mut [f64],
+    ) -> Result<()> {
+        tau.fill(0.0);
+        Ok(())
+    }
+}
+
+/// How a [`TorqueSeries`] fills in between samples.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum SeriesInterpolation {
+    /// Straight lines between samples.
+    #[default]
+    Linear,
+    /// Each sample's value until the next sample (zero-order hold).
+    ZeroOrderHold,
+}
+
+/// Joint torques sampled at times `t_k`, interpolated in between; before the
+/// first and after the last sample the end values hold.
+#[derive(Clone, Debug)]
+pub struct TorqueSeries {
+    times: Vec<f64>,
+    values: Vec<f64>,
+    dof: usize,
+    interpolation: SeriesInterpolation,
+}
+
+impl TorqueSeries {
+    /// From `times` (strictly increasing, finite, at least one) and `values`
+    /// flat by sample: `values[k * dof + j]` is joint `j` at `times[k]`.
+    pub fn new(
+        times: Vec<f64>,
+        values: Vec<f64>,
+        dof: usize,
+        interpolation: SeriesInterpolation,
+    ) -> Result<Self> {
+        if times.is_empty() || dof == 0 {
+            return Err(Error::InvalidArgument(
+                "a torque series needs at least one sample and one joint".into(),
+            ));
+        }
+        if values.len() != times.len() * dof {
+            return Err(Error::InvalidArgument(format!(
+                "a torque series of {} samples for {dof} joints needs {} values, got {}",
+                times.len(),
+                times.len() * dof,
+                values.len()
+            )));
+        }
+        for (k, t) in times.iter().enumerate() {
+            if !t.is_finite() || (k > 0 && *t <= times[k - 1]) {
+                return Err(Error::InvalidArgument(format!(
+                    "torque series time {} ({t} s) must be finite and after the previous one",
+                    k + 1
+                )));
+            }
+        }
+        if let Some(i) = values.iter().position(|v| !v.is_finite()) {
+            return Err(Error::NotFinite {
+                what: format!(
+                    "torque series value of joint {} at sample {}",
+                    i % dof + 1,
+                    i / dof + 1
+                ),
+                value: values[i],
+            });
+        }
+        Ok(TorqueSeries {
+            times,
+            values,
+            dof,
+            interpolation,
+        })
+    }
+
+    /// Writes the torques at `t` into `tau` (length `dof`).
+    pub fn eval(&self, t: f64, tau: &mut [f64]) {
+        let n = self.dof;
+        let last = self.times.len() - 1;
+        // Index of the first sample after t.
+        let k = self.times.partition_point(|&tk| tk <= t);
+        if k == 0 {
+            tau.copy_from_slice(&self.values[..n]);
+        } else if k > last {
+            tau.copy_from_slice(&self.values[last * n..]);
+        } else {
+            let a = &self.values[(k - 1) * n..k * n];
+            match self.interpolation {
+                SeriesInterpolation::ZeroOrderHold => tau.copy_from_slice(a),
+                SeriesInterpolation::Linear => {
+                    let b = &self.values[k * n..(k + 1) * n];
+                    let s = (t - self.times[k - 1]) / (self.times[k] - self.times[k - 1]);
+                    for j in 0..n {
+                        tau[j] = a[j] + s * (b[j] - a[j]);
+                    }
+                }
+            }
+        }
+    }
+}
+
+impl Controller for TorqueSeries {
+    fn dof(&self) -> Option<usize> {
+        Some(self.dof)
+    }
+    fn torque(
+        &mut self,
+        _system: &mut dyn MechanicalSystem,
+        t: f64,
+        _q: &[f64],
+        _qd: &[f64],
+        tau: &mut [f64],
+    ) -> Result<()> {
+        self.eval(t, tau);
+        Ok(())
+    }
+}
+
+fn check_gains(name: &str, gains: &[f64], n: usize) -> Result<()> {
+    if gains.len() != n {
+        return Err(Error::InvalidArgument(format!(
+            "{name} has {} gains, the trajectory {n} joints",
+            gains.len()
+        )));
+    }
+    if let Some(g) = gains.iter().find(|g| !(g.is_finite() && **g >= 0.0)) {
+        return Err(Error::InvalidArgument(format!(
+            "{name} gains must be finite and >= 0, got {g}"
+        )));
+    }
+    Ok(())
+}
+
+/// Open-loop feed-forward of a reference: `tau(t) = ID(q_r(t), qd_r(t), qdd_r(t))`,
+/// the torques that reproduce the reference exactly on the true model.
+pub struct FeedForward<'a> {
+    reference: &'a dyn JointTrajectory,
+    point: TrajectoryPoint,
+}
+
+impl<'a> FeedForward<'a> {
+    /// Feed-forward of `reference`.
+    pub fn new(reference: &'a dyn JointTrajectory) -> Self {
+        FeedForward {
+            point: TrajectoryPoint::zeros(reference.dof()),
+            reference,
+        }
+    }
+}
+
+impl Controller for FeedForward<'_> {
+    fn dof(&self) -> Option<usize> {
+        Some(self.reference.dof())
+    }
+    fn torque(
+        &mut self,
+        system: &mut dyn MechanicalSystem,
+        t: f64,
+        _q: &[f64],
+        _qd: &[f64],
+        tau: &mut [f64],
+    ) -> Result<()> {
+        self.reference.eval(t, &mut self.point);
+        let p = &self.point;
+        system.inverse_dynamics(p.q.as_slice(), p.qd.as_slice(), p.qdd.as_slice(), tau)
+    }
+}
+
+/// Computed-torque (inverse dynamics) control:
+/// `tau = ID(q, qd, qdd_r + Kd (qd_r - qd) + Kp (q_r - q))`, which makes each
+/// joint's error obey `e'' + Kd e' + Kp e = 0` on the true model
+/// (Siciliano et al. sec. 8.5.2).
+pub struct ComputedTorque<'a> {
+    reference: &'a dyn JointTrajectory,
+    kp: Vec<f64>,
+    kd: Vec<f64>,
+    point: TrajectoryPoint,
+    qdd: Vec<f64>,
+}
+
+impl<'a> ComputedTorque<'a> {
+    /// Tracking `reference` with diagonal gains `kp` (1/s^2) and `kd` (1/s), one per joint.
+    pub fn new(reference: &'a dyn JointTrajectory, kp: &[f64], kd: &[f64]) -> Result<Self> {
+        let n = reference.dof();
+        check_gains("Kp", kp, n)?;
+        check_gains("Kd", kd, n)?;
+        Ok(ComputedTorque {
+            reference,
+            kp: kp.to_vec(),
+            kd: kd.to_vec(),
+            point: TrajectoryPoint::zeros(n),
+            qdd: vec![0.0; n],
+        })
+    }
+
+    /// Critically damped gains for natural frequency `omega` (rad/s): `Kp = omega^2`, `Kd = 2 omega`.
+    pub fn critically_damped(reference: &'a dyn JointTrajectory, omega: f64) -> Result<Self> {
+        let n = reference.dof();
+        ComputedTorque::new(reference, &vec![omega * omega; n], &vec![2.0 * omega; n])
+    }
+}
+
+impl Controller for ComputedTorque<'_> {
+    fn dof(&self) -> Option<usize> {
+        Some(self.reference.dof())
+    }
+    fn torque(
+        &mut self,
+        system: &mut dyn MechanicalSystem,
+        t: f64,
+        q: &[f64],
+        qd: &[f64],
+        tau: &mut [f64],
+    ) -> Result<()> {
+        self.reference.eval(t, &mut self.point);
+        let p = &self.point;
+        for j in 0..self.qdd.len() {
+            self.qdd[j] =
+                p.qdd[j] + self.kd[j] * (p.qd[j] - qd[j]) + self.kp[j] * (p.q[j] - q[j]);
+        }
+        system.inverse_dynamics(q, qd, &self.qdd, tau)
+    }
+}
+
+/// Joint PD control with optional gravity compensation:
+/// `tau = Kp (q_r - q) + Kd (qd_r - qd) [+ g(q)]`, `g(q) = ID(q, 0, 0)`
+/// (Siciliano et al. sec. 8.5.1).
+pub struct Pd<'a> {
+    reference: &'a dyn JointTrajectory,
+    kp: Vec<f64>,
+    kd: Vec<f64>,
+    gravity_compensation: bool,
+    point: TrajectoryPoint,
+    zeros: Vec<f64>,
+}
+
+impl<'a> Pd<'a> {
+    /// Tracking `reference` with diagonal gains `kp` (N m/rad or N/m) and `kd`
+    /// (N m s/rad or N s/m); adds `g(q)` when `gravity_compensation`.
+    pub fn new(
+        reference: &'a dyn JointTrajectory,
+        kp: &[f64],
+        kd: &[f64],
+        gravity_compensation: bool,
+    ) -> Result<Self> {
+        let n = reference.dof();
+        check_gains("Kp", kp, n)?;
+        check_gains("Kd", kd, n)?;
+        Ok(Pd {
+            reference,
+            kp: kp.to_vec(),
+            kd: kd.to_vec(),
+            gravity_compensation,
+            point: TrajectoryPoint::zeros(n),
+            zeros: vec![0.0; n],
+        })
+    }
+}
+
+impl Controller for Pd<'_> {
+    fn dof(&self) -> Option<usize> {
+        Some(self.reference.dof())
+    }
+    fn torque(
+        &mut self,
+        system: &mut dyn MechanicalSystem,
+        t: f64,
+        q: &[f64],
+        qd: &[f64],
+        tau: &mut [f64],
+    ) -> Result<()> {
+        self.reference.eval(t, &mut self.point);
+        if self.gravity_compensation {
+            system.inverse_dynamics(q, &self.zeros, &self.zeros, tau)?;
+        } else {
+            tau.fill(0.0);
+        }
+        let p = &self.point;
+        for j in 0..tau.len() {
+            tau[j] += self.kp[j] * (p.q[j] - q[j]) + self.kd[j] * (p.qd[j] - qd[j]);
+        }
+        Ok(())
+    }
+}
