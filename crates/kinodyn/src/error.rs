@@ -117,7 +117,9 @@ pub enum Error {
         h_min: f64,
     },
     /// The integrator reached its step cap before the end time.
-    #[error("integration stopped at t = {t} s after {steps} steps (the maximum); raise max_steps or loosen the tolerances")]
+    #[error(
+        "integration stopped at t = {t} s after {steps} steps (the maximum); raise max_steps or loosen the tolerances"
+    )]
     TooManySteps {
         /// Time reached, s.
         t: f64,

@@ -9,3 +9,4 @@ mod io_values;
 mod jacobian;
 mod model;
 mod model_file;
+mod simulation;

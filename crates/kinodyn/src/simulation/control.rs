@@ -256,8 +256,7 @@ impl Controller for ComputedTorque<'_> {
         self.reference.eval(t, &mut self.point);
         let p = &self.point;
         for j in 0..self.qdd.len() {
-            self.qdd[j] =
-                p.qdd[j] + self.kd[j] * (p.qd[j] - qd[j]) + self.kp[j] * (p.q[j] - q[j]);
+            self.qdd[j] = p.qdd[j] + self.kd[j] * (p.qd[j] - qd[j]) + self.kp[j] * (p.q[j] - q[j]);
         }
         system.inverse_dynamics(q, qd, &self.qdd, tau)
     }

@@ -102,7 +102,9 @@ impl Integrator {
         match *self {
             Integrator::Rk4 { dt } | Integrator::SemiImplicitEuler { dt } => {
                 if !(dt.is_finite() && dt > 0.0) {
-                    return bad(format!("the time step dt must be finite and > 0 s, got {dt}"));
+                    return bad(format!(
+                        "the time step dt must be finite and > 0 s, got {dt}"
+                    ));
                 }
             }
             Integrator::DormandPrince {
@@ -271,9 +273,7 @@ impl FixedGrid {
     /// The end of the next step on the grid `t_base + k dt`, not past `t_limit`.
     fn next_time(&self, t_limit: f64) -> Result<f64> {
         if !self.started {
-            return Err(Error::InvalidArgument(
-                "the stepper was not started".into(),
-            ));
+            return Err(Error::InvalidArgument("the stepper was not started".into()));
         }
         if t_limit.is_nan() || t_limit <= self.t {
             return Err(Error::InvalidArgument(format!(
@@ -316,12 +316,15 @@ impl FixedGrid {
         let s = ((t - self.t_prev) / h).clamp(0.0, 1.0);
         let s2 = s * s;
         let s3 = s2 * s;
-        let h00 = 2.0 * s3 - 3.0 * s2 + 1.0;
+        // h00 = 1 - h01: written as an increment, a constant component stays exact.
         let h10 = (s3 - 2.0 * s2 + s) * h;
         let h01 = -2.0 * s3 + 3.0 * s2;
         let h11 = (s3 - s2) * h;
         for (i, o) in out.iter_mut().enumerate() {
-            *o = h00 * self.x_prev[i] + h10 * self.f_prev[i] + h01 * self.x[i] + h11 * self.f[i];
+            *o = self.x_prev[i]
+                + h01 * (self.x[i] - self.x_prev[i])
+                + h10 * self.f_prev[i]
+                + h11 * self.f[i];
         }
     }
 }
@@ -681,8 +684,7 @@ impl Stepper for DormandPrinceStepper {
             }
             eval(sys, &mut self.stats, t + C3 * h, &self.tmp, &mut self.k3)?;
             for i in 0..n {
-                self.tmp[i] =
-                    y[i] + h * (A41 * self.k1[i] + A42 * self.k2[i] + A43 * self.k3[i]);
+                self.tmp[i] = y[i] + h * (A41 * self.k1[i] + A42 * self.k2[i] + A43 * self.k3[i]);
             }
             eval(sys, &mut self.stats, t + C4 * h, &self.tmp, &mut self.k4)?;
             for i in 0..n {

@@ -34,8 +34,8 @@ pub use control::{
     ComputedTorque, Controller, FeedForward, Pd, SeriesInterpolation, TorqueSeries, ZeroTorque,
 };
 pub use integrators::{
-    DormandPrinceStepper, Integrator, OdeSolution, OdeSystem, Rk4Stepper,
-    SemiImplicitEulerStepper, StepStats, Stepper, solve_ode,
+    DormandPrinceStepper, Integrator, OdeSolution, OdeSystem, Rk4Stepper, SemiImplicitEulerStepper,
+    StepStats, Stepper, solve_ode,
 };
 pub use system::MechanicalSystem;
 
@@ -338,8 +338,10 @@ impl Plant<'_, '_> {
     /// Plastic impact: zeroes the velocities of all locked joints by a
     /// joint-space impulse through `M^-1` (qd modified in place).
     fn impact(&mut self, t: f64, q: &[f64], qd: &mut [f64]) -> Result<()> {
-        self.controller.torque(&mut *self.system, t, q, qd, &mut self.tau)?;
-        self.system.forward_dynamics(q, qd, &self.tau, &mut self.qdd)?;
+        self.controller
+            .torque(&mut *self.system, t, q, qd, &mut self.tau)?;
+        self.system
+            .forward_dynamics(q, qd, &self.tau, &mut self.qdd)?;
         self.inverse_mass_columns(q, qd)?;
         let m = self.idx.len();
         for l in 0..m {

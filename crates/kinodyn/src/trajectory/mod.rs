@@ -18,7 +18,12 @@ pub struct TrajectoryPoint {
 impl TrajectoryPoint {
     /// Zeros for `n` joints.
     pub fn zeros(n: usize) -> Self {
-        TrajectoryPoint { q: DVec::zeros(n), qd: DVec::zeros(n), qdd: DVec::zeros(n), jerk: DVec::zeros(n) }
+        TrajectoryPoint {
+            q: DVec::zeros(n),
+            qd: DVec::zeros(n),
+            qdd: DVec::zeros(n),
+            jerk: DVec::zeros(n),
+        }
     }
 }
 
