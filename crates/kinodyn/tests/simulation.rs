@@ -1,6 +1,8 @@
 //! Integrators (orders, tolerances, dense output, step floor, symplectic
 //! energy), controllers and the simulate loop (hard stops, events) on small
-//! analytic systems.
+//! analytic systems, and on robots (the SCARA against the Pinocchio oracle).
+// Figures (energy drift, errors, step counts) are printed for the record.
+#![allow(clippy::print_stderr)]
 
 use kinodyn::Error;
 use kinodyn::math::DVec;
@@ -961,4 +963,288 @@ fn output_times_are_honoured_exactly() {
     assert_eq!(r.times, times);
     assert_eq!(r.q_at(2), r.q_at(3));
     assert_eq!(r.q_at(0), &[0.3]);
+}
+
+// ------------------------------------------------------------------ robots
+
+use crate::support;
+use kinodyn::model::dh::DhConvention;
+use kinodyn::simulation::{RobotSystem, simulate, simulate_with_progress};
+
+fn oracle_fd() -> Vec<serde_json::Value> {
+    let path = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/tests/fixtures/scara_pinocchio.json"
+    );
+    let v: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap();
+    v["forward_dynamics"].as_array().unwrap().clone()
+}
+
+fn vecf(v: &serde_json::Value) -> Vec<f64> {
+    v.as_array()
+        .unwrap()
+        .iter()
+        .map(|x| x.as_f64().unwrap())
+        .collect()
+}
+
+#[test]
+fn passive_random_robots_conserve_energy() {
+    let mut worst = 0.0_f64;
+    for seed in 0..4 {
+        let mut r = support::rng(100 + seed);
+        let n = 3 + seed as usize;
+        let convention = if seed % 2 == 0 {
+            DhConvention::Standard
+        } else {
+            DhConvention::Modified
+        };
+        let model = support::random_dh_robot(&mut r, n, convention);
+        let q0 = support::random_q(&mut r, &model);
+        let qd0: Vec<f64> = (0..n).map(|i| 0.5 * ((i as f64) - 1.0)).collect();
+        let o = opts(dp(1e-12), 2.0, 201);
+        let res = simulate(&model, &mut ZeroTorque, &q0, &qd0, &o).unwrap();
+        let mut sys = RobotSystem::new(&model).unwrap();
+        let e = res.energies(&mut sys).unwrap().unwrap();
+        // Relative to the energy scale of the motion: |E0| or the largest kinetic energy.
+        let kmax = (0..res.len())
+            .map(|k| {
+                kinodyn::dynamics::kinetic_energy(
+                    &model,
+                    &mut kinodyn::Data::new(&model),
+                    res.q_at(k),
+                    res.qd_at(k),
+                )
+            })
+            .fold(0.0, f64::max);
+        let scale = e[0].abs().max(kmax);
+        let drift = e.iter().map(|v| (v - e[0]).abs()).fold(0.0, f64::max) / scale;
+        assert!(
+            drift < 1e-8,
+            "seed {seed}: relative energy drift {drift:e} ({:?})",
+            res.stats
+        );
+        worst = worst.max(drift);
+    }
+    eprintln!("passive random robots: worst relative energy drift {worst:e}");
+}
+
+#[test]
+fn passive_scara_conserves_energy() {
+    let model = support::scara();
+    let q0 = [0.3, 0.5, -0.8, 0.0];
+    let qd0 = [0.4, -1.0, 2.0, 0.0];
+    let o = SimOptions {
+        hard_stops: false,
+        ..opts(dp(1e-12), 2.0, 201)
+    };
+    let res = simulate(&model, &mut ZeroTorque, &q0, &qd0, &o).unwrap();
+    let mut sys = RobotSystem::new(&model).unwrap();
+    let e = res.energies(&mut sys).unwrap().unwrap();
+    let drift = e.iter().map(|v| (v - e[0]).abs()).fold(0.0, f64::max) / e[0].abs();
+    assert!(drift < 1e-8, "relative energy drift {drift:e}");
+    eprintln!(
+        "passive SCARA: relative energy drift {drift:e}, {:?}",
+        res.stats
+    );
+}
+
+#[test]
+fn scara_falls_freely_as_the_oracle_says() {
+    let model = support::scara();
+    for case in oracle_fd() {
+        let tau = vecf(&case["tau"]);
+        let mut series = TorqueSeries::new(
+            vec![0.0],
+            tau.clone(),
+            4,
+            SeriesInterpolation::ZeroOrderHold,
+        )
+        .unwrap();
+        let samples = case["samples_every_0.1s"].as_array().unwrap().clone();
+        let times: Vec<f64> = samples.iter().map(|s| s["t"].as_f64().unwrap()).collect();
+        for (integ, tol) in [(Integrator::Rk4 { dt: 1e-4 }, 1e-10), (dp(1e-12), 1e-9)] {
+            let o = SimOptions {
+                hard_stops: false,
+                outputs: Outputs::Times(times.clone()),
+                ..SimOptions::new(integ, 1.0)
+            };
+            let res = simulate(
+                &model,
+                &mut series,
+                &vecf(&case["q0"]),
+                &vecf(&case["qd0"]),
+                &o,
+            )
+            .unwrap();
+            let mut worst = 0.0_f64;
+            for (k, s) in samples.iter().enumerate() {
+                for (a, b) in res
+                    .q_at(k)
+                    .iter()
+                    .zip(vecf(&s["q"]))
+                    .chain(res.qd_at(k).iter().zip(vecf(&s["qd"])))
+                {
+                    worst = worst.max((a - b).abs());
+                }
+                // Joint 4 falls freely whatever the other joints do.
+                let t = times[k];
+                assert!((res.q_at(k)[3] - 0.5 * 9.81 * t * t).abs() < 1e-10, "t {t}");
+            }
+            assert!(
+                worst < tol,
+                "{}: {integ:?}: max deviation from the oracle {worst:e}",
+                case["name"]
+            );
+            eprintln!(
+                "oracle {}: {integ:?}: max |dq|, |dqd| = {worst:.2e}, {:?}",
+                case["name"], res.stats
+            );
+        }
+    }
+}
+
+#[test]
+fn scara_quill_stops_at_its_lower_end() {
+    // Joint 4 (b4, + down) falls until its limit 0.2 m: stop at sqrt(0.4 / g),
+    // then rests there; the other joints stay at 0.
+    let model = support::scara();
+    let o = opts(dp(1e-10), 1.0, 101);
+    let res = simulate(&model, &mut ZeroTorque, &[0.0; 4], &[0.0; 4], &o).unwrap();
+    assert_eq!(res.events.len(), 1, "{:?}", res.events);
+    let ev = res.events[0];
+    let t_hit = (0.4_f64 / 9.81).sqrt();
+    assert_eq!(
+        (ev.joint, ev.side, ev.kind, ev.position),
+        (3, LimitSide::Upper, LimitEventKind::Stop, 0.2)
+    );
+    assert!(
+        (ev.time - t_hit).abs() < 1e-9 && (ev.velocity - (0.4_f64 * 9.81).sqrt()).abs() < 1e-8,
+        "{ev:?}"
+    );
+    let last = res.len() - 1;
+    assert_eq!(res.q_at(last)[3], 0.2);
+    assert_eq!(res.qd_at(last)[3], 0.0);
+    assert!(
+        res.q_at(last)[..3].iter().all(|v| v.abs() < 1e-12),
+        "{:?}",
+        res.q_at(last)
+    );
+    eprintln!(
+        "SCARA quill stop at t = {} s (exact {t_hit}), {:?}",
+        ev.time, res.stats
+    );
+    // Ignoring limits is an option; a start outside the limits is an error.
+    assert!(
+        simulate(
+            &model,
+            &mut ZeroTorque,
+            &[0.0, 0.0, 0.0, 0.3],
+            &[0.0; 4],
+            &o
+        )
+        .is_err()
+    );
+}
+
+fn scara_reference() -> Quintic {
+    Quintic {
+        a: vec![0.1, 0.0, 0.2, 0.0],
+        b: vec![
+            0.6,
+            std::f64::consts::FRAC_PI_3,
+            -std::f64::consts::FRAC_PI_6,
+            0.15,
+        ],
+        duration: 1.0,
+    }
+}
+
+#[test]
+fn feed_forward_reproduces_the_scara_reference() {
+    let model = support::scara();
+    let reference = scara_reference();
+    let mut ff = FeedForward::new(&reference);
+    let o = SimOptions {
+        integrator: Integrator::dormand_prince(1e-12, 1e-12),
+        ..opts(dp(1e-12), 1.2, 1201)
+    };
+    let res = simulate(&model, &mut ff, &reference.a, &[0.0; 4], &o).unwrap();
+    let err = res.tracking_error(&reference).unwrap();
+    let max = err.iter().cloned().fold(0.0, f64::max);
+    assert!(max < 1e-6, "feed-forward tracking error {err:?}");
+    assert!(res.events.is_empty());
+    eprintln!(
+        "SCARA feed-forward: max joint error {max:.2e} ({err:?}), {:?}",
+        res.stats
+    );
+    // RK4 at 1 ms too.
+    let o = opts(Integrator::Rk4 { dt: 1e-3 }, 1.2, 121);
+    let res = simulate(&model, &mut ff, &reference.a, &[0.0; 4], &o).unwrap();
+    let max4 = res
+        .tracking_error(&reference)
+        .unwrap()
+        .iter()
+        .cloned()
+        .fold(0.0, f64::max);
+    assert!(max4 < 1e-6, "RK4 feed-forward error {max4:e}");
+    eprintln!("SCARA feed-forward RK4 dt 1 ms: max joint error {max4:.2e}");
+}
+
+#[test]
+fn computed_torque_tracks_the_scara_reference_from_a_perturbed_start() {
+    let model = support::scara();
+    let reference = scara_reference();
+    let mut ct = ComputedTorque::critically_damped(&reference, 20.0).unwrap();
+    let q0 = [0.15, 0.1, 0.1, 0.05];
+    let o = opts(dp(1e-10), 1.5, 151);
+    let res = simulate(&model, &mut ct, &q0, &[0.0; 4], &o).unwrap();
+    let mut p = TrajectoryPoint::zeros(4);
+    let err_at = |k: usize, p: &mut TrajectoryPoint| {
+        reference.eval(res.times[k], p);
+        (0..4)
+            .map(|j| (res.q_at(k)[j] - p.q[j]).abs())
+            .fold(0.0, f64::max)
+    };
+    let e0 = err_at(0, &mut p);
+    let e_end = err_at(res.len() - 1, &mut p);
+    // e(t) = (e0 + 20 e0 t) exp(-20 t) per joint: ~1e-11 of e0 at 1.5 s.
+    assert!(e_end < 1e-8 * e0, "error {e0} -> {e_end}");
+    let mut prev = f64::INFINITY;
+    for k in (20..res.len()).step_by(10) {
+        let e = err_at(k, &mut p);
+        assert!(e <= prev + 1e-12, "error grows at t {}", res.times[k]);
+        prev = e;
+    }
+    eprintln!(
+        "SCARA computed torque: error {e0:.3} -> {e_end:.2e} at 1.5 s, {:?}",
+        res.stats
+    );
+}
+
+#[test]
+fn robot_simulation_reports_progress_and_checks_input() {
+    let model = support::scara();
+    let mut calls = 0;
+    let mut cb = |_f: f64| calls += 1;
+    simulate_with_progress(
+        &model,
+        &mut ZeroTorque,
+        &[0.0; 4],
+        &[0.0; 4],
+        &opts(Integrator::SemiImplicitEuler { dt: 1e-3 }, 0.5, 11),
+        Some(&mut cb),
+    )
+    .unwrap();
+    assert!(calls > 10);
+    let o = opts(dp(1e-8), 0.5, 11);
+    assert!(matches!(
+        simulate(&model, &mut ZeroTorque, &[0.0; 3], &[0.0; 4], &o),
+        Err(Error::JointCount { .. })
+    ));
+    assert!(matches!(
+        simulate(&model, &mut ZeroTorque, &[0.0; 4], &[f64::NAN; 4], &o),
+        Err(Error::NotFinite { .. })
+    ));
 }

@@ -37,9 +37,10 @@ pub use integrators::{
     DormandPrinceStepper, Integrator, OdeSolution, OdeSystem, Rk4Stepper, SemiImplicitEulerStepper,
     StepStats, Stepper, solve_ode,
 };
-pub use system::MechanicalSystem;
+pub use system::{MechanicalSystem, RobotSystem};
 
 use crate::error::{Error, Result};
+use crate::model::Model;
 use crate::trajectory::{JointTrajectory, TrajectoryPoint};
 
 /// Which output times a simulation reports.
@@ -436,6 +437,36 @@ fn bisect(mut a: f64, mut b: f64, mut g: impl FnMut(f64) -> Result<bool>) -> Res
 enum Candidate {
     Cross(usize, LimitSide, f64),
     Release(usize),
+}
+
+/// Simulates `model` (rigid-body dynamics by ABA, see [`RobotSystem`]) under
+/// `controller` from `(q0, qd0)` at t = 0; see [`simulate_system`].
+pub fn simulate(
+    model: &Model,
+    controller: &mut dyn Controller,
+    q0: &[f64],
+    qd0: &[f64],
+    options: &SimOptions,
+) -> Result<SimResult> {
+    simulate_with_progress(model, controller, q0, qd0, options, None)
+}
+
+/// [`simulate`] with a progress callback (fraction of time done, 0..=1).
+pub fn simulate_with_progress(
+    model: &Model,
+    controller: &mut dyn Controller,
+    q0: &[f64],
+    qd0: &[f64],
+    options: &SimOptions,
+    progress: Option<&mut dyn FnMut(f64)>,
+) -> Result<SimResult> {
+    model.check_q(q0)?;
+    model.check_q(qd0)?;
+    if options.hard_stops {
+        model.check_q_limits(q0)?;
+    }
+    let mut system = RobotSystem::new(model)?;
+    simulate_system(&mut system, controller, q0, qd0, options, progress)
 }
 
 /// Simulates `system` driven by `controller` from `(q0, qd0)` at t = 0 to
