@@ -1248,3 +1248,133 @@ fn robot_simulation_reports_progress_and_checks_input() {
         Err(Error::NotFinite { .. })
     ));
 }
+
+#[test]
+fn a_held_joint_is_released_when_the_force_turns() {
+    // A unit mass on its lower stop at 0, pushed into it by tau = t - 1 until
+    // t = 1; then it leaves: q = (t - 1)^3 / 6.
+    let mut sys = Linear {
+        m: vec![1.0],
+        k: vec![0.0],
+        f: vec![0.0],
+        limits: vec![Some((0.0, 1.0))],
+    };
+    let mut s = TorqueSeries::new(
+        vec![0.0, 2.0],
+        vec![-1.0, 1.0],
+        1,
+        SeriesInterpolation::Linear,
+    )
+    .unwrap();
+    let r = simulate_system(
+        &mut sys,
+        &mut s,
+        &[0.0],
+        &[0.0],
+        &opts(dp(1e-11), 2.0, 201),
+        None,
+    )
+    .unwrap();
+    assert_eq!(r.events.len(), 1, "{:?}", r.events);
+    let ev = r.events[0];
+    assert_eq!(
+        (ev.kind, ev.side, ev.position),
+        (LimitEventKind::Release, LimitSide::Lower, 0.0)
+    );
+    assert!((ev.time - 1.0).abs() < 1e-12, "release at {}", ev.time);
+    for (k, &t) in r.times.iter().enumerate() {
+        let exact = if t <= 1.0 {
+            0.0
+        } else {
+            (t - 1.0).powi(3) / 6.0
+        };
+        assert!(
+            (r.q_at(k)[0] - exact).abs() < 1e-10,
+            "t {t}: {} vs {exact}",
+            r.q_at(k)[0]
+        );
+    }
+}
+
+#[test]
+fn passive_robots_with_stops_stay_in_their_limits_and_lose_energy_only_at_stops() {
+    let mut stops = 0;
+    for seed in 0..6 {
+        let mut r = support::rng(200 + seed);
+        let mut model = support::random_dh_robot(&mut r, 4, DhConvention::Standard);
+        // Give every joint a narrow range around a random start.
+        let q0 = support::random_q(&mut r, &model);
+        let mut parts = model.parts().clone();
+        for (j, joint) in parts.joints.iter_mut().enumerate() {
+            joint.limits.position = Some((q0[j] - 0.3, q0[j] + 0.2));
+        }
+        model = kinodyn::Model::from_parts(parts).unwrap();
+        let o = SimOptions {
+            max_steps: 100_000,
+            ..opts(dp(1e-11), 2.0, 401)
+        };
+        let res = match simulate(&model, &mut ZeroTorque, &q0, &[0.0; 4], &o) {
+            Ok(r) => r,
+            Err(e) => panic!("seed {seed}: {e}"),
+        };
+        let mut sys = RobotSystem::new(&model).unwrap();
+        let e = res.energies(&mut sys).unwrap().unwrap();
+        let scale = e.iter().map(|v| (v - e[0]).abs()).fold(1e-3, f64::max);
+        for k in 0..res.len() {
+            for j in 0..4 {
+                let (lo, hi) = model.joints()[j].limits.position.unwrap();
+                assert!(
+                    res.q_at(k)[j] >= lo && res.q_at(k)[j] <= hi,
+                    "seed {seed} t {} joint {j}: {} not in [{lo}, {hi}]; events {:?}",
+                    res.times[k],
+                    res.q_at(k)[j],
+                    res.events
+                );
+            }
+            if k > 0 {
+                assert!(
+                    e[k] <= e[k - 1] + 1e-8 * scale,
+                    "seed {seed}: energy rises at t {}: {} -> {}",
+                    res.times[k],
+                    e[k - 1],
+                    e[k]
+                );
+            }
+        }
+        for w in res.events.windows(2) {
+            assert!(w[0].time <= w[1].time);
+        }
+        stops += res
+            .events
+            .iter()
+            .filter(|e| e.kind == LimitEventKind::Stop)
+            .count();
+    }
+    assert!(stops > 0, "no stop was hit");
+    eprintln!("passive random robots with stops: {stops} stops in 6 runs");
+}
+
+#[test]
+fn a_diverging_simulation_names_the_joint() {
+    // Negative "mass": qdd = -tau... use a spring with huge negative stiffness and RK4.
+    let mut sys = Linear {
+        m: vec![1.0, 0.0, 0.0, 1.0],
+        k: vec![0.0, -1e6],
+        f: vec![0.0, 0.0],
+        limits: vec![None, None],
+    };
+    let e = simulate_system(
+        &mut sys,
+        &mut ZeroTorque,
+        &[0.0, 1.0],
+        &[0.0, 0.0],
+        &opts(Integrator::Rk4 { dt: 0.01 }, 100.0, 11),
+        None,
+    )
+    .unwrap_err();
+    let msg = e.to_string();
+    assert!(
+        matches!(e, Error::NonFiniteState { .. }) && msg.contains("(joint "),
+        "{msg}"
+    );
+}

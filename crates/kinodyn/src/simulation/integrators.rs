@@ -659,7 +659,8 @@ impl Stepper for DormandPrinceStepper {
         let mut rejected_last = false;
         loop {
             let remaining = t_limit - self.t;
-            if self.h < self.h_min && self.h < remaining {
+            // Below the floor, or so small that t + h == t.
+            if (self.h < self.h_min || self.t + self.h == self.t) && self.h < remaining {
                 return Err(Error::StepTooSmall {
                     t: self.t,
                     h: self.h,

@@ -22,9 +22,13 @@
 //! have to pull, the release time is located and the joint is freed. Every
 //! stop and release is a [`LimitEvent`] in the result.
 //!
-//! Crossings are detected at step ends: a joint that crosses a limit and comes
-//! back within one step is not seen (keep `h_max` or `dt` below the shortest
-//! excursion of interest).
+//! Crossings are detected by checking the interpolant at four points of each
+//! step (a quarter, half, three quarters, the end): an excursion beyond a
+//! limit shorter than a quarter step can be missed (keep `h_max` or `dt` below
+//! the shortest excursion of interest). When a stop's impulse would push
+//! another joint resting on its limit into it, that joint is stopped by the
+//! same impact (and a locked joint the impulse would pull is freed), so
+//! coupled joints on their stops do not chatter.
 
 pub mod control;
 pub mod integrators;
@@ -65,6 +69,10 @@ pub struct SimOptions {
     pub hard_stops: bool,
     /// Most accepted steps before [`Error::TooManySteps`].
     pub max_steps: usize,
+    /// A joint exactly on its limit moving slower than this (m/s or rad/s)
+    /// right after a stop or release is held there if the stop would push
+    /// (resting contact; see the module docs). Default `1e-6`.
+    pub capture_velocity: f64,
 }
 
 impl SimOptions {
@@ -76,6 +84,7 @@ impl SimOptions {
             outputs: Outputs::Count(101),
             hard_stops: true,
             max_steps: 10_000_000,
+            capture_velocity: 1e-6,
         }
     }
 
@@ -247,8 +256,12 @@ struct Plant<'s, 'c> {
     cols: Vec<f64>,
     /// The `|idx| x |idx|` block of `M^-1`, row-major.
     block: Vec<f64>,
-    /// Constraint forces of the locked joints, in `idx` order.
+    /// Constraint forces (or impulses) of the locked joints, in `idx` order.
     lambda: Vec<f64>,
+    /// Lock state before an impact.
+    locked_before: Vec<Option<LimitSide>>,
+    /// Velocities before an impact.
+    qd_pre: Vec<f64>,
 }
 
 impl Plant<'_, '_> {
@@ -434,6 +447,9 @@ fn bisect(mut a: f64, mut b: f64, mut g: impl FnMut(f64) -> Result<bool>) -> Res
     Ok(b)
 }
 
+/// Points per step at which the interpolant is checked against the limits.
+const CROSSING_PROBES: usize = 4;
+
 enum Candidate {
     Cross(usize, LimitSide, f64),
     Release(usize),
@@ -473,7 +489,46 @@ pub fn simulate_with_progress(
 /// `options.t_end`, reporting the state and the controller's torques at the
 /// output times, and every hard-stop event (see the module docs). `progress`
 /// is called with the fraction of time done (0..=1) about every 1 %.
+///
+/// A state that stops being finite is an [`Error::NonFiniteState`] naming the
+/// joint (`q3`, `qd3` for the state, `qd3'`/`qdd3` for its derivative).
 pub fn simulate_system(
+    system: &mut dyn MechanicalSystem,
+    controller: &mut dyn Controller,
+    q0: &[f64],
+    qd0: &[f64],
+    options: &SimOptions,
+    progress: Option<&mut dyn FnMut(f64)>,
+) -> Result<SimResult> {
+    let n = system.dof();
+    simulate_inner(system, controller, q0, qd0, options, progress).map_err(|e| match e {
+        Error::NonFiniteState { t, what, value } => Error::NonFiniteState {
+            t,
+            what: name_state_component(&what, n),
+            value,
+        },
+        e => e,
+    })
+}
+
+/// `x[i]` -> `q{i+1}` or `qd{i-n+1}`; `f(t, x)[i]` -> `qd{i+1}` or `qdd{i-n+1}`.
+fn name_state_component(what: &str, n: usize) -> String {
+    let parse = |s: &str| s.strip_suffix(']').and_then(|s| s.parse::<usize>().ok());
+    let (names, index) = if let Some(i) = what.strip_prefix("x[").and_then(parse) {
+        (["q", "qd"], i)
+    } else if let Some(i) = what.strip_prefix("f(t, x)[").and_then(parse) {
+        (["qd", "qdd"], i)
+    } else {
+        return what.to_string();
+    };
+    if index < n {
+        format!("{}{} (joint {})", names[0], index + 1, index + 1)
+    } else {
+        format!("{}{} (joint {})", names[1], index - n + 1, index - n + 1)
+    }
+}
+
+fn simulate_inner(
     system: &mut dyn MechanicalSystem,
     controller: &mut dyn Controller,
     q0: &[f64],
@@ -502,6 +557,12 @@ pub fn simulate_system(
                 "the controller drives {m} joints, the system has {n}"
             )));
         }
+    }
+    if !(options.capture_velocity.is_finite() && options.capture_velocity >= 0.0) {
+        return Err(Error::InvalidArgument(format!(
+            "capture_velocity must be finite and >= 0, got {}",
+            options.capture_velocity
+        )));
     }
     if options.max_steps == 0 {
         return Err(Error::InvalidArgument("max_steps must be > 0".into()));
@@ -544,6 +605,8 @@ pub fn simulate_system(
         cols: vec![0.0; n * n],
         block: vec![0.0; n * n],
         lambda: vec![0.0; n],
+        locked_before: vec![None; n],
+        qd_pre: vec![0.0; n],
     };
     let mut result = SimResult {
         dof: n,
@@ -572,12 +635,27 @@ pub fn simulate_system(
                 None
             };
             if let Some(side) = side {
-                let v = x[n + j];
-                stop_joint(&mut plant, &mut result.events, t, &mut x, j, side, v, false)?;
+                stop_joint(
+                    &mut plant,
+                    &mut result.events,
+                    &limits,
+                    t,
+                    &mut x,
+                    j,
+                    side,
+                    false,
+                )?;
             }
         }
     }
-    settle(&mut plant, &mut result.events, t, &mut x)?;
+    settle(
+        &mut plant,
+        &mut result.events,
+        &limits,
+        options.capture_velocity,
+        t,
+        &mut x,
+    )?;
     stepper.start(&mut plant, t, &x)?;
 
     let mut k_out = 0;
@@ -597,30 +675,47 @@ pub fn simulate_system(
         let (t_a, t_b) = (stepper.t_prev(), stepper.t());
         // Candidate events in this step.
         let mut first: Option<(f64, Candidate)> = None;
-        let xb = stepper.x();
-        for (j, lim) in limits.iter().enumerate() {
-            let Some((lo, hi)) = *lim else { continue };
-            if plant.locked[j].is_some() {
-                continue;
-            }
-            let (side, limit) = if xb[j] > hi {
-                (LimitSide::Upper, hi)
-            } else if xb[j] < lo {
-                (LimitSide::Lower, lo)
+        // Crossings: the step end and three interior points of the
+        // interpolant, so that a short excursion beyond a limit is seen too.
+        let mut s_prev = t_a;
+        for q in 1..=CROSSING_PROBES {
+            let s = if q == CROSSING_PROBES {
+                t_b
             } else {
-                continue;
+                t_a + (t_b - t_a) * (q as f64 / CROSSING_PROBES as f64)
             };
-            let beyond = |v: f64| match side {
-                LimitSide::Upper => v > limit,
-                LimitSide::Lower => v < limit,
-            };
-            let tc = bisect(t_a, t_b, |s| {
-                stepper.interpolate(s, &mut xi);
-                Ok(beyond(xi[j]))
-            })?;
-            if first.as_ref().is_none_or(|(tf, _)| tc < *tf) {
-                first = Some((tc, Candidate::Cross(j, side, limit)));
+            stepper.interpolate(s, &mut xe);
+            if q == CROSSING_PROBES {
+                xe.copy_from_slice(stepper.x());
             }
+            for (j, lim) in limits.iter().enumerate() {
+                let Some((lo, hi)) = *lim else { continue };
+                if plant.locked[j].is_some() {
+                    continue;
+                }
+                let (side, limit) = if xe[j] > hi {
+                    (LimitSide::Upper, hi)
+                } else if xe[j] < lo {
+                    (LimitSide::Lower, lo)
+                } else {
+                    continue;
+                };
+                let beyond = |v: f64| match side {
+                    LimitSide::Upper => v > limit,
+                    LimitSide::Lower => v < limit,
+                };
+                let tc = bisect(s_prev, s, |s| {
+                    stepper.interpolate(s, &mut xi);
+                    Ok(beyond(xi[j]))
+                })?;
+                if first.as_ref().is_none_or(|(tf, _)| tc < *tf) {
+                    first = Some((tc, Candidate::Cross(j, side, limit)));
+                }
+            }
+            if first.is_some() {
+                break;
+            }
+            s_prev = s;
         }
         if !plant.idx.is_empty() {
             xe.copy_from_slice(stepper.x());
@@ -653,14 +748,29 @@ pub fn simulate_system(
                 match cand {
                     Candidate::Cross(j, side, limit) => {
                         x[j] = limit;
-                        let v = x[n + j];
-                        stop_joint(&mut plant, &mut result.events, te, &mut x, j, side, v, true)?;
+                        stop_joint(
+                            &mut plant,
+                            &mut result.events,
+                            &limits,
+                            te,
+                            &mut x,
+                            j,
+                            side,
+                            true,
+                        )?;
                     }
                     Candidate::Release(j) => {
                         release_joint(&mut plant, &mut result.events, te, &x, j);
                     }
                 }
-                settle(&mut plant, &mut result.events, te, &mut x)?;
+                settle(
+                    &mut plant,
+                    &mut result.events,
+                    &limits,
+                    options.capture_velocity,
+                    te,
+                    &mut x,
+                )?;
                 stepper.start(&mut plant, te, &x)?;
             }
         }
@@ -702,33 +812,81 @@ fn write_sample(
     Ok(())
 }
 
-/// Locks joint `j` at its limit and applies the plastic impact; records a
-/// stop event when `record` or the joint was moving into the limit.
+/// Locks joint `j` (already placed on its limit) and applies the plastic
+/// impact. Joints on a limit that the impulse would push into it are locked
+/// too, and locked joints that the impulse would have to pull are freed,
+/// until the set is consistent; then the changes are recorded as events (the
+/// stop of `j` only when `record` or it was moving).
 #[allow(clippy::too_many_arguments)]
 fn stop_joint(
     plant: &mut Plant<'_, '_>,
     events: &mut Vec<LimitEvent>,
+    limits: &[Option<(f64, f64)>],
     t: f64,
     x: &mut [f64],
     j: usize,
     side: LimitSide,
-    velocity: f64,
     record: bool,
 ) -> Result<()> {
     let n = plant.n;
+    plant.locked_before.copy_from_slice(&plant.locked);
+    plant.qd_pre.copy_from_slice(&x[n..]);
     plant.locked[j] = Some(side);
+    for _ in 0..2 * n + 2 {
+        x[n..].copy_from_slice(&plant.qd_pre);
+        plant.refresh_idx();
+        {
+            let (q, qd) = x.split_at_mut(n);
+            plant.impact(t, q, qd)?;
+        }
+        if let Some(l) = plant.pulling() {
+            let k = plant.idx[l];
+            plant.locked[k] = None;
+            continue;
+        }
+        let mut added = false;
+        for (k, lim) in limits.iter().enumerate() {
+            let Some((lo, hi)) = *lim else { continue };
+            if plant.locked[k].is_some() {
+                continue;
+            }
+            if x[k] >= hi && x[n + k] > 0.0 {
+                x[k] = hi;
+                plant.locked[k] = Some(LimitSide::Upper);
+                added = true;
+            } else if x[k] <= lo && x[n + k] < 0.0 {
+                x[k] = lo;
+                plant.locked[k] = Some(LimitSide::Lower);
+                added = true;
+            }
+        }
+        if !added {
+            break;
+        }
+    }
     plant.refresh_idx();
-    let (q, qd) = x.split_at_mut(n);
-    plant.impact(t, q, qd)?;
-    if record || velocity != 0.0 {
-        events.push(LimitEvent {
-            joint: j,
-            time: t,
-            side,
-            kind: LimitEventKind::Stop,
-            position: q[j],
-            velocity,
-        });
+    for k in 0..n {
+        match (plant.locked_before[k], plant.locked[k]) {
+            (None, Some(side)) if k != j || record || plant.qd_pre[k] != 0.0 => {
+                events.push(LimitEvent {
+                    joint: k,
+                    time: t,
+                    side,
+                    kind: LimitEventKind::Stop,
+                    position: x[k],
+                    velocity: plant.qd_pre[k],
+                });
+            }
+            (Some(side), None) => events.push(LimitEvent {
+                joint: k,
+                time: t,
+                side,
+                kind: LimitEventKind::Release,
+                position: x[k],
+                velocity: x[n + k],
+            }),
+            _ => {}
+        }
     }
     Ok(())
 }
@@ -754,10 +912,16 @@ fn release_joint(
 }
 
 /// Frees, one at a time, locked joints whose constraint force would pull at
-/// `(t, x)`: right after a stop the joint may be accelerating away already.
+/// `(t, x)` (right after a stop the joint may be accelerating away already);
+/// then captures free joints resting on a limit (exactly there, speed at most
+/// `capture`) that the stop would have to hold: without this, two coupled
+/// joints pressed into their stops would trade ever smaller impacts (a Zeno
+/// sequence) instead of coming to rest together.
 fn settle(
     plant: &mut Plant<'_, '_>,
     events: &mut Vec<LimitEvent>,
+    limits: &[Option<(f64, f64)>],
+    capture: f64,
     t: f64,
     x: &mut [f64],
 ) -> Result<()> {
@@ -770,6 +934,41 @@ fn settle(
                 release_joint(plant, events, t, x, j);
             }
             None => break,
+        }
+    }
+    for (k, lim) in limits.iter().enumerate() {
+        let Some((lo, hi)) = *lim else { continue };
+        if plant.locked[k].is_some() || x[n + k].abs() > capture {
+            continue;
+        }
+        let side = if x[k] == hi {
+            LimitSide::Upper
+        } else if x[k] == lo {
+            LimitSide::Lower
+        } else {
+            continue;
+        };
+        plant.qd_pre.copy_from_slice(&x[n..]);
+        plant.locked[k] = Some(side);
+        plant.refresh_idx();
+        {
+            let (q, qd) = x.split_at_mut(n);
+            plant.impact(t, q, qd)?;
+        }
+        plant.dynamics(t, &x[..n], &x[n..])?;
+        if plant.pulling().is_some() {
+            plant.locked[k] = None;
+            plant.refresh_idx();
+            x[n..].copy_from_slice(&plant.qd_pre);
+        } else {
+            events.push(LimitEvent {
+                joint: k,
+                time: t,
+                side,
+                kind: LimitEventKind::Stop,
+                position: x[k],
+                velocity: plant.qd_pre[k],
+            });
         }
     }
     Ok(())
