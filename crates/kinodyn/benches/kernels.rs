@@ -15,13 +15,21 @@ fn kernels(c: &mut Criterion) {
     let qdd = [0.2, 1.5, -0.3, 0.1];
     let tau = [1.0, 0.5, -0.2, -1.0];
     let mut g = c.benchmark_group("scara");
-    g.bench_function("fk", |b| b.iter(|| fk(&model, &mut d, black_box(&q)).translation.x));
+    g.bench_function("fk", |b| {
+        b.iter(|| fk(&model, &mut d, black_box(&q)).translation.x)
+    });
     g.bench_function("jacobian", |b| {
         b.iter(|| tool_jacobian(&model, &mut d, black_box(&q), ReferenceFrame::World)[(0, 0)])
     });
-    g.bench_function("rnea", |b| b.iter(|| rnea(&model, &mut d, black_box(&q), &qd, &qdd)[0]));
-    g.bench_function("crba", |b| b.iter(|| crba(&model, &mut d, black_box(&q))[(0, 0)]));
-    g.bench_function("aba", |b| b.iter(|| aba(&model, &mut d, black_box(&q), &qd, &tau)[0]));
+    g.bench_function("rnea", |b| {
+        b.iter(|| rnea(&model, &mut d, black_box(&q), &qd, &qdd)[0])
+    });
+    g.bench_function("crba", |b| {
+        b.iter(|| crba(&model, &mut d, black_box(&q))[(0, 0)])
+    });
+    g.bench_function("aba", |b| {
+        b.iter(|| aba(&model, &mut d, black_box(&q), &qd, &tau)[0])
+    });
     g.bench_function("forward_dynamics_cholesky", |b| {
         b.iter(|| forward_dynamics_cholesky(&model, &mut d, black_box(&q), &qd, &tau)[0])
     });

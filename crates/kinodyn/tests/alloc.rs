@@ -36,6 +36,12 @@ static GLOBAL: Counting = Counting;
 /// A named kernel run against one `Data`.
 type Kernel<'a> = (&'static str, Box<dyn Fn(&mut Data) + 'a>);
 
+/// The fewest allocations over five runs of `f`: the test harness's own
+/// threads may allocate while one run counts; a real allocation shows every time.
+fn count_min(mut f: impl FnMut()) -> usize {
+    (0..5).map(|_| count(&mut f)).min().unwrap_or(0)
+}
+
 fn count(f: impl FnOnce()) -> usize {
     let before = ALLOCATIONS.load(Ordering::SeqCst);
     f();
@@ -125,4 +131,72 @@ fn kernels_do_not_allocate() {
         let n = count(|| k(&mut d));
         assert_eq!(n, 0, "{name} allocated {n} times");
     }
+    simulation_steps_and_controllers_do_not_allocate();
+}
+
+/// Run from the one `#[test]` of this binary: a second test would run in
+/// parallel and its allocations would be counted too.
+fn simulation_steps_and_controllers_do_not_allocate() {
+    use kinodyn::simulation::{
+        ComputedTorque, Controller, FeedForward, Integrator, Outputs, RobotSystem, SimOptions,
+        ZeroTorque, simulate,
+    };
+    use kinodyn::trajectory::{JointTrajectory, TrajectoryPoint};
+    struct Hold(Vec<f64>);
+    impl JointTrajectory for Hold {
+        fn dof(&self) -> usize {
+            self.0.len()
+        }
+        fn duration(&self) -> f64 {
+            1.0
+        }
+        fn eval(&self, _t: f64, out: &mut TrajectoryPoint) {
+            out.q.as_mut_slice().copy_from_slice(&self.0);
+            out.qd.fill(0.0);
+            out.qdd.fill(0.0);
+            out.jerk.fill(0.0);
+        }
+    }
+    let model = kinodyn::model::library::scara();
+    let reference = Hold(vec![0.3, 0.4, -0.2, 0.05]);
+    let mut sys = RobotSystem::new(&model).unwrap();
+    let (q, qd) = ([0.3, 0.4, -0.2, 0.05], [0.1, -0.5, 0.2, 0.3]);
+    let mut tau = [0.0; 4];
+    let mut ct = ComputedTorque::critically_damped(&reference, 10.0).unwrap();
+    let mut ff = FeedForward::new(&reference);
+    for c in [&mut ct as &mut dyn Controller, &mut ff, &mut ZeroTorque] {
+        let n = count_min(|| c.torque(&mut sys, 0.5, &q, &qd, &mut tau).unwrap());
+        assert_eq!(n, 0, "a controller allocated");
+    }
+    // Whole runs: the allocation count does not grow with the number of steps
+    // (hard stops on: the quill hits its limit and is held).
+    let run = |t_end: f64| {
+        let o = SimOptions {
+            outputs: Outputs::Count(11),
+            ..SimOptions::new(Integrator::dormand_prince(1e-10, 1e-10), t_end)
+        };
+        count_min(|| {
+            simulate(&model, &mut ZeroTorque, &[0.0; 4], &[0.0; 4], &o).unwrap();
+        })
+    };
+    let rk4 = |dt: f64| {
+        let o = SimOptions {
+            outputs: Outputs::Count(11),
+            ..SimOptions::new(Integrator::Rk4 { dt }, 0.5)
+        };
+        count_min(|| {
+            simulate(&model, &mut ZeroTorque, &[0.0; 4], &[0.0; 4], &o).unwrap();
+        })
+    };
+    let (coarse, fine) = (rk4(1e-3), rk4(1e-4));
+    assert_eq!(
+        coarse, fine,
+        "RK4: 500 steps allocate {coarse}, 5000 steps {fine}"
+    );
+    let (short, long) = (run(0.1), run(1.0));
+    assert_eq!(
+        short + 1,
+        long,
+        "allocations {short} (0.1 s) vs {long} (1 s, one stop event)"
+    );
 }
