@@ -210,19 +210,6 @@ pub struct DynamicsArgs {
     pub out: OutputArgs,
 }
 
-/// Profiles the study can use.
-#[derive(Clone, Copy, Debug, ValueEnum)]
-pub enum ProfileArg {
-    /// 4-5-6-7 polynomial (the report's eq 25): zero velocity, acceleration and jerk at both ends.
-    #[value(name = "4567")]
-    P4567,
-    /// 3-4-5 quintic: zero velocity and acceleration at both ends.
-    #[value(name = "345")]
-    P345,
-    /// Cubic: zero velocity at both ends.
-    Cubic,
-}
-
 /// Arguments of `kinodyn study`.
 #[derive(Debug, Args)]
 pub struct StudyArgs {
@@ -234,7 +221,7 @@ pub struct StudyArgs {
     /// End configuration, one value per joint (default: the report's 500mm,60deg,-30deg,-50mm).
     #[arg(long, value_name = "Q", allow_hyphen_values = true)]
     pub to: Option<String>,
-    /// Point-to-point profile.
+    /// Point-to-point profile (4567, 345 or cubic; the study's feed-forward needs a smooth profile, not lspb).
     #[arg(long, value_enum, default_value = "4567")]
     pub profile: ProfileArg,
     /// Duration of the motion, a time with units (default 1s).

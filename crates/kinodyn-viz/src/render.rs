@@ -597,12 +597,13 @@ fn draw_panel<DB: DrawingBackend>(
         } else {
             // Short overlapping pieces: plotters fills a wide line as one
             // polygon, and filling one polygon of thousands of vertices is slow.
-            let pieces = (0..pts.len().saturating_sub(1))
-                .step_by(PIECE)
-                .map(|start| {
-                    let end = (start + PIECE + 1).min(pts.len());
-                    PathElement::new(pts[start..end].to_vec(), style)
-                });
+            // A piece also ends at every sharp turn: plotters joins wide
+            // segments with miters, and the miter of a near-reversal (noise
+            // decimated to min/max zigzags) is a spike far outside the panel.
+            let (sx, sy) = (1.0 / (x_range.1 - x_range.0), 1.0 / (y1 - y0));
+            let breaks = sharp_turns(pts, sx, sy);
+            let pieces = pieces(pts.len(), &breaks)
+                .map(|(a, b)| PathElement::new(pts[a..b].to_vec(), style));
             chart.draw_series(pieces).map_err(draw_err)?
         };
         if legend && !s.label.is_empty() {
@@ -714,6 +715,44 @@ impl Ranged for Axis {
     }
 }
 
+/// Indices of the interior points where a polyline turns by more than 60
+/// degrees, in coordinates scaled by `(sx, sy)` (axis fractions).
+fn sharp_turns(pts: &[(f64, f64)], sx: f64, sy: f64) -> Vec<usize> {
+    let mut out = Vec::new();
+    for k in 1..pts.len().saturating_sub(1) {
+        let (a, b, c) = (pts[k - 1], pts[k], pts[k + 1]);
+        let (ux, uy) = ((b.0 - a.0) * sx, (b.1 - a.1) * sy);
+        let (vx, vy) = ((c.0 - b.0) * sx, (c.1 - b.1) * sy);
+        let (nu, nv) = ((ux * ux + uy * uy).sqrt(), (vx * vx + vy * vy).sqrt());
+        if nu > 0.0 && nv > 0.0 && (ux * vx + uy * vy) < 0.5 * nu * nv {
+            out.push(k);
+        }
+    }
+    out
+}
+
+/// `(start, end)` index ranges of pieces of at most `PIECE` segments that
+/// also end at every break point; consecutive pieces share their end point.
+fn pieces(len: usize, breaks: &[usize]) -> impl Iterator<Item = (usize, usize)> + '_ {
+    let mut start = 0;
+    let mut next_break = breaks.iter().copied().peekable();
+    std::iter::from_fn(move || {
+        if start + 1 >= len {
+            return None;
+        }
+        while next_break.peek().is_some_and(|&b| b <= start) {
+            next_break.next();
+        }
+        let mut end = (start + PIECE).min(len - 1);
+        if let Some(&b) = next_break.peek() {
+            end = end.min(b);
+        }
+        let piece = (start, end + 1);
+        start = end;
+        Some(piece)
+    })
+}
+
 /// Tick positions for `range`: multiples of a 1-2-5 step, at most `max` of them; and the step.
 fn ticks(range: (f64, f64), max: usize) -> (Vec<f64>, f64) {
     let (lo, hi) = range;
@@ -812,6 +851,26 @@ mod tests {
         let f = tick_formatter((0.0, 1.0), step, TickFormat::Auto);
         assert_eq!(f(&0.30000000000000004), "0.3");
         assert_eq!(f(&1.0), "1.0");
+    }
+
+    #[test]
+    fn pieces_cover_the_polyline_and_end_at_breaks() {
+        let all: Vec<(usize, usize)> = pieces(100, &[5, 6, 70]).collect();
+        assert_eq!(all.first().map(|p| p.0), Some(0));
+        assert_eq!(all.last().map(|p| p.1), Some(100));
+        for w in all.windows(2) {
+            assert_eq!(w[0].1 - 1, w[1].0, "pieces share their end point");
+        }
+        for b in [5, 6, 70] {
+            assert!(all.iter().any(|p| p.1 - 1 == b), "a piece ends at {b}");
+        }
+        assert!(all.iter().all(|p| p.1 - p.0 <= PIECE + 1));
+        let zigzag: Vec<(f64, f64)> = (0..10)
+            .map(|i| (i as f64, if i % 2 == 0 { 0.0 } else { 1.0 }))
+            .collect();
+        assert_eq!(sharp_turns(&zigzag, 1.0, 1.0).len(), 8);
+        let line: Vec<(f64, f64)> = (0..10).map(|i| (i as f64, i as f64)).collect();
+        assert!(sharp_turns(&line, 1.0, 1.0).is_empty());
     }
 
     #[test]

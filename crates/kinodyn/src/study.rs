@@ -4,13 +4,18 @@
 //! the loop with a forward simulation driven by those feed-forward forces.
 //! The CLI's `kinodyn study` only writes the files and plots of the report.
 
+use crate::Data;
 use crate::dynamics::{check_mass, lagrange, rnea};
 use crate::error::{Error, Result};
 use crate::math::DVec;
 use crate::model::Model;
-use crate::simulation::{FeedForward, Integrator, Outputs, SimOptions, SimResult, simulate_with_progress};
-use crate::trajectory::{JointTrajectory, PolynomialProfile, PolynomialTrajectory, SampledTrajectory, TrajectoryPoint, sample};
-use crate::Data;
+use crate::simulation::{
+    FeedForward, Integrator, Outputs, SimOptions, SimResult, simulate_with_progress,
+};
+use crate::trajectory::{
+    JointTrajectory, PolynomialProfile, PolynomialTrajectory, SampledTrajectory, TrajectoryPoint,
+    sample,
+};
 use rayon::prelude::*;
 use std::time::Instant;
 
@@ -154,6 +159,9 @@ impl StudyReport {
     }
 }
 
+/// An inverse-dynamics kernel writing `tau(q, qd, qdd)` into its last argument.
+type InverseDynamicsInto = fn(&Model, &mut Data, &[f64], &[f64], &[f64], &mut [f64]);
+
 /// Rows per parallel task of the inverse-dynamics stages.
 const CHUNK: usize = 2048;
 
@@ -162,18 +170,28 @@ const CHUNK: usize = 2048;
 fn inverse_dynamics_columns(
     model: &Model,
     traj: &SampledTrajectory,
-    f: fn(&Model, &mut Data, &[f64], &[f64], &[f64], &mut [f64]),
+    f: InverseDynamicsInto,
 ) -> Vec<f64> {
     let (n, len) = (model.dof(), traj.len());
     let mut by_sample = vec![0.0; n * len];
-    by_sample.par_chunks_mut(n * CHUNK).enumerate().for_each(|(c, out)| {
-        let mut data = Data::new(model);
-        let mut p = TrajectoryPoint::zeros(n);
-        for (r, row) in out.chunks_mut(n).enumerate() {
-            traj.point(c * CHUNK + r, &mut p);
-            f(model, &mut data, p.q.as_slice(), p.qd.as_slice(), p.qdd.as_slice(), row);
-        }
-    });
+    by_sample
+        .par_chunks_mut(n * CHUNK)
+        .enumerate()
+        .for_each(|(c, out)| {
+            let mut data = Data::new(model);
+            let mut p = TrajectoryPoint::zeros(n);
+            for (r, row) in out.chunks_mut(n).enumerate() {
+                traj.point(c * CHUNK + r, &mut p);
+                f(
+                    model,
+                    &mut data,
+                    p.q.as_slice(),
+                    p.qd.as_slice(),
+                    p.qdd.as_slice(),
+                    row,
+                );
+            }
+        });
     let mut by_joint = vec![0.0; n * len];
     for k in 0..len {
         for j in 0..n {
@@ -195,11 +213,18 @@ fn lagrange_into(m: &Model, d: &mut Data, q: &[f64], qd: &[f64], qdd: &[f64], ou
 /// as stages start, advance and end. Errors: an invalid spec (sizes, limits,
 /// durations, tolerances), a model whose mass matrix is singular, a
 /// simulation that fails (the error says when and why).
-pub fn run_study(model: &Model, spec: &StudySpec, progress: &mut dyn FnMut(StudyStage, f64)) -> Result<StudyReport> {
+pub fn run_study(
+    model: &Model,
+    spec: &StudySpec,
+    progress: &mut dyn FnMut(StudyStage, f64),
+) -> Result<StudyReport> {
     model.check_q_limits(spec.q_start.as_slice())?;
     model.check_q_limits(spec.q_end.as_slice())?;
     if spec.samples < 2 {
-        return Err(Error::InvalidArgument(format!("a study needs at least 2 samples, got {}", spec.samples)));
+        return Err(Error::InvalidArgument(format!(
+            "a study needs at least 2 samples, got {}",
+            spec.samples
+        )));
     }
     check_mass(model)?;
     let n = model.dof();
@@ -211,8 +236,12 @@ pub fn run_study(model: &Model, spec: &StudySpec, progress: &mut dyn FnMut(Study
     };
 
     progress(StudyStage::Trajectory, 0.0);
-    let reference =
-        PolynomialTrajectory::new(spec.profile, spec.q_start.as_slice(), spec.q_end.as_slice(), spec.duration)?;
+    let reference = PolynomialTrajectory::new(
+        spec.profile,
+        spec.q_start.as_slice(),
+        spec.q_end.as_slice(),
+        spec.duration,
+    )?;
     let trajectory = sample(&reference, spec.samples)?;
     progress(StudyStage::Trajectory, 1.0);
     lap(StudyStage::Trajectory, &mut timings);
@@ -229,7 +258,10 @@ pub fn run_study(model: &Model, spec: &StudySpec, progress: &mut dyn FnMut(Study
 
     progress(StudyStage::Simulation, 0.0);
     let mut controller = FeedForward::new(&reference);
-    let mut options = SimOptions::new(Integrator::dormand_prince(spec.rtol, spec.atol), spec.duration);
+    let mut options = SimOptions::new(
+        Integrator::dormand_prince(spec.rtol, spec.atol),
+        spec.duration,
+    );
     options.outputs = Outputs::Times(trajectory.times().to_vec());
     let mut report_sim = |f: f64| progress(StudyStage::Simulation, f);
     let simulation = simulate_with_progress(
@@ -262,7 +294,10 @@ pub fn run_study(model: &Model, spec: &StudySpec, progress: &mut dyn FnMut(Study
         rms_tau_lagrange: (0..n).map(|j| rms(&col(&tau_lagrange, j))).collect(),
         max_abs_difference: (0..n)
             .map(|j| {
-                col(&tau_rnea, j).iter().zip(col(&tau_lagrange, j)).fold(0.0f64, |m, (a, b)| m.max((a - b).abs()))
+                col(&tau_rnea, j)
+                    .iter()
+                    .zip(col(&tau_lagrange, j))
+                    .fold(0.0f64, |m, (a, b)| m.max((a - b).abs()))
             })
             .collect(),
         max_tracking_error: (0..n).map(|j| peak(&col(&sim_error, j))).collect(),
@@ -283,5 +318,10 @@ pub fn run_study(model: &Model, spec: &StudySpec, progress: &mut dyn FnMut(Study
 
 /// The reference trajectory of a spec, evaluated exactly at any t.
 pub fn reference_trajectory(spec: &StudySpec) -> Result<Box<dyn JointTrajectory>> {
-    Ok(Box::new(PolynomialTrajectory::new(spec.profile, spec.q_start.as_slice(), spec.q_end.as_slice(), spec.duration)?))
+    Ok(Box::new(PolynomialTrajectory::new(
+        spec.profile,
+        spec.q_start.as_slice(),
+        spec.q_end.as_slice(),
+        spec.duration,
+    )?))
 }

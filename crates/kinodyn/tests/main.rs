@@ -10,4 +10,5 @@ mod io_values;
 mod jacobian;
 mod model;
 mod model_file;
+mod simulation;
 mod trajectory;

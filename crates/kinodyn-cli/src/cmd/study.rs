@@ -18,7 +18,10 @@ use kinodyn::study::{StudyReport, StudySpec, StudyStage, run_study};
 use kinodyn::trajectory::PolynomialProfile;
 use kinodyn::units::{Dimension, parse};
 use kinodyn::{JointKind, Model};
-use kinodyn_viz::{Compared, DEFAULT_HEIGHT, DEFAULT_WIDTH, Figure, Panel, Series, SeriesStyle, comparison_figure, write_both};
+use kinodyn_viz::{
+    Compared, DEFAULT_HEIGHT, DEFAULT_WIDTH, Figure, Panel, Series, SeriesStyle, comparison_figure,
+    write_both,
+};
 use serde_json::json;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
@@ -57,6 +60,9 @@ fn spec_from_args(model: &Model, args: &StudyArgs) -> anyhow::Result<StudySpec> 
         ProfileArg::P4567 => PolynomialProfile::Septic4567,
         ProfileArg::P345 => PolynomialProfile::Quintic345,
         ProfileArg::Cubic => PolynomialProfile::Cubic,
+        ProfileArg::Lspb => anyhow::bail!(
+            "--profile lspb: the study needs a profile with continuous acceleration (4567, 345 or cubic); use `kinodyn traj` for LSPB"
+        ),
     };
     if let Some(d) = &args.duration {
         spec.duration = parse(d, Dimension::Time).context("--duration")?;
@@ -74,9 +80,11 @@ fn spec_from_args(model: &Model, args: &StudyArgs) -> anyhow::Result<StudySpec> 
 /// A progress bar on stderr (hidden when stderr is not a terminal).
 fn progress_bar() -> indicatif::ProgressBar {
     let bar = indicatif::ProgressBar::new(1000);
-    let style = indicatif::ProgressStyle::with_template("{spinner} {msg:<12} [{bar:40}] {percent:>3}%  {elapsed_precise}")
-        .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar())
-        .progress_chars("=> ");
+    let style = indicatif::ProgressStyle::with_template(
+        "{spinner} {msg:<12} [{bar:40}] {percent:>3}%  {elapsed_precise}",
+    )
+    .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar())
+    .progress_chars("=> ");
     bar.set_style(style);
     bar
 }
@@ -87,15 +95,23 @@ pub fn run(args: &StudyArgs) -> anyhow::Result<()> {
     let spec = spec_from_args(&model, args)?;
     let out = args.out.clone();
     if out.exists() {
-        let non_empty = std::fs::read_dir(&out).map(|mut d| d.next().is_some()).unwrap_or(true);
+        let non_empty = std::fs::read_dir(&out)
+            .map(|mut d| d.next().is_some())
+            .unwrap_or(true);
         if non_empty && !args.force {
-            anyhow::bail!("{} exists and is not empty; pass --force to replace it (or --out another folder)", out.display());
+            anyhow::bail!(
+                "{} exists and is not empty; pass --force to replace it (or --out another folder)",
+                out.display()
+            );
         }
     }
     let bar = progress_bar();
     let stages = StudyStage::ALL.len() as f64 + 2.0;
     let mut on_progress = |stage: StudyStage, f: f64| {
-        let k = StudyStage::ALL.iter().position(|s| *s == stage).unwrap_or(0) as f64;
+        let k = StudyStage::ALL
+            .iter()
+            .position(|s| *s == stage)
+            .unwrap_or(0) as f64;
         bar.set_message(stage.name());
         bar.set_position((1000.0 * (k + f.clamp(0.0, 1.0)) / stages) as u64);
     };
@@ -103,38 +119,61 @@ pub fn run(args: &StudyArgs) -> anyhow::Result<()> {
 
     let partial = partial_dir(&out);
     if partial.exists() {
-        std::fs::remove_dir_all(&partial).with_context(|| format!("removing {}", partial.display()))?;
+        std::fs::remove_dir_all(&partial)
+            .with_context(|| format!("removing {}", partial.display()))?;
     }
     std::fs::create_dir_all(&partial).with_context(|| format!("creating {}", partial.display()))?;
-    bar.set_message("files");
+    bar.set_message("files+plots");
     bar.set_position((1000.0 * 5.0 / stages) as u64);
-    let t_files = Instant::now();
-    write_files(&model, &report, &partial)?;
-    let files_s = t_files.elapsed().as_secs_f64();
-    bar.set_message("plots");
-    bar.set_position((1000.0 * 6.0 / stages) as u64);
-    let t_plots = Instant::now();
-    if !args.no_plots {
-        write_plots(&model, &report, &partial)?;
-    }
-    let plots_s = t_plots.elapsed().as_secs_f64();
-    let summary = summary_json(&model, &report, files_s, plots_s, started.elapsed().as_secs_f64());
+    // CSV files and plots are independent: write them side by side
+    let (files, plots) = std::thread::scope(|scope| {
+        let files = scope.spawn(|| {
+            let t = Instant::now();
+            write_files(&model, &report, &partial).map(|()| t.elapsed().as_secs_f64())
+        });
+        let t = Instant::now();
+        let plots = if args.no_plots {
+            Ok(0.0)
+        } else {
+            write_plots(&model, &report, &partial).map(|()| t.elapsed().as_secs_f64())
+        };
+        (files.join(), plots)
+    });
+    let files_s = files.map_err(|_| anyhow::anyhow!("the CSV writer thread panicked"))??;
+    let plots_s = plots?;
+    let summary = summary_json(
+        &model,
+        &report,
+        files_s,
+        plots_s,
+        started.elapsed().as_secs_f64(),
+    );
     let text = serde_json::to_string_pretty(&summary)? + "\n";
     std::fs::write(partial.join("summary.json"), text).context("writing summary.json")?;
     if out.exists() {
         std::fs::remove_dir_all(&out).with_context(|| format!("replacing {}", out.display()))?;
     }
-    std::fs::rename(&partial, &out).with_context(|| format!("moving the results to {}", out.display()))?;
+    std::fs::rename(&partial, &out)
+        .with_context(|| format!("moving the results to {}", out.display()))?;
     bar.finish_and_clear();
     if args.json {
         return print_json(&summary);
     }
-    print(&summary_text(&model, &report, &out, files_s, plots_s, started.elapsed().as_secs_f64()))
+    print(&summary_text(
+        &model,
+        &report,
+        &out,
+        files_s,
+        plots_s,
+        started.elapsed().as_secs_f64(),
+    ))
 }
 
 /// `<out>.partial-<pid>` next to `<out>`.
 fn partial_dir(out: &Path) -> PathBuf {
-    let name = out.file_name().map_or("study".into(), |n| n.to_string_lossy().into_owned());
+    let name = out
+        .file_name()
+        .map_or("study".into(), |n| n.to_string_lossy().into_owned());
     out.with_file_name(format!(".{name}.partial-{}", std::process::id()))
 }
 
@@ -142,13 +181,25 @@ fn write_files(model: &Model, r: &StudyReport, dir: &Path) -> anyhow::Result<()>
     let n = model.dof();
     write_trajectory_csv(&r.trajectory, model, &dir.join("trajectory.csv"), false)?;
     let len = r.samples();
-    let diffs: Vec<Vec<f64>> =
-        (0..n).map(|j| r.tau_rnea(j).iter().zip(r.tau_lagrange(j)).map(|(a, b)| a - b).collect()).collect();
+    let diffs: Vec<Vec<f64>> = (0..n)
+        .map(|j| {
+            r.tau_rnea(j)
+                .iter()
+                .zip(r.tau_lagrange(j))
+                .map(|(a, b)| a - b)
+                .collect()
+        })
+        .collect();
     let mut header = vec!["t [s]".to_string()];
     let mut cols: Vec<&[f64]> = vec![r.trajectory.times()];
     for (label, get) in [("rnea", 0), ("lagrange", 1), ("difference", 2)] {
         for (j, joint) in model.joints().iter().enumerate() {
-            header.push(format!("{} {} {label} [{}]", tau_name(j, joint.kind), joint.name, effort_unit(joint.kind)));
+            header.push(format!(
+                "{} {} {label} [{}]",
+                tau_name(j, joint.kind),
+                joint.name,
+                effort_unit(joint.kind)
+            ));
             cols.push(match get {
                 0 => r.tau_rnea(j),
                 1 => r.tau_lagrange(j),
@@ -166,19 +217,39 @@ fn write_files(model: &Model, r: &StudyReport, dir: &Path) -> anyhow::Result<()>
     let mut header = vec!["t [s]".to_string()];
     let mut cols: Vec<&[f64]> = vec![&sim.times];
     for (j, joint) in model.joints().iter().enumerate() {
-        header.push(format!("q{} {} [{}]", j + 1, joint.name, joint.kind.si_unit()));
+        header.push(format!(
+            "q{} {} [{}]",
+            j + 1,
+            joint.name,
+            joint.kind.si_unit()
+        ));
         cols.push(&q[j]);
     }
     for (j, joint) in model.joints().iter().enumerate() {
-        header.push(format!("qd{} {} [{}/s]", j + 1, joint.name, joint.kind.si_unit()));
+        header.push(format!(
+            "qd{} {} [{}/s]",
+            j + 1,
+            joint.name,
+            joint.kind.si_unit()
+        ));
         cols.push(&qd[j]);
     }
     for (j, joint) in model.joints().iter().enumerate() {
-        header.push(format!("{} {} applied [{}]", tau_name(j, joint.kind), joint.name, effort_unit(joint.kind)));
+        header.push(format!(
+            "{} {} applied [{}]",
+            tau_name(j, joint.kind),
+            joint.name,
+            effort_unit(joint.kind)
+        ));
         cols.push(&tau[j]);
     }
     for (j, joint) in model.joints().iter().enumerate() {
-        header.push(format!("error{} {} [{}]", j + 1, joint.name, joint.kind.si_unit()));
+        header.push(format!(
+            "error{} {} [{}]",
+            j + 1,
+            joint.name,
+            joint.kind.si_unit()
+        ));
         cols.push(r.tracking_error(j));
     }
     write_columns_csv(&dir.join("simulation.csv"), &header.join(","), &cols, false)?;
@@ -203,18 +274,35 @@ fn write_plots(model: &Model, r: &StudyReport, dir: &Path) -> anyhow::Result<()>
         }
     }
     let profile = r.spec.profile.name();
-    let fig = Figure::new(format!("Planned motion ({profile} profile, {} samples)", r.samples()), "t [s]", panels, 3);
-    write_both(&fig, &dir.join("trajectory"), DEFAULT_WIDTH, DEFAULT_HEIGHT)?;
+    let motion = Figure::new(
+        format!(
+            "Planned motion ({profile} profile, {} samples)",
+            r.samples()
+        ),
+        "t [s]",
+        panels,
+        3,
+    );
 
-    let names: Vec<String> = model.joints().iter().enumerate().map(|(j, jt)| tau_name(j, jt.kind)).collect();
+    let names: Vec<String> = model
+        .joints()
+        .iter()
+        .enumerate()
+        .map(|(j, jt)| tau_name(j, jt.kind))
+        .collect();
     let quantities: Vec<Compared> = model
         .joints()
         .iter()
         .enumerate()
-        .map(|(j, jt)| Compared { name: &names[j], unit: effort_unit(jt.kind), a: r.tau_lagrange(j), b: r.tau_rnea(j) })
+        .map(|(j, jt)| Compared {
+            name: &names[j],
+            unit: effort_unit(jt.kind),
+            a: r.tau_lagrange(j),
+            b: r.tau_rnea(j),
+        })
         .collect();
     let cols = if model.dof() > 1 { 2 } else { 1 };
-    let fig = comparison_figure(
+    let torques = comparison_figure(
         "Joint forces and torques: Euler–Lagrange vs Newton–Euler (RNEA)",
         "t [s]",
         t,
@@ -223,7 +311,6 @@ fn write_plots(model: &Model, r: &StudyReport, dir: &Path) -> anyhow::Result<()>
         &quantities,
         cols,
     )?;
-    write_both(&fig, &dir.join("torques"), DEFAULT_WIDTH, DEFAULT_HEIGHT)?;
 
     let panels: Vec<Panel> = model
         .joints()
@@ -233,24 +320,54 @@ fn write_plots(model: &Model, r: &StudyReport, dir: &Path) -> anyhow::Result<()>
             let mut p = Panel::new(
                 format!("{}: simulated - planned", joint.name),
                 format!("error [{}]", joint.kind.si_unit()),
-                vec![Series::new(joint.name.clone(), &r.simulation.times[..], r.tracking_error(j), SeriesStyle::solid(j))],
+                vec![Series::new(
+                    joint.name.clone(),
+                    &r.simulation.times[..],
+                    r.tracking_error(j),
+                    SeriesStyle::solid(j),
+                )],
             );
             p.y_ticks = kinodyn_viz::TickFormat::Scientific;
-            p.note = Some(format!("max |error| = {:.1e}", r.stats.max_tracking_error[j]));
+            p.note = Some(format!(
+                "max |error| = {:.1e}",
+                r.stats.max_tracking_error[j]
+            ));
             p
         })
         .collect();
-    let fig = Figure::new(
+    let tracking = Figure::new(
         "Forward simulation driven by the feed-forward torques (Dormand–Prince): tracking error",
         "t [s]",
         panels,
         cols,
     );
-    write_both(&fig, &dir.join("tracking"), DEFAULT_WIDTH, DEFAULT_HEIGHT)?;
-    Ok(())
+    let figures = [
+        (&motion, "trajectory"),
+        (&torques, "torques"),
+        (&tracking, "tracking"),
+    ];
+    std::thread::scope(|scope| {
+        let handles: Vec<_> = figures
+            .iter()
+            .map(|(fig, name)| {
+                scope.spawn(move || write_both(fig, &dir.join(name), DEFAULT_WIDTH, DEFAULT_HEIGHT))
+            })
+            .collect();
+        for h in handles {
+            h.join()
+                .map_err(|_| anyhow::anyhow!("a plot thread panicked"))??;
+        }
+        Ok(())
+    })
 }
 
-fn summary_json(model: &Model, r: &StudyReport, files_s: f64, plots_s: f64, total_s: f64) -> serde_json::Value {
+fn summary_json(
+    model: &Model,
+    r: &StudyReport,
+    files_s: f64,
+    plots_s: f64,
+    total_s: f64,
+) -> serde_json::Value {
     let s = &r.stats;
     let mut timings = serde_json::Map::new();
     for (stage, secs) in &r.timings {
@@ -286,7 +403,14 @@ fn summary_json(model: &Model, r: &StudyReport, files_s: f64, plots_s: f64, tota
     })
 }
 
-fn summary_text(model: &Model, r: &StudyReport, out: &Path, files_s: f64, plots_s: f64, total_s: f64) -> String {
+fn summary_text(
+    model: &Model,
+    r: &StudyReport,
+    out: &Path,
+    files_s: f64,
+    plots_s: f64,
+    total_s: f64,
+) -> String {
     let s = &r.stats;
     let mut text = format!(
         "{}: {} profile, {} s, {} samples (dt = {} s)\n\n",
@@ -297,7 +421,14 @@ fn summary_text(model: &Model, r: &StudyReport, out: &Path, files_s: f64, plots_
         r.spec.duration / (r.samples() - 1) as f64
     );
     let mut t = Table::new([
-        "joint", "unit", "peak |tau| RNEA", "peak |tau| Lagrange", "RMS RNEA", "RMS Lagrange", "max |difference|", "max tracking error",
+        "joint",
+        "unit",
+        "peak |tau| RNEA",
+        "peak |tau| Lagrange",
+        "RMS RNEA",
+        "RMS Lagrange",
+        "max |difference|",
+        "max tracking error",
     ]);
     for (j, joint) in model.joints().iter().enumerate() {
         t.row([
