@@ -282,6 +282,7 @@ fn help_examples_work_as_printed() {
         Some("jacobian"),
         Some("ik"),
         Some("dynamics"),
+        Some("study"),
         Some("traj"),
     ] {
         let args: Vec<&str> = sub.into_iter().chain(["--help"]).collect();
@@ -598,5 +599,141 @@ fn dynamics_json_has_both_methods_and_the_static_force() {
         &["dynamics", "--q", "0,0,0,0", "--wrench", "1,2,3"],
         2,
         "--wrench",
+    );
+}
+
+/// The report's case study from one command, default settings (100001 samples).
+#[test]
+fn study_writes_the_whole_case_study() {
+    let dir = tmpdir("study");
+    let o = kinodyn_in(&dir, &["study"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let out = dir.join("study");
+    for f in [
+        "trajectory.csv",
+        "torques.csv",
+        "simulation.csv",
+        "summary.json",
+        "trajectory.png",
+        "trajectory.svg",
+        "torques.png",
+        "torques.svg",
+        "tracking.png",
+        "tracking.svg",
+    ] {
+        assert!(out.join(f).is_file(), "missing {f}");
+    }
+    for png in ["trajectory.png", "torques.png", "tracking.png"] {
+        let bytes = std::fs::read(out.join(png)).unwrap();
+        assert_eq!(&bytes[..8], b"\x89PNG\r\n\x1a\n", "{png} is a PNG");
+    }
+    let v: Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    assert_eq!(v["samples"], 100_001);
+    assert_eq!(v["duration"].as_f64(), Some(1.0));
+    for method in ["rnea", "lagrange"] {
+        assert_eq!(v["peak_abs_tau"][method].as_array().unwrap().len(), 4);
+        assert_eq!(v["rms_tau"][method].as_array().unwrap().len(), 4);
+    }
+    for j in 0..4 {
+        let peak = v["peak_abs_tau"]["rnea"][j].as_f64().unwrap();
+        assert!(v["max_abs_difference"][j].as_f64().unwrap() <= 1e-9 * peak.max(1.0));
+        assert!(v["max_tracking_error"][j].as_f64().unwrap() < 1e-6);
+    }
+    for stage in [
+        "trajectory",
+        "rnea",
+        "lagrange",
+        "simulation",
+        "statistics",
+        "files",
+        "plots",
+        "total",
+    ] {
+        assert!(
+            v["wall_time_s"][stage].as_f64().is_some(),
+            "timing of {stage}"
+        );
+    }
+    let torques = std::fs::read_to_string(out.join("torques.csv")).unwrap();
+    let header = torques.lines().next().unwrap();
+    assert!(
+        header.starts_with("t [s],f1 b1 rnea [N],tau2 theta2 rnea [N m]"),
+        "{header}"
+    );
+    assert_eq!(torques.lines().count(), 100_002);
+    let table = stdout(&o);
+    assert!(
+        table.contains("peak |tau| RNEA") && table.contains("N m"),
+        "{table}"
+    );
+    // no partial folder is left behind
+    assert!(
+        std::fs::read_dir(&dir).unwrap().all(|e| !e
+            .unwrap()
+            .file_name()
+            .to_string_lossy()
+            .contains("partial"))
+    );
+}
+
+#[test]
+fn study_never_replaces_a_folder_without_force() {
+    let dir = tmpdir("study-force");
+    let out = dir.join("results");
+    std::fs::create_dir_all(&out).unwrap();
+    std::fs::write(out.join("notes.txt"), "mine").unwrap();
+    let o = kinodyn_in(
+        &dir,
+        &[
+            "study",
+            "--out",
+            "results",
+            "--samples",
+            "101",
+            "--no-plots",
+        ],
+    );
+    assert_eq!(o.status.code(), Some(2));
+    assert!(
+        stderr(&o).contains("exists and is not empty; pass --force"),
+        "{}",
+        stderr(&o)
+    );
+    assert_eq!(
+        std::fs::read_to_string(out.join("notes.txt")).unwrap(),
+        "mine"
+    );
+    let o = kinodyn_in(
+        &dir,
+        &[
+            "study",
+            "--out",
+            "results",
+            "--samples",
+            "101",
+            "--no-plots",
+            "--force",
+            "--json",
+        ],
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(!out.join("notes.txt").exists() && out.join("summary.json").is_file());
+    let v: Value = serde_json::from_str(&stdout(&o)).unwrap();
+    assert_eq!(v["samples"], 101);
+    fails(
+        &["study", "--samples", "1", "--out", "/nonexistent/x"],
+        2,
+        "--samples must be at least 2",
+    );
+    fails(
+        &["study", "--duration", "0s", "--out", "/nonexistent/x"],
+        2,
+        "--duration must be > 0",
+    );
+    fails(
+        &["study", "--profile", "lspb", "--out", "/nonexistent/x"],
+        2,
+        "continuous acceleration",
     );
 }

@@ -11,4 +11,5 @@ mod jacobian;
 mod model;
 mod model_file;
 mod simulation;
+mod study;
 mod trajectory;
