@@ -23,16 +23,6 @@ use crate::kinematics::fk;
 use crate::math::{DMat, DVec, Mat3, Vec3, skew};
 use crate::model::{JointKind, Model};
 
-fn col(m: &DMat, j: usize) -> Vec3 {
-    Vec3::new(m[(0, j)], m[(1, j)], m[(2, j)])
-}
-
-fn set_col(m: &mut DMat, j: usize, v: &Vec3) {
-    m[(0, j)] = v.x;
-    m[(1, j)] = v.y;
-    m[(2, j)] = v.z;
-}
-
 /// `w_k = s_k z_k` of a revolute joint k (world), 0 for a prismatic one. Needs `fk`.
 fn joint_omega(model: &Model, data: &Data, k: usize) -> Vec3 {
     match model.joints()[k].kind {
@@ -41,8 +31,9 @@ fn joint_omega(model: &Model, data: &Data, k: usize) -> Vec3 {
     }
 }
 
-/// Fills the centre-of-mass Jacobians `lag_jv[i]`, `lag_jw[i]` and world
-/// inertias `lag_iw[i]` of every link. Runs `fk`.
+/// Fills the centre-of-mass Jacobians `lag_jv[i]`, `lag_jw[i]` (columns as
+/// 3-vectors; only the columns of joints supporting link i are nonzero) and
+/// world inertias `lag_iw[i]` of every link. Runs `fk`.
 fn link_jacobians(model: &Model, data: &mut Data, q: &[f64]) {
     fk::fk(model, data, q);
     for i in 0..model.dof() {
@@ -50,46 +41,26 @@ fn link_jacobians(model: &Model, data: &mut Data, q: &[f64]) {
         let t = data.t_world_link[i];
         let c = t.transform_point(&b.com);
         data.lag_iw[i] = t.rotation * b.inertia * t.rotation.transpose();
-        let (mut jv, mut jw) = (
-            std::mem::take(&mut data.lag_jv[i]),
-            std::mem::take(&mut data.lag_jw[i]),
-        );
-        jv.fill(0.0);
-        jw.fill(0.0);
-        let mut cur = Some(i);
-        while let Some(j) = cur {
+        for &j in &data.support[i] {
             let joint = &model.joints()[j];
             let z = data.axis_world[j] * joint.sign();
-            match joint.kind {
-                JointKind::Revolute => {
-                    set_col(
-                        &mut jv,
-                        j,
-                        &z.cross(&(c - data.t_world_body[j].translation)),
-                    );
-                    set_col(&mut jw, j, &z);
-                }
-                JointKind::Prismatic => set_col(&mut jv, j, &z),
-            }
-            cur = joint.parent;
+            let (v, w) = match joint.kind {
+                JointKind::Revolute => (z.cross(&(c - data.t_world_body[j].translation)), z),
+                JointKind::Prismatic => (z, Vec3::zeros()),
+            };
+            data.lag_jv[i][j] = v;
+            data.lag_jw[i][j] = w;
         }
-        data.lag_jv[i] = jv;
-        data.lag_jw[i] = jw;
     }
 }
 
-/// Adds `scale * (a^T b + b^T a)`-style products: `out += m (A^T B) + ...` is
-/// spelt out below; this adds `A^T K B` for 3 x n `A`, `B` and a 3 x 3 `K`.
-fn add_at_k_b(out: &mut DMat, a: &DMat, k: &Mat3, b: &DMat) {
-    let n = out.nrows();
-    for r in 0..n {
-        let ar = col(a, r);
-        if ar == Vec3::zeros() {
-            continue;
-        }
-        let kar = k.transpose() * ar;
-        for c in 0..n {
-            out[(r, c)] += kar.dot(&col(b, c));
+/// `out += A^T K B` over the support columns `cols` of 3 x n matrices stored
+/// as columns `a`, `b`, and a 3 x 3 `K`.
+fn add_at_k_b(out: &mut DMat, a: &[Vec3], k: &Mat3, b: &[Vec3], cols: &[usize]) {
+    for &r in cols {
+        let kar = k.transpose() * a[r];
+        for &c in cols {
+            out[(r, c)] += kar.dot(&b[c]);
         }
     }
 }
@@ -100,13 +71,21 @@ fn mass_matrix_from_jacobians(model: &Model, data: &mut Data) {
     m.fill(0.0);
     for i in 0..n {
         let mass = model.link_inertial(i).mass;
+        let cols = &data.support[i];
         add_at_k_b(
             &mut m,
             &data.lag_jv[i],
             &(Mat3::identity() * mass),
             &data.lag_jv[i],
+            cols,
         );
-        add_at_k_b(&mut m, &data.lag_jw[i], &data.lag_iw[i], &data.lag_jw[i]);
+        add_at_k_b(
+            &mut m,
+            &data.lag_jw[i],
+            &data.lag_iw[i],
+            &data.lag_jw[i],
+            cols,
+        );
     }
     for (i, j) in model.joints().iter().enumerate() {
         m[(i, i)] += j.drive.armature();
@@ -138,32 +117,27 @@ fn mass_matrix_derivatives(model: &Model, data: &mut Data) {
     for i in 0..n {
         let mass = model.link_inertial(i).mass;
         let (jv, jw, iw) = (&data.lag_jv[i], &data.lag_jw[i], data.lag_iw[i]);
-        // joints supporting link i: the nonzero columns
-        let mut k_cur = Some(i);
-        while let Some(k) = k_cur {
+        let cols = &data.support[i];
+        let m3 = Mat3::identity() * mass;
+        for &k in cols {
             let wk = joint_omega(model, data, k);
-            djv.fill(0.0);
-            djw.fill(0.0);
-            let mut j_cur = Some(i);
-            while let Some(j) = j_cur {
+            for &j in cols {
                 if data.ancestor[k * n + j] {
-                    set_col(&mut djv, j, &wk.cross(&col(jv, j)));
-                    set_col(&mut djw, j, &wk.cross(&col(jw, j)));
+                    djv[j] = wk.cross(&jv[j]);
+                    djw[j] = wk.cross(&jw[j]);
                 } else {
-                    set_col(&mut djv, j, &col(jw, j).cross(&col(jv, k)));
+                    djv[j] = jw[j].cross(&jv[k]);
+                    djw[j] = Vec3::zeros();
                 }
-                j_cur = model.joints()[j].parent;
             }
             let sk = skew(&wk);
             let diw = sk * iw - iw * sk;
-            let m3 = Mat3::identity() * mass;
             let out = &mut dm[k];
-            add_at_k_b(out, &djv, &m3, jv);
-            add_at_k_b(out, jv, &m3, &djv);
-            add_at_k_b(out, &djw, &iw, jw);
-            add_at_k_b(out, jw, &diw, jw);
-            add_at_k_b(out, jw, &iw, &djw);
-            k_cur = model.joints()[k].parent;
+            add_at_k_b(out, &djv, &m3, jv, cols);
+            add_at_k_b(out, jv, &m3, &djv, cols);
+            add_at_k_b(out, &djw, &iw, jw, cols);
+            add_at_k_b(out, jw, &diw, jw, cols);
+            add_at_k_b(out, jw, &iw, &djw, cols);
         }
     }
     data.lag_dm = dm;
@@ -220,10 +194,12 @@ pub fn gravity_vector<'a>(model: &Model, data: &'a mut Data, q: &[f64]) -> &'a D
 
 fn gravity_from_jacobians(model: &Model, data: &mut Data) {
     let g = model.gravity();
-    for j in 0..model.dof() {
-        data.gravity[j] = -(0..model.dof())
-            .map(|i| model.link_inertial(i).mass * g.dot(&col(&data.lag_jv[i], j)))
-            .sum::<f64>();
+    data.gravity.fill(0.0);
+    for i in 0..model.dof() {
+        let mg = g * model.link_inertial(i).mass;
+        for &j in &data.support[i] {
+            data.gravity[j] -= mg.dot(&data.lag_jv[i][j]);
+        }
     }
 }
 
