@@ -1,5 +1,6 @@
 //! Per-call cost of the kinematics and dynamics kernels on the built-in SCARA.
 //! `cargo bench -p kinodyn --bench kernels`
+#![allow(clippy::expect_used)] // a benchmark has nothing to do with an error but stop
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use kinodyn::dynamics::{aba, crba, forward_dynamics_cholesky, lagrange, rnea};

@@ -1,5 +1,6 @@
 //! The stages of the case study (SCARA.md's trajectory, 100001 samples) and
 //! the whole study without files or plots. `cargo bench -p kinodyn --bench study`
+#![allow(clippy::expect_used)] // a benchmark has nothing to do with an error but stop
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use kinodyn::Data;
