@@ -145,6 +145,40 @@ pub fn run(args: &ModelArgs) -> anyhow::Result<()> {
         }
     }
     s += &t.render();
+    if let Some(p) = model.payload() {
+        s += &format!(
+            "Payload at the tool: {} kg, centre of mass ({}, {}, {}) m in the tool frame\n",
+            num(p.mass, 4),
+            num(p.com.x, 4),
+            num(p.com.y, 4),
+            num(p.com.z, 4)
+        );
+    }
+    if model.joints().iter().any(|j| !j.drive.is_ideal()) {
+        s += "\nDrives (reflected rotor inertia G^2 J_m adds to M's diagonal; friction to the joint force):\n";
+        let mut t = Table::new([
+            "joint",
+            "rotor inertia",
+            "gear ratio",
+            "armature",
+            "viscous",
+            "coulomb",
+        ]);
+        for j in model.joints() {
+            let d = &j.drive;
+            t.row([
+                j.name.clone(),
+                sci0(d.rotor_inertia),
+                num(d.gear_ratio, 3),
+                sci0(d.armature()),
+                sci0(d.viscous),
+                sci0(d.coulomb),
+            ]);
+        }
+        s += &t.render();
+    } else {
+        s += "Drives: ideal (no rotor inertia, no friction)\n";
+    }
     let g = model.gravity();
     s += &format!(
         "\nGravity (world frame): ({}, {}, {}) m/s^2\n",
@@ -231,6 +265,12 @@ fn model_json(model: &Model) -> Value {
                 "axis": [j.axis.x, j.axis.y, j.axis.z],
                 "flip": j.flip,
                 "offset": j.offset,
+                "drive": {
+                    "rotor_inertia": j.drive.rotor_inertia,
+                    "gear_ratio": j.drive.gear_ratio,
+                    "viscous": j.drive.viscous,
+                    "coulomb": j.drive.coulomb,
+                },
                 "limits": {
                     "position": j.limits.position.map(|(a, b)| [a, b]),
                     "velocity": j.limits.velocity,
@@ -269,6 +309,7 @@ fn model_json(model: &Model) -> Value {
         "base": pose_json(model.t_world_base()),
         "tool": pose_json(model.t_flange_tool()),
         "tool_link": model.links()[model.tool_link()].name,
+        "payload": model.payload().map(|p| json!({"mass": p.mass, "com": [p.com.x, p.com.y, p.com.z]})),
         "task_space": model.task_space().map(|t| t.coords.iter().map(|e| e.name.clone()).collect::<Vec<_>>()),
     })
 }
