@@ -1207,42 +1207,13 @@ pub fn model_to_toml(model: &Model) -> String {
 /// existing file unless `overwrite`; writes a temporary file in the same
 /// directory first and moves it into place, so a reader never sees half a file.
 pub fn write_model_file(model: &Model, path: &Path, overwrite: bool) -> Result<()> {
-    let io_err = |cause| Error::Io {
-        path: path.display().to_string(),
-        cause,
-    };
-    if !overwrite && path.exists() {
-        return Err(io_err(std::io::Error::new(
-            std::io::ErrorKind::AlreadyExists,
-            "the file exists and was left unchanged",
-        )));
-    }
-    let file_name = path
-        .file_name()
-        .map(|n| n.to_string_lossy().into_owned())
-        .unwrap_or_else(|| "model".into());
-    let dir = path
-        .parent()
-        .filter(|d| !d.as_os_str().is_empty())
-        .unwrap_or_else(|| Path::new("."));
-    let tmp = dir.join(format!(".{file_name}.{}.tmp", std::process::id()));
     let text = model_to_toml(model);
-    std::fs::write(&tmp, text).map_err(|cause| Error::Io {
-        path: tmp.display().to_string(),
-        cause,
-    })?;
-    let moved = if overwrite {
-        std::fs::rename(&tmp, path)
-    } else {
-        // A hard link does not replace a file that appeared meanwhile.
-        std::fs::hard_link(&tmp, path).or_else(|e| match e.kind() {
-            std::io::ErrorKind::AlreadyExists => Err(e),
-            _ if !path.exists() => std::fs::rename(&tmp, path),
-            _ => Err(e),
+    super::write_atomically(path, overwrite, |w, name| {
+        w.write_all(text.as_bytes()).map_err(|cause| Error::Io {
+            path: name.to_string(),
+            cause,
         })
-    };
-    let _ = std::fs::remove_file(&tmp);
-    moved.map_err(io_err)
+    })
 }
 
 #[cfg(test)]
