@@ -1,6 +1,6 @@
 //! The command line: one subcommand enum (clap derive).
 
-use clap::{Args, Parser, Subcommand, ValueEnum};
+use clap::{ArgGroup, Args, Parser, Subcommand, ValueEnum};
 
 /// kinodyn: kinematics and dynamics of serial robot manipulators.
 #[derive(Debug, Parser)]
@@ -93,6 +93,27 @@ pub enum Command {
         "unless --force): trajectory.csv, torques.csv, simulation.csv (SI columns, units in the headers), summary.json, and ",
         "trajectory, torques (Fig. 6) and tracking plots as PNG and SVG. Forces are N for prismatic joints, N m for revolute ones."))]
     Study(StudyArgs),
+    /// Forward simulation: the robot under recorded torques, tracking a trajectory file with a controller, or passive; hard stops at the joint limits.
+    #[command(after_help = concat!(
+        "Examples:\n",
+        "  kinodyn simulate --passive --duration 500ms\n",
+        "  kinodyn simulate --passive --duration 200ms --no-stops --json\n",
+        "  kinodyn simulate --passive --duration 1s --integrator rk4 --dt 1ms --samples 101 --out passive.csv\n",
+        "  kinodyn simulate --passive --from 500mm,30deg,0,0 --qd0 0,90deg/s,0,0 --duration 300ms --si\n\n",
+        "Inputs (exactly one): --passive (zero torque); --torques FILE, a CSV with `t [s]` and one column per joint ",
+        "(N for prismatic joints, N m for revolute ones), interpolated linearly (--hold: each row until the next), the end ",
+        "rows held outside its times; --track FILE, a trajectory CSV as `kinodyn traj --out traj.csv` writes it, followed by ",
+        "--controller computed-torque (default; gains from --omega, critically damped: Kp = omega^2, Kd = 2 omega, or ",
+        "--kp/--kd in 1/s^2 and 1/s), pd (--kp in N/m or N m/rad, --kd in N s/m or N m s/rad, --gravity-compensation) or ",
+        "feed-forward (the reference's inverse dynamics, open loop). For instance, after `kinodyn traj --out traj.csv`: ",
+        "`kinodyn simulate --track traj.csv --out sim.csv`. File format: docs/file-formats.md.\n\n",
+        "Units: --from and --qd0 take one value per joint (800mm, 60deg; 0.5m/s, 90deg/s; bare numbers are SI). ",
+        "--from defaults to the reference's start with --track, else zeros; --qd0 to zeros. --duration and --dt are times ",
+        "(1s, 500ms); the duration defaults to the input file's last time (1 s with --passive). Gains are one value for all ",
+        "joints or one per joint, SI. The simulation starts at t = 0. Hard stops at the position limits are on unless ",
+        "--no-stops; every stop and release is listed. --out writes SI columns (t, q, qd, applied forces, and the tracking ",
+        "error with --track) and refuses to replace a file unless --force. Tables print mm and deg unless --si; --json is SI."))]
+    Simulate(SimulateArgs),
 }
 
 /// `--robot`, shared by the commands that take a model.
@@ -353,6 +374,108 @@ pub struct TrajArgs {
     /// Accept --from/--to/--via outside the joint position limits (and Cartesian samples outside them).
     #[arg(long)]
     pub ignore_limits: bool,
+    #[command(flatten)]
+    pub output: OutputArgs,
+}
+
+/// The controller of `kinodyn simulate --track`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum ControllerArg {
+    /// Inverse dynamics of the measured state with the PD-corrected reference acceleration.
+    ComputedTorque,
+    /// Joint PD on the reference (optionally with gravity compensation).
+    Pd,
+    /// Open loop: the inverse dynamics of the reference.
+    FeedForward,
+}
+
+/// The integrator of `kinodyn simulate`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum IntegratorArg {
+    /// Adaptive Dormand-Prince 5(4) with dense output (--rtol, --atol).
+    Dp,
+    /// Classical Runge-Kutta 4, fixed step --dt.
+    Rk4,
+    /// Semi-implicit (symplectic) Euler, fixed step --dt.
+    Euler,
+}
+
+/// Arguments of `kinodyn simulate`.
+#[derive(Debug, Args)]
+#[command(group(ArgGroup::new("input").required(true).args(["torques", "track", "passive"])))]
+pub struct SimulateArgs {
+    #[command(flatten)]
+    pub robot: RobotArg,
+    /// Joint torques over time: CSV with `t [s]` and one column per joint (N or N m).
+    #[arg(long, value_name = "FILE")]
+    pub torques: Option<std::path::PathBuf>,
+    /// A trajectory CSV (as written by `kinodyn traj --out`) to track with --controller.
+    #[arg(long, value_name = "FILE")]
+    pub track: Option<std::path::PathBuf>,
+    /// No joint torques: the robot moves under gravity alone.
+    #[arg(long)]
+    pub passive: bool,
+    /// The tracking controller (with --track).
+    #[arg(long, value_enum, requires = "track")]
+    pub controller: Option<ControllerArg>,
+    /// Hold each torque row until the next (zero-order hold) instead of interpolating linearly.
+    #[arg(long, requires = "torques")]
+    pub hold: bool,
+    /// Initial configuration, one value per joint (default: the reference's start with --track, else zeros).
+    #[arg(long, value_name = "Q", allow_hyphen_values = true)]
+    pub from: Option<String>,
+    /// Initial joint velocities, one per joint (default zero), e.g. `0,90deg/s,0,0`.
+    #[arg(long, value_name = "QD", allow_hyphen_values = true)]
+    pub qd0: Option<String>,
+    /// Simulated time, with units (`1s`, `500ms`); default: the input file's last time, 1 s with --passive.
+    #[arg(long, value_name = "T", allow_hyphen_values = true)]
+    pub duration: Option<String>,
+    /// Integration method.
+    #[arg(long, value_enum, default_value = "dp")]
+    pub integrator: IntegratorArg,
+    /// Step of rk4 and euler, a time with units (default 1ms).
+    #[arg(long, value_name = "T", allow_hyphen_values = true)]
+    pub dt: Option<String>,
+    /// Relative tolerance of dp.
+    #[arg(long, value_name = "TOL", allow_hyphen_values = true)]
+    pub rtol: Option<f64>,
+    /// Absolute tolerance of dp (m, rad and their rates).
+    #[arg(long, value_name = "TOL", allow_hyphen_values = true)]
+    pub atol: Option<f64>,
+    /// Number of output samples, evenly over [0, duration], at least 2.
+    #[arg(long, default_value_t = 1001, allow_hyphen_values = true)]
+    pub samples: i64,
+    /// Position gains, one for all joints or one per joint (computed-torque: 1/s^2; pd: N/m or N m/rad).
+    #[arg(
+        long,
+        value_name = "LIST",
+        allow_hyphen_values = true,
+        requires = "track"
+    )]
+    pub kp: Option<String>,
+    /// Velocity gains, one for all joints or one per joint (computed-torque: 1/s; pd: N s/m or N m s/rad).
+    #[arg(
+        long,
+        value_name = "LIST",
+        allow_hyphen_values = true,
+        requires = "track"
+    )]
+    pub kd: Option<String>,
+    /// Natural frequency of computed-torque, critically damped (default 20rad/s).
+    #[arg(long, value_name = "W", allow_hyphen_values = true, requires = "track", conflicts_with_all = ["kp", "kd"])]
+    pub omega: Option<String>,
+    /// Add the gravity torques g(q) to the pd controller.
+    #[arg(long, requires = "track")]
+    pub gravity_compensation: bool,
+    /// Ignore the position limits (no hard stops).
+    #[arg(long)]
+    pub no_stops: bool,
+    /// Write the simulated samples as CSV to this file.
+    #[arg(long, value_name = "FILE")]
+    pub out: Option<std::path::PathBuf>,
+    /// Allow --out to replace an existing file.
+    #[arg(long, requires = "out")]
+    pub force: bool,
     #[command(flatten)]
     pub output: OutputArgs,
 }

@@ -6,6 +6,8 @@ mod ik;
 mod jacobian;
 mod model;
 mod robots;
+mod sim_csv;
+mod simulate;
 mod study;
 mod traj;
 
@@ -23,6 +25,7 @@ pub fn run(cli: Cli) -> anyhow::Result<()> {
         Command::Dynamics(a) => dynamics::run(&a),
         Command::Traj(a) => traj::run(&a),
         Command::Study(a) => study::run(&a),
+        Command::Simulate(a) => simulate::run(&a),
     }
 }
 
@@ -77,6 +80,9 @@ pub fn hint(err: &anyhow::Error) -> Option<String> {
         kinodyn::Error::JointLimit { .. } => {
             Some("`kinodyn model` shows the limits; --ignore-limits accepts the value anyway".into())
         }
+        kinodyn::Error::StepTooSmall { .. } => Some(
+            "loosen --rtol/--atol, simulate a shorter --duration, or use a fixed step (--integrator rk4 --dt 0.1ms)".into(),
+        ),
         kinodyn::Error::Quantity { .. } => Some("values take units like 800mm, 0.8m, 90deg, 1.57rad; bare numbers are SI".into()),
         _ => None,
     }

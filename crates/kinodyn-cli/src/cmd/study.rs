@@ -8,16 +8,17 @@
 
 use super::fk::header;
 use super::load_robot;
+use super::sim_csv::{effort_unit, tau_name, write_simulation_csv};
 use crate::cli::{ProfileArg, StudyArgs};
 use crate::output::{Table, num, print, print_json, sci};
 use anyhow::Context;
+use kinodyn::Model;
 use kinodyn::io::columns::write_columns_csv;
 use kinodyn::io::parse_joint_vector;
 use kinodyn::io::trajectory_csv::write_trajectory_csv;
 use kinodyn::study::{StudyReport, StudySpec, StudyStage, run_study};
 use kinodyn::trajectory::PolynomialProfile;
 use kinodyn::units::{Dimension, parse};
-use kinodyn::{JointKind, Model};
 use kinodyn_viz::{
     Compared, DEFAULT_HEIGHT, DEFAULT_WIDTH, Figure, Panel, Series, SeriesStyle, comparison_figure,
     write_both,
@@ -25,20 +26,6 @@ use kinodyn_viz::{
 use serde_json::json;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
-
-fn effort_unit(kind: JointKind) -> &'static str {
-    match kind {
-        JointKind::Revolute => "N m",
-        JointKind::Prismatic => "N",
-    }
-}
-
-fn tau_name(i: usize, kind: JointKind) -> String {
-    match kind {
-        JointKind::Revolute => format!("tau{}", i + 1),
-        JointKind::Prismatic => format!("f{}", i + 1),
-    }
-}
 
 /// The study's specification from the command line (defaults: SCARA.md).
 fn spec_from_args(model: &Model, args: &StudyArgs) -> anyhow::Result<StudySpec> {
@@ -78,7 +65,7 @@ fn spec_from_args(model: &Model, args: &StudyArgs) -> anyhow::Result<StudySpec> 
 }
 
 /// A progress bar on stderr (hidden when stderr is not a terminal).
-fn progress_bar() -> indicatif::ProgressBar {
+pub(super) fn progress_bar() -> indicatif::ProgressBar {
     let bar = indicatif::ProgressBar::new(1000);
     let style = indicatif::ProgressStyle::with_template(
         "{spinner} {msg:<12} [{bar:40}] {percent:>3}%  {elapsed_precise}",
@@ -180,7 +167,6 @@ fn partial_dir(out: &Path) -> PathBuf {
 fn write_files(model: &Model, r: &StudyReport, dir: &Path) -> anyhow::Result<()> {
     let n = model.dof();
     write_trajectory_csv(&r.trajectory, model, &dir.join("trajectory.csv"), false)?;
-    let len = r.samples();
     let diffs: Vec<Vec<f64>> = (0..n)
         .map(|j| {
             r.tau_rnea(j)
@@ -208,52 +194,14 @@ fn write_files(model: &Model, r: &StudyReport, dir: &Path) -> anyhow::Result<()>
         }
     }
     write_columns_csv(&dir.join("torques.csv"), &header.join(","), &cols, false)?;
-    // simulation: sample-major in SimResult; columns per joint here
-    let sim = &r.simulation;
-    let per_joint = |v: &[f64], j: usize| -> Vec<f64> { (0..len).map(|k| v[k * n + j]).collect() };
-    let q: Vec<Vec<f64>> = (0..n).map(|j| per_joint(&sim.q, j)).collect();
-    let qd: Vec<Vec<f64>> = (0..n).map(|j| per_joint(&sim.qd, j)).collect();
-    let tau: Vec<Vec<f64>> = (0..n).map(|j| per_joint(&sim.tau, j)).collect();
-    let mut header = vec!["t [s]".to_string()];
-    let mut cols: Vec<&[f64]> = vec![&sim.times];
-    for (j, joint) in model.joints().iter().enumerate() {
-        header.push(format!(
-            "q{} {} [{}]",
-            j + 1,
-            joint.name,
-            joint.kind.si_unit()
-        ));
-        cols.push(&q[j]);
-    }
-    for (j, joint) in model.joints().iter().enumerate() {
-        header.push(format!(
-            "qd{} {} [{}/s]",
-            j + 1,
-            joint.name,
-            joint.kind.si_unit()
-        ));
-        cols.push(&qd[j]);
-    }
-    for (j, joint) in model.joints().iter().enumerate() {
-        header.push(format!(
-            "{} {} applied [{}]",
-            tau_name(j, joint.kind),
-            joint.name,
-            effort_unit(joint.kind)
-        ));
-        cols.push(&tau[j]);
-    }
-    for (j, joint) in model.joints().iter().enumerate() {
-        header.push(format!(
-            "error{} {} [{}]",
-            j + 1,
-            joint.name,
-            joint.kind.si_unit()
-        ));
-        cols.push(r.tracking_error(j));
-    }
-    write_columns_csv(&dir.join("simulation.csv"), &header.join(","), &cols, false)?;
-    Ok(())
+    let errors: Vec<&[f64]> = (0..n).map(|j| r.tracking_error(j)).collect();
+    write_simulation_csv(
+        model,
+        &r.simulation,
+        Some(&errors),
+        &dir.join("simulation.csv"),
+        false,
+    )
 }
 
 fn write_plots(model: &Model, r: &StudyReport, dir: &Path) -> anyhow::Result<()> {

@@ -114,6 +114,40 @@ impl TorqueSeries {
         })
     }
 
+    /// From a time series read by [`crate::io::trajectory_csv::read_time_series_csv`]:
+    /// one value column per joint, in joint order (N for prismatic joints, N m
+    /// for revolute ones). The series' times and values are copied; errors as
+    /// [`TorqueSeries::new`] (e.g. an empty series).
+    ///
+    /// ```
+    /// use kinodyn::io::trajectory_csv::parse_time_series_csv;
+    /// use kinodyn::simulation::{SeriesInterpolation, TorqueSeries};
+    /// let ts = parse_time_series_csv("t [s],tau1,tau2\n0,0,1\n1,2,3\n", "x.csv", 2)?;
+    /// let s = TorqueSeries::from_time_series(&ts, SeriesInterpolation::Linear)?;
+    /// let mut tau = [0.0; 2];
+    /// s.eval(0.5, &mut tau);
+    /// assert_eq!(tau, [1.0, 2.0]);
+    /// # Ok::<(), kinodyn::Error>(())
+    /// ```
+    pub fn from_time_series(
+        series: &crate::io::trajectory_csv::TimeSeries,
+        interpolation: SeriesInterpolation,
+    ) -> Result<Self> {
+        let (rows, dof) = (series.len(), series.columns());
+        let mut values = vec![0.0; rows * dof];
+        for j in 0..dof {
+            for (k, v) in series.column(j).iter().enumerate() {
+                values[k * dof + j] = *v;
+            }
+        }
+        TorqueSeries::new(series.times().to_vec(), values, dof, interpolation)
+    }
+
+    /// The sample times, s.
+    pub fn times(&self) -> &[f64] {
+        &self.times
+    }
+
     /// Writes the torques at `t` into `tau` (length `dof`).
     pub fn eval(&self, t: f64, tau: &mut [f64]) {
         let n = self.dof;
@@ -320,5 +354,36 @@ impl Controller for Pd<'_> {
             tau[j] += self.kp[j] * (p.q[j] - q[j]) + self.kd[j] * (p.qd[j] - qd[j]);
         }
         Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    #![allow(clippy::unwrap_used)]
+    use super::*;
+    use crate::io::trajectory_csv::parse_time_series_csv;
+
+    #[test]
+    fn torque_series_from_a_time_series_keeps_joint_order_and_times() {
+        let text = "t [s],tau1 [N],tau2 [N m],tau3 [N]\n0,1,2,3\n0.5,5,6,7\n2,-1,-2,-3\n";
+        let ts = parse_time_series_csv(text, "t.csv", 3).unwrap();
+        let lin = TorqueSeries::from_time_series(&ts, SeriesInterpolation::Linear).unwrap();
+        assert_eq!(Controller::dof(&lin), Some(3));
+        assert_eq!(lin.times(), &[0.0, 0.5, 2.0]);
+        let mut tau = [0.0; 3];
+        lin.eval(0.25, &mut tau);
+        assert_eq!(tau, [3.0, 4.0, 5.0]);
+        lin.eval(5.0, &mut tau);
+        assert_eq!(tau, [-1.0, -2.0, -3.0]);
+        let zoh = TorqueSeries::from_time_series(&ts, SeriesInterpolation::ZeroOrderHold).unwrap();
+        zoh.eval(1.9, &mut tau);
+        assert_eq!(tau, [5.0, 6.0, 7.0]);
+        // the time series' own interpolation agrees with the linear series
+        let mut v = [0.0; 3];
+        for t in [0.0, 0.1, 0.5, 1.3, 2.0] {
+            ts.value_at(t, &mut v);
+            lin.eval(t, &mut tau);
+            assert_eq!(v, tau);
+        }
     }
 }

@@ -225,6 +225,34 @@ impl SimResult {
         Ok(err)
     }
 
+    /// `q_j(t_k) - q_ref_j(t_k)` at every sample, one column per joint
+    /// (`columns[j][k]`), m or rad; [`SimResult::tracking_error`] is the
+    /// largest magnitude of each column.
+    pub fn tracking_error_columns(&self, reference: &dyn JointTrajectory) -> Result<Vec<Vec<f64>>> {
+        if reference.dof() != self.dof {
+            return Err(Error::InvalidArgument(format!(
+                "the reference has {} joints, the simulation {}",
+                reference.dof(),
+                self.dof
+            )));
+        }
+        let mut p = TrajectoryPoint::zeros(self.dof);
+        let mut cols = vec![Vec::with_capacity(self.len()); self.dof];
+        for (k, &t) in self.times.iter().enumerate() {
+            reference.eval(t, &mut p);
+            for (j, c) in cols.iter_mut().enumerate() {
+                c.push(self.q_at(k)[j] - p.q[j]);
+            }
+        }
+        Ok(cols)
+    }
+
+    /// Joint `j`'s values of a per-sample quantity (`self.q`, `self.qd` or
+    /// `self.tau`) as one column over the samples.
+    pub fn joint_column(&self, values: &[f64], j: usize) -> Vec<f64> {
+        (0..self.len()).map(|k| values[k * self.dof + j]).collect()
+    }
+
     /// Total energy at every sample, where the system knows it.
     pub fn energies(&self, system: &mut dyn MechanicalSystem) -> Result<Option<Vec<f64>>> {
         let mut out = Vec::with_capacity(self.len());
@@ -972,4 +1000,34 @@ fn settle(
         }
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    #![allow(clippy::unwrap_used)]
+    use super::*;
+    use crate::trajectory::{PolynomialProfile, PolynomialTrajectory};
+
+    #[test]
+    fn tracking_error_columns_are_the_differences_per_joint() {
+        let reference =
+            PolynomialTrajectory::new(PolynomialProfile::Cubic, &[0.0, 1.0], &[1.0, 1.0], 1.0)
+                .unwrap();
+        let r = SimResult {
+            dof: 2,
+            times: vec![0.0, 0.5, 1.0],
+            q: vec![0.5, 1.0, 0.5, 1.5, 1.0, 0.0],
+            qd: vec![0.0; 6],
+            tau: vec![1.0, 2.0, 3.0, 4.0, 5.0, 6.0],
+            events: Vec::new(),
+            stats: StepStats::default(),
+        };
+        let cols = r.tracking_error_columns(&reference).unwrap();
+        assert_eq!(cols, vec![vec![0.5, 0.0, 0.0], vec![0.0, 0.5, -1.0]]);
+        assert_eq!(r.tracking_error(&reference).unwrap(), vec![0.5, 1.0]);
+        assert_eq!(r.joint_column(&r.tau, 1), vec![2.0, 4.0, 6.0]);
+        let wrong =
+            PolynomialTrajectory::new(PolynomialProfile::Cubic, &[0.0], &[1.0], 1.0).unwrap();
+        assert!(r.tracking_error_columns(&wrong).is_err());
+    }
 }

@@ -1,0 +1,87 @@
+//! Column names and the simulation CSV shared by `kinodyn study` and `kinodyn simulate`.
+
+use kinodyn::io::columns::write_columns_csv;
+use kinodyn::simulation::SimResult;
+use kinodyn::{JointKind, Model};
+use std::path::Path;
+
+/// The unit of a joint's force: N for a prismatic joint, N m for a revolute one.
+pub fn effort_unit(kind: JointKind) -> &'static str {
+    match kind {
+        JointKind::Revolute => "N m",
+        JointKind::Prismatic => "N",
+    }
+}
+
+/// `tau<i>` for a revolute joint, `f<i>` for a prismatic one (`j` 0-based).
+pub fn tau_name(j: usize, kind: JointKind) -> String {
+    match kind {
+        JointKind::Revolute => format!("tau{}", j + 1),
+        JointKind::Prismatic => format!("f{}", j + 1),
+    }
+}
+
+/// Writes a simulation as CSV (SI): `t [s]`, `q<i> <name> [unit]`,
+/// `qd<i> <name> [unit/s]`, `tau<i>|f<i> <name> applied [N m|N]` and, with
+/// `errors` (one column per joint), `error<i> <name> [unit]`. Refuses to
+/// replace `path` unless `overwrite`; written atomically.
+pub fn write_simulation_csv(
+    model: &Model,
+    sim: &SimResult,
+    errors: Option<&[&[f64]]>,
+    path: &Path,
+    overwrite: bool,
+) -> anyhow::Result<()> {
+    let n = model.dof();
+    let q: Vec<Vec<f64>> = (0..n).map(|j| sim.joint_column(&sim.q, j)).collect();
+    let qd: Vec<Vec<f64>> = (0..n).map(|j| sim.joint_column(&sim.qd, j)).collect();
+    let tau: Vec<Vec<f64>> = (0..n).map(|j| sim.joint_column(&sim.tau, j)).collect();
+    let joints = model.joints();
+    let mut header = vec!["t [s]".to_string()];
+    let mut cols: Vec<&[f64]> = vec![&sim.times];
+    for (j, joint) in joints.iter().enumerate() {
+        header.push(format!(
+            "q{} {} [{}]",
+            j + 1,
+            joint.name,
+            joint.kind.si_unit()
+        ));
+        cols.push(&q[j]);
+    }
+    for (j, joint) in joints.iter().enumerate() {
+        header.push(format!(
+            "qd{} {} [{}/s]",
+            j + 1,
+            joint.name,
+            joint.kind.si_unit()
+        ));
+        cols.push(&qd[j]);
+    }
+    for (j, joint) in joints.iter().enumerate() {
+        header.push(format!(
+            "{} {} applied [{}]",
+            tau_name(j, joint.kind),
+            joint.name,
+            effort_unit(joint.kind)
+        ));
+        cols.push(&tau[j]);
+    }
+    if let Some(errors) = errors {
+        anyhow::ensure!(
+            errors.len() == n,
+            "{} tracking-error columns for {n} joints",
+            errors.len()
+        );
+        for (j, joint) in joints.iter().enumerate() {
+            header.push(format!(
+                "error{} {} [{}]",
+                j + 1,
+                joint.name,
+                joint.kind.si_unit()
+            ));
+            cols.push(errors[j]);
+        }
+    }
+    write_columns_csv(path, &header.join(","), &cols, overwrite)?;
+    Ok(())
+}
