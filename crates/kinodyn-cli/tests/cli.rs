@@ -283,6 +283,7 @@ fn help_examples_work_as_printed() {
         Some("ik"),
         Some("dynamics"),
         Some("traj"),
+        Some("simulate"),
     ] {
         let args: Vec<&str> = sub.into_iter().chain(["--help"]).collect();
         let help = stdout(&kinodyn(&args));
@@ -598,5 +599,377 @@ fn dynamics_json_has_both_methods_and_the_static_force() {
         &["dynamics", "--q", "0,0,0,0", "--wrench", "1,2,3"],
         2,
         "--wrench",
+    );
+}
+
+fn json_in(dir: &Path, args: &[&str]) -> Value {
+    let o = kinodyn_in(dir, args);
+    assert!(o.status.success(), "{args:?} failed: {}", stderr(&o));
+    serde_json::from_str(&stdout(&o)).expect("valid JSON")
+}
+
+fn f64s(v: &Value) -> Vec<f64> {
+    v.as_array()
+        .unwrap()
+        .iter()
+        .map(|x| x.as_f64().unwrap())
+        .collect()
+}
+
+#[test]
+fn simulate_passive_scara_quill_falls_freely_and_hits_its_stop() {
+    // joint 4 (b4) falls freely: q4 = g t^2 / 2 at t = 0.2 s, the others stay
+    let v = json(&[
+        "simulate",
+        "--passive",
+        "--duration",
+        "200ms",
+        "--no-stops",
+        "--json",
+    ]);
+    let q = f64s(&v["final"]["q"]);
+    assert!((q[3] - 9.81 * 0.04 / 2.0).abs() < 1e-9, "{q:?}");
+    assert!((q[3] - 0.19620).abs() < 1e-9);
+    for qi in &q[..3] {
+        assert!(qi.abs() < 1e-12, "{q:?}");
+    }
+    assert_eq!(v["final"]["t"].as_f64(), Some(0.2));
+    assert_eq!(v["hard_stops"], Value::Bool(false));
+    assert_eq!(v["events"].as_array().unwrap().len(), 0);
+    assert!(v["steps"]["accepted"].as_u64().unwrap() > 0);
+    assert_eq!(v["samples"].as_u64(), Some(1001));
+
+    // with stops: it hits the 0.2 m limit at t = sqrt(2 * 0.2 / g) and stays there
+    let v = json(&["simulate", "--passive", "--duration", "500ms", "--json"]);
+    let events = v["events"].as_array().unwrap();
+    assert_eq!(events.len(), 1, "{events:?}");
+    let e = &events[0];
+    assert_eq!(e["joint"].as_u64(), Some(4));
+    assert_eq!(e["name"].as_str(), Some("b4"));
+    assert_eq!(e["limit"].as_str(), Some("upper"));
+    assert_eq!(e["kind"].as_str(), Some("stop"));
+    assert_eq!(e["position"].as_f64(), Some(0.2));
+    let t_hit = (2.0 * 0.2 / 9.81_f64).sqrt();
+    assert!((e["time"].as_f64().unwrap() - t_hit).abs() < 1e-9, "{e}");
+    assert!((e["velocity"].as_f64().unwrap() - 9.81 * t_hit).abs() < 1e-6);
+    let q = f64s(&v["final"]["q"]);
+    assert_eq!(q[3], 0.2);
+    assert_eq!(f64s(&v["final"]["qd"])[3], 0.0);
+
+    // the table lists the event
+    let o = kinodyn(&["simulate", "--passive", "--duration", "500ms"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let s = stdout(&o);
+    assert!(s.contains("1 limit events"), "{s}");
+    assert!(
+        s.contains("4 b4") && s.contains("stop") && s.contains("upper"),
+        "{s}"
+    );
+    assert!(s.contains("0.201928") && s.contains("200.0000 mm"), "{s}");
+    assert!(
+        s.contains("Dormand-Prince") && s.contains("steps accepted"),
+        "{s}"
+    );
+
+    // fixed-step integrators agree on the free fall
+    for method in ["rk4", "euler"] {
+        let v = json(&[
+            "simulate",
+            "--passive",
+            "--duration",
+            "200ms",
+            "--no-stops",
+            "--integrator",
+            method,
+            "--dt",
+            "1ms",
+            "--samples",
+            "3",
+            "--json",
+        ]);
+        let q4 = f64s(&v["final"]["q"])[3];
+        let tol = if method == "rk4" { 1e-12 } else { 2e-3 };
+        assert!((q4 - 0.1962).abs() < tol, "{method}: {q4}");
+        assert_eq!(v["steps"]["accepted"].as_u64(), Some(200), "{method}");
+    }
+}
+
+#[test]
+fn simulate_tracks_a_trajectory_file() {
+    let dir = tmpdir("simtrack");
+    let o = kinodyn_in(
+        &dir,
+        &[
+            "traj",
+            "--to",
+            "50mm,6deg,-3deg,-5mm",
+            "--samples",
+            "501",
+            "--out",
+            "traj.csv",
+        ],
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    for controller in ["computed-torque", "feed-forward"] {
+        let v = json_in(
+            &dir,
+            &[
+                "simulate",
+                "--track",
+                "traj.csv",
+                "--controller",
+                controller,
+                "--samples",
+                "101",
+                "--json",
+            ],
+        );
+        let err = f64s(&v["max_tracking_error"]);
+        assert_eq!(err.len(), 4);
+        assert!(err.iter().all(|e| *e < 1e-6), "{controller}: {err:?}");
+        assert_eq!(v["duration"].as_f64(), Some(1.0));
+        assert!((f64s(&v["final"]["q"])[0] - 0.05).abs() < 1e-6);
+    }
+    // the CSV has the study's simulation header, with the tracking error
+    let o = kinodyn_in(
+        &dir,
+        &[
+            "simulate",
+            "--track",
+            "traj.csv",
+            "--samples",
+            "11",
+            "--omega",
+            "30rad/s",
+            "--out",
+            "sim.csv",
+        ],
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(stdout(&o).contains("max |tracking error|"));
+    assert!(stdout(&o).contains("wrote 11 samples"));
+    let text = std::fs::read_to_string(dir.join("sim.csv")).unwrap();
+    let header = text.lines().next().unwrap();
+    assert!(
+        header.starts_with("t [s],q1 b1 [m],q2 theta2 [rad]"),
+        "{header}"
+    );
+    assert!(
+        header.contains(",qd4 b4 [m/s],f1 b1 applied [N],tau2 theta2 applied [N m],"),
+        "{header}"
+    );
+    assert!(
+        header.ends_with(",error3 theta3 [rad],error4 b4 [m]"),
+        "{header}"
+    );
+    assert_eq!(text.lines().count(), 12);
+    assert_eq!(header.split(',').count(), 17);
+    // pd with gravity compensation runs and reports its gains
+    let v = json_in(
+        &dir,
+        &[
+            "simulate",
+            "--track",
+            "traj.csv",
+            "--controller",
+            "pd",
+            "--kp",
+            "1000",
+            "--kd",
+            "100,10,10,100",
+            "--gravity-compensation",
+            "--samples",
+            "11",
+            "--json",
+        ],
+    );
+    assert_eq!(f64s(&v["gains"]["kd"]), vec![100.0, 10.0, 10.0, 100.0]);
+    assert_eq!(f64s(&v["gains"]["kp"]), vec![1000.0; 4]);
+}
+
+#[test]
+fn simulate_gravity_holding_torques_keep_the_robot_still() {
+    let dir = tmpdir("simtorques");
+    std::fs::write(
+        dir.join("hold.csv"),
+        "t [s],f1 b1 [N],tau2 theta2 [N m],tau3 theta3 [N m],f4 b4 [N]\n0,0,0,0,-1.4715\n0.5,0,0,0,-1.4715\n",
+    )
+    .unwrap();
+    for extra in [&[][..], &["--hold"][..]] {
+        let mut args = vec!["simulate", "--torques", "hold.csv", "--json"];
+        args.extend_from_slice(extra);
+        let v = json_in(&dir, &args);
+        assert_eq!(v["duration"].as_f64(), Some(0.5), "the file's time span");
+        for q in f64s(&v["final"]["q"]) {
+            assert!(q.abs() < 1e-9, "{v}");
+        }
+        assert_eq!(f64s(&v["final"]["tau"])[3], -1.4715);
+        assert!(v["max_tracking_error"].is_null());
+    }
+    let o = kinodyn_in(
+        &dir,
+        &[
+            "simulate",
+            "--torques",
+            "hold.csv",
+            "--out",
+            "sim.csv",
+            "--samples",
+            "5",
+        ],
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    let text = std::fs::read_to_string(dir.join("sim.csv")).unwrap();
+    assert_eq!(text.lines().next().unwrap().split(',').count(), 13);
+    assert!(!text.contains("error1"));
+}
+
+#[test]
+fn simulate_rejects_bad_inputs_with_one_clear_line() {
+    let dir = tmpdir("simerrors");
+    let file = |name: &str, text: &str| {
+        let p = dir.join(name);
+        std::fs::write(&p, text).unwrap();
+        p.to_str().unwrap().to_string()
+    };
+    let back = file(
+        "back.csv",
+        "t [s],f1,tau2,tau3,f4\n0,0,0,0,0\n0.5,0,0,0,0\n0.4,0,0,0,0\n",
+    );
+    fails(
+        &["simulate", "--torques", &back],
+        2,
+        "back.csv:4: time 0.4 s is earlier than 0.5 s",
+    );
+    let few = file("few.csv", "t [s],f1,tau2\n0,0,0\n1,0,0\n");
+    fails(
+        &["simulate", "--torques", &few],
+        2,
+        "expected `t [s]` and 4 value columns, found 2",
+    );
+    // a trajectory file without its qdd3 column
+    let o = kinodyn_in(&dir, &["traj", "--samples", "11", "--out", "traj.csv"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let text = std::fs::read_to_string(dir.join("traj.csv")).unwrap();
+    let cut: String = text
+        .lines()
+        .map(|l| {
+            let cells: Vec<&str> = l.split(',').collect();
+            [&cells[..11], &cells[12..]].concat().join(",") + "\n"
+        })
+        .collect();
+    let missing = file("missing.csv", &cut);
+    fails(
+        &["simulate", "--track", &missing],
+        2,
+        "missing columns: `qdd3 theta3 [rad/s^2]`",
+    );
+    fails(
+        &["simulate", "--passive", "--duration", "0s"],
+        2,
+        "--duration must be > 0 s",
+    );
+    fails(
+        &["simulate", "--passive", "--samples", "1"],
+        2,
+        "--samples must be at least 2",
+    );
+    fails(
+        &["simulate", "--passive", "--rtol", "0"],
+        2,
+        "--rtol must be finite and > 0",
+    );
+    fails(
+        &[
+            "simulate",
+            "--passive",
+            "--integrator",
+            "rk4",
+            "--dt",
+            "0ms",
+        ],
+        2,
+        "--dt must be > 0 s",
+    );
+    fails(
+        &["simulate", "--passive", "--dt", "1ms"],
+        2,
+        "--dt is the step of",
+    );
+    fails(
+        &["simulate", "--passive", "--from", "0,0,0,300mm"],
+        2,
+        "--from",
+    );
+    fails(&["simulate", "--passive", "--from", "0,0"], 2, "--from");
+    fails(
+        &[
+            "simulate",
+            "--track",
+            &missing.replace("missing", "traj"),
+            "--kp",
+            "1,2",
+            "--kd",
+            "1",
+        ],
+        2,
+        "--kp has 2 gains",
+    );
+    fails(
+        &[
+            "simulate",
+            "--track",
+            &missing.replace("missing", "traj"),
+            "--kp",
+            "1",
+        ],
+        2,
+        "give both --kp and --kd",
+    );
+    // clap: exactly one input
+    for args in [
+        &["simulate", "--torques", &back, "--passive"][..],
+        &["simulate"][..],
+    ] {
+        let o = kinodyn(args);
+        assert_eq!(o.status.code(), Some(2), "{args:?}");
+        let err = stderr(&o);
+        assert!(
+            err.contains("cannot be used with") || err.contains("required arguments"),
+            "{err}"
+        );
+    }
+    // an existing --out needs --force (checked before simulating)
+    let exists = file("exists.csv", "keep me\n");
+    let err = fails(
+        &[
+            "simulate",
+            "--passive",
+            "--duration",
+            "10ms",
+            "--out",
+            &exists,
+        ],
+        2,
+        "the file exists and was left unchanged",
+    );
+    assert!(err.contains("hint: --force"), "{err}");
+    assert_eq!(std::fs::read_to_string(&exists).unwrap(), "keep me\n");
+    let o = kinodyn(&[
+        "simulate",
+        "--passive",
+        "--duration",
+        "10ms",
+        "--samples",
+        "3",
+        "--out",
+        &exists,
+        "--force",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(
+        std::fs::read_to_string(&exists)
+            .unwrap()
+            .starts_with("t [s],q1 b1 [m]")
     );
 }

@@ -173,11 +173,7 @@ pub fn run(args: &SimulateArgs) -> anyhow::Result<()> {
     } else {
         Input::Passive
     };
-    if args.controller.is_some() || args.kp.is_some() || args.kd.is_some() || args.omega.is_some() {
-        if !matches!(input, Input::Track(_)) {
-            bail!("--controller, --kp, --kd and --omega apply to --track");
-        }
-    }
+    // --controller, --kp, --kd, --omega and --gravity-compensation require --track (clap)
 
     let stops = !args.no_stops;
     let q0 = match (&args.from, &input) {
