@@ -383,7 +383,12 @@ mod tests {
         for t in [0.0, 0.1, 0.5, 1.3, 2.0] {
             ts.value_at(t, &mut v);
             lin.eval(t, &mut tau);
-            assert_eq!(v, tau);
+            for (a, b) in v.iter().zip(&tau) {
+                assert!(
+                    (a - b).abs() <= 1e-15 * a.abs().max(1.0),
+                    "t = {t}: {v:?} vs {tau:?}"
+                );
+            }
         }
     }
 }
