@@ -973,3 +973,48 @@ fn simulate_rejects_bad_inputs_with_one_clear_line() {
             .starts_with("t [s],q1 b1 [m]")
     );
 }
+
+#[test]
+fn simulate_failures_pass_through_with_their_time() {
+    let err = fails(
+        &[
+            "simulate",
+            "--passive",
+            "--qd0",
+            "0,1000rad/s,-1000rad/s,0",
+            "--no-stops",
+            "--rtol",
+            "1e-16",
+            "--atol",
+            "1e-300",
+            "--duration",
+            "10ms",
+            "--samples",
+            "2",
+        ],
+        2,
+        "integration stopped at t = ",
+    );
+    assert!(err.contains("below the minimum step"), "{err}");
+    assert!(err.contains("hint: loosen --rtol/--atol"), "{err}");
+    let err = fails(
+        &[
+            "simulate",
+            "--passive",
+            "--integrator",
+            "euler",
+            "--dt",
+            "1s",
+            "--qd0",
+            "0,1e300rad/s,0,0",
+            "--no-stops",
+            "--duration",
+            "10s",
+            "--samples",
+            "2",
+        ],
+        2,
+        "the state became non-finite at t = ",
+    );
+    assert!(err.contains("(joint "), "{err}");
+}
