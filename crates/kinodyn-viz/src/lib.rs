@@ -7,6 +7,9 @@
 //! the Okabe–Ito colour-blind-safe [`PALETTE`], and min/max decimation
 //! ([`decimate_min_max`]) so 100001-sample series draw fast and look the same.
 //!
+//! [`viewer_html`] and [`write_viewer`] make a self-contained HTML/WebGL2 page
+//! that plays a robot's motion with plots synchronised to its time slider.
+//!
 //! ```no_run
 //! use kinodyn_viz::{Figure, Panel, Series, SeriesStyle, write_both, DEFAULT_WIDTH, DEFAULT_HEIGHT};
 //! let t: Vec<f64> = (0..=1000).map(|i| i as f64 / 1000.0).collect();
@@ -22,12 +25,14 @@ mod decimate;
 mod error;
 mod figure;
 mod render;
+mod viewer;
 mod write;
 
 pub use comparison::{Compared, ZERO_DIFFERENCE_HALF_RANGE, comparison_figure};
 pub use decimate::decimate_min_max;
 pub use error::VizError;
 pub use figure::{Figure, PALETTE, Panel, Series, SeriesStyle, TickFormat};
+pub use viewer::{ViewerJoint, ViewerMesh, ViewerPlot, ViewerScene, viewer_html, write_viewer};
 pub use write::{
     DEFAULT_HEIGHT, DEFAULT_WIDTH, render_png, render_svg, write_both, write_png, write_svg,
 };

@@ -166,7 +166,7 @@ fn svg_file(fig: &Figure, prep: &Prepared, path: &Path) -> Result<(), VizError> 
 /// Create `path`'s temporary sibling, let `fill` write it, and rename it over
 /// `path`: readers see the old file or the whole new one. (No fsync: a plot
 /// is cheap to redraw, and an fsync costs more than drawing it.)
-fn atomic_write(
+pub(crate) fn atomic_write(
     path: &Path,
     fill: impl FnOnce(&mut fs::File) -> Result<(), VizError>,
 ) -> Result<(), VizError> {
