@@ -113,7 +113,7 @@
     for (let k = 0; k <= 4; k++) {
       const v = lo + (hi - lo) * k / 4, y = Y(v);
       g.beginPath(); g.moveTo(PL, y); g.lineTo(w - PR, y); g.stroke();
-      g.textAlign = 'right'; g.textBaseline = 'middle'; g.fillText(Number(v.toPrecision(3)).toString(), PL - 3, y);
+      g.textAlign = 'right'; g.textBaseline = k === 0 ? 'bottom' : k === 4 ? 'top' : 'middle'; g.fillText(Number(v.toPrecision(3)).toString(), PL - 3, y);
     }
     g.textAlign = 'center'; g.textBaseline = 'top';
     for (let k = 0; k <= 4; k++) { const t = t0 + (t1 - t0) * k / 4; g.fillText(Number(t.toPrecision(3)) + ' s', X(t), h - PB + 3); }
@@ -192,6 +192,7 @@
       'The time slider, the joint and tool tables and the plots still work. ' +
       'Try a current Firefox, Chrome or Safari with hardware acceleration (or WebGL) enabled.';
     msg.hidden = false;
+    $('hint').hidden = true;
     document.body.dataset.webgl = 'unavailable';
   } else {
     document.body.dataset.webgl = 'ok';
@@ -252,7 +253,7 @@
     const ext = [hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]].map((e) => (isFinite(e) ? e : 0));
     sceneSize = Math.max(0.2, Math.hypot(ext[0], ext[1], ext[2]));
     cam.target = [0, 1, 2].map((k) => (isFinite(lo[k]) ? (lo[k] + hi[k]) / 2 : 0));
-    cam.dist = sceneSize * 1.6;
+    cam.dist = sceneSize * 1.9;
     // ground grid in z = 0 around the scene
     const niceStep = (x) => { const p = Math.pow(10, Math.floor(Math.log10(x))); const r = x / p; return (r < 2 ? 1 : r < 5 ? 2 : 5) * p; };
     const step = niceStep(sceneSize / 8), half = Math.ceil(sceneSize / step) * step;
@@ -296,15 +297,18 @@
       gl.useProgram(lineProg); gl.uniformMatrix4fv(lU.vp, false, VP);
       const lines = (obj, M) => { gl.uniformMatrix4fv(lU.m, false, M); gl.bindVertexArray(obj.vao); gl.drawArrays(gl.LINES, 0, obj.count); };
       lines(grid, IDENT);
-      lines(bigAxes, mat4FromPose(S.basePose, 0));
-      lines(bigAxes, mat4FromPose(cur.tool, 0));
-      if (showFrames) for (let l = 0; l < nL; l++) lines(smallAxes, mat4FromPose(cur.links, 12 * l));
       gl.useProgram(meshProg); gl.uniformMatrix4fv(mU.vp, false, VP);
       meshes.forEach((m) => {
         gl.uniformMatrix4fv(mU.m, false, mat4FromPose(cur.links, 12 * m.link));
         gl.uniform3f(mU.color, m.color[0], m.color[1], m.color[2]);
         gl.bindVertexArray(m.vao); gl.drawArrays(gl.TRIANGLES, 0, m.count);
       });
+      // frames on top of the meshes, so a frame inside a link stays visible
+      gl.disable(gl.DEPTH_TEST);
+      gl.useProgram(lineProg);
+      lines(bigAxes, mat4FromPose(S.basePose, 0));
+      lines(bigAxes, mat4FromPose(cur.tool, 0));
+      if (showFrames) for (let l = 0; l < nL; l++) lines(smallAxes, mat4FromPose(cur.links, 12 * l));
       gl.bindVertexArray(null);
     };
 
