@@ -147,6 +147,15 @@ async function main() {
     const px2 = await pixelStats(page);
     if (px2.foreground < 300) fail(`3D canvas empty after the slider moved (${px2.foreground} pixels)`);
 
+    // orbit by dragging the 3D view: the picture changes
+    const before = await page.$eval('#gl', (c) => c.toDataURL());
+    const box = await page.$eval('#gl', (c) => { const r = c.getBoundingClientRect(); return [r.x + r.width / 2, r.y + r.height / 2]; });
+    await page.mouse.move(box[0], box[1]); await page.mouse.down();
+    await page.mouse.move(box[0] + 80, box[1] + 20, { steps: 5 }); await page.mouse.up();
+    await page.waitForTimeout(100);
+    const after = await page.$eval('#gl', (c) => c.toDataURL());
+    if (before === after) fail('dragging the 3D view did not change it'); else ok('drag orbits the view');
+
     // 3. without ?t the motion plays
     await page.goto(url);
     await page.waitForSelector('body[data-ready="1"]');
