@@ -17,7 +17,7 @@ use crate::error::VizError;
 use crate::figure::{Figure, PALETTE, Panel, SeriesStyle, TickFormat};
 
 /// The font family every text uses; registered once with the DejaVu Sans bytes.
-const FAMILY: &str = "sans-serif";
+pub(crate) const FAMILY: &str = "sans-serif";
 
 /// Most decimation buckets per series (each keeps up to two points).
 const MAX_BUCKETS: usize = 2000;

@@ -74,7 +74,7 @@ fn supersampling(width: u32, height: u32) -> u32 {
 }
 
 /// Average 2 x 2 blocks of an RGB image of `w` x `h` pixels.
-fn halve(buf: &[u8], w: usize, h: usize) -> Vec<u8> {
+pub(crate) fn halve(buf: &[u8], w: usize, h: usize) -> Vec<u8> {
     let (ow, oh) = (w / 2, h / 2);
     let mut out = vec![0u8; ow * oh * 3];
     for (oy, line) in out.chunks_exact_mut(ow * 3).enumerate() {
@@ -166,7 +166,7 @@ fn svg_file(fig: &Figure, prep: &Prepared, path: &Path) -> Result<(), VizError> 
 /// Create `path`'s temporary sibling, let `fill` write it, and rename it over
 /// `path`: readers see the old file or the whole new one. (No fsync: a plot
 /// is cheap to redraw, and an fsync costs more than drawing it.)
-fn atomic_write(
+pub(crate) fn atomic_write(
     path: &Path,
     fill: impl FnOnce(&mut fs::File) -> Result<(), VizError>,
 ) -> Result<(), VizError> {
