@@ -7,6 +7,7 @@
 //! normal is turned towards the camera), so meshes of either winding look the
 //! same. Triangles and lines crossing the near plane are clipped against it.
 
+use std::collections::HashMap;
 use std::io::{BufWriter, Write};
 use std::path::Path;
 
@@ -125,9 +126,21 @@ impl Camera {
         let mut d: f64 = 0.0;
         for i in 0..8 {
             let corner = [
-                if i & 1 == 0 { bounds_min[0] } else { bounds_max[0] },
-                if i & 2 == 0 { bounds_min[1] } else { bounds_max[1] },
-                if i & 4 == 0 { bounds_min[2] } else { bounds_max[2] },
+                if i & 1 == 0 {
+                    bounds_min[0]
+                } else {
+                    bounds_max[0]
+                },
+                if i & 2 == 0 {
+                    bounds_min[1]
+                } else {
+                    bounds_max[1]
+                },
+                if i & 4 == 0 {
+                    bounds_min[2]
+                } else {
+                    bounds_max[2]
+                },
             ];
             let c = sub(corner, centre);
             let (x, y, z) = (dot(c, r), dot(c, u), dot(c, f));
@@ -324,7 +337,14 @@ pub fn render_rgb(
         draw_mesh(&mut target, &view, m);
     }
     for l in &scene.lines {
-        draw_line(&mut target, &view, l.a, l.b, l.color, l.width_px * ss as f32);
+        draw_line(
+            &mut target,
+            &view,
+            l.a,
+            l.b,
+            l.color,
+            l.width_px * ss as f32,
+        );
     }
     let mut rgb = if ss == 2 {
         halve(&target.color, target.w, target.h)
@@ -398,23 +418,42 @@ fn validate(scene: &Scene, camera: &Camera, width: u32, height: u32) -> Result<(
         if !m.color.iter().all(|v| v.is_finite()) {
             return bad(format!("mesh {i}: colour is not finite"));
         }
-        if let Some(k) = m.positions.iter().position(|p| !p.iter().all(|v| v.is_finite())) {
+        if let Some(k) = m
+            .positions
+            .iter()
+            .position(|p| !p.iter().all(|v| v.is_finite()))
+        {
             return bad(format!("mesh {i}: vertex {k} is not finite"));
         }
         let n = m.positions.len();
-        if let Some(k) = m.triangles.iter().position(|t| t.iter().any(|&v| v as usize >= n)) {
+        if let Some(k) = m
+            .triangles
+            .iter()
+            .position(|t| t.iter().any(|&v| v as usize >= n))
+        {
             return bad(format!(
                 "mesh {i}: triangle {k} indexes past the {n} vertices"
             ));
         }
     }
     for (i, l) in scene.lines.iter().enumerate() {
-        if !(finite3(l.a) && finite3(l.b) && l.width_px.is_finite() && l.color.iter().all(|v| v.is_finite())) {
-            return bad(format!("line {i}: end points, width and colour must be finite"));
+        if !(finite3(l.a)
+            && finite3(l.b)
+            && l.width_px.is_finite()
+            && l.color.iter().all(|v| v.is_finite()))
+        {
+            return bad(format!(
+                "line {i}: end points, width and colour must be finite"
+            ));
         }
     }
     if let Some(g) = &scene.ground {
-        if !(finite3(g.up) && finite3(g.centre) && g.height.is_finite() && g.spacing.is_finite() && g.half_extent.is_finite()) {
+        if !(finite3(g.up)
+            && finite3(g.centre)
+            && g.height.is_finite()
+            && g.spacing.is_finite()
+            && g.half_extent.is_finite())
+        {
             return bad("ground: all values must be finite".into());
         }
     }
@@ -523,10 +562,16 @@ impl View {
         let focal = f64::from(h) / 2.0 / (c.fov_y_deg.to_radians() / 2.0).tan();
         // Key light from above, front and a little right of the camera; fill
         // from the lower left. Directions point towards the lights.
-        let key = normalize(add(add(scale(up, 0.8), scale(fwd, -0.5)), scale(right, 0.35)))
-            .unwrap_or(up);
-        let fill = normalize(add(add(scale(up, -0.2), scale(fwd, -0.6)), scale(right, -0.8)))
-            .unwrap_or(up);
+        let key = normalize(add(
+            add(scale(up, 0.8), scale(fwd, -0.5)),
+            scale(right, 0.35),
+        ))
+        .unwrap_or(up);
+        let fill = normalize(add(
+            add(scale(up, -0.2), scale(fwd, -0.6)),
+            scale(right, -0.8),
+        ))
+        .unwrap_or(up);
         Ok(View {
             eye: c.eye,
             right,
@@ -561,7 +606,11 @@ impl View {
 
     /// Two-sided Lambert shading of a face with unit normal `n` seen from `to_eye`.
     fn shade(&self, n: [f64; 3], to_eye: [f64; 3], base: [f32; 3]) -> [u8; 3] {
-        let n = if dot(n, to_eye) < 0.0 { scale(n, -1.0) } else { n };
+        let n = if dot(n, to_eye) < 0.0 {
+            scale(n, -1.0)
+        } else {
+            n
+        };
         let light = 0.22 + 0.75 * dot(n, self.key).max(0.0) + 0.25 * dot(n, self.fill).max(0.0);
         // Light in linear space, shown in (approximate) sRGB.
         let out = |c: f32| {
@@ -640,31 +689,70 @@ impl Target {
         if !(min_x < max_x && min_y < max_y) {
             return;
         }
-        let (x0, x1, y0, y1) = (min_x as usize, max_x as usize, min_y as usize, max_y as usize);
+        let (x0, x1, y0, y1) = (
+            min_x as usize,
+            max_x as usize,
+            min_y as usize,
+            max_y as usize,
+        );
         let inv = 1.0 / area;
         let scale_bias = 1.0 + bias;
         // Edge function of the edge p -> q at point (x, y), and its steps.
-        let edge = |p: Screen, q: Screen, x: f32, y: f32| (q.x - p.x) * (y - p.y) - (q.y - p.y) * (x - p.x);
+        let edge = |p: Screen, q: Screen, x: f32, y: f32| {
+            (q.x - p.x) * (y - p.y) - (q.y - p.y) * (x - p.x)
+        };
         let edges = [(b, c), (c, a), (a, b)];
         let dx = edges.map(|(p, q)| -(q.y - p.y));
+        let dy = edges.map(|(p, q)| q.x - p.x);
+        let rdx = dx.map(|d| if d != 0.0 { 1.0 / d } else { 0.0 });
         let izs = [a.iz, b.iz, c.iz];
+        let k_iz = inv * scale_bias;
+        let diz = (dx[0] * izs[0] + dx[1] * izs[1] + dx[2] * izs[2]) * k_iz;
+        let (px, py) = (x0 as f32 + 0.5, y0 as f32 + 0.5);
+        let mut e_row = edges.map(|(p, q)| edge(p, q, px, py));
+        let span = (x1 - x0) as f32;
         for y in y0..y1 {
-            let py = y as f32 + 0.5;
-            let px = x0 as f32 + 0.5;
-            let mut e = edges.map(|(p, q)| edge(p, q, px, py));
+            let e0 = e_row;
+            e_row = [e_row[0] + dy[0], e_row[1] + dy[1], e_row[2] + dy[2]];
+            // Each edge function is linear along the row: find the span of
+            // columns where all three are >= 0, then walk only that span.
+            let (mut lo, mut hi) = (0.0f32, span);
+            for k in 0..3 {
+                if dx[k] > 0.0 {
+                    lo = lo.max(-e0[k] * rdx[k]);
+                } else if dx[k] < 0.0 {
+                    hi = hi.min(-e0[k] * rdx[k]);
+                } else if e0[k] < 0.0 {
+                    hi = -1.0;
+                }
+            }
+            if !(lo <= hi) {
+                continue;
+            }
+            let start = x0 + (lo.ceil() as usize).saturating_sub(1);
+            let end = (x0 + hi.floor() as usize + 2).min(x1);
+            if start >= end {
+                continue;
+            }
+            let off = (start - x0) as f32;
+            let mut e = [
+                e0[0] + dx[0] * off,
+                e0[1] + dx[1] * off,
+                e0[2] + dx[2] * off,
+            ];
+            let mut iz = (e[0] * izs[0] + e[1] * izs[1] + e[2] * izs[2]) * k_iz;
             let row = y * self.w;
-            for x in x0..x1 {
-                if e[0] >= 0.0 && e[1] >= 0.0 && e[2] >= 0.0 {
-                    let iz = (e[0] * izs[0] + e[1] * izs[1] + e[2] * izs[2]) * inv * scale_bias;
-                    let i = row + x;
-                    if iz > self.depth[i] {
-                        self.depth[i] = iz;
-                        self.color[3 * i..3 * i + 3].copy_from_slice(&color);
-                    }
+            let depth = &mut self.depth[row + start..row + end];
+            let pixels = &mut self.color[3 * (row + start)..3 * (row + end)];
+            for (d, px) in depth.iter_mut().zip(pixels.chunks_exact_mut(3)) {
+                if e[0] >= 0.0 && e[1] >= 0.0 && e[2] >= 0.0 && iz > *d {
+                    *d = iz;
+                    px.copy_from_slice(&color);
                 }
                 e[0] += dx[0];
                 e[1] += dx[1];
                 e[2] += dx[2];
+                iz += diz;
             }
         }
     }
@@ -701,11 +789,17 @@ fn draw_mesh(target: &mut Target, view: &View, m: &SceneMesh) {
         .iter()
         .map(|&c| (c.z >= view.near).then(|| view.project(c)))
         .collect();
+    let outward = outward_sign(m);
     for t in &m.triangles {
         let [i, j, k] = t.map(|v| v as usize);
         let Some(n) = normalize(cross(sub(world[j], world[i]), sub(world[k], world[i]))) else {
             continue;
         };
+        if let Some(sign) = outward {
+            if sign * dot(n, sub(view.eye, world[i])) <= 0.0 {
+                continue;
+            }
+        }
         let color = view.shade(n, sub(view.eye, world[i]), m.color);
         match (screen[i], screen[j], screen[k]) {
             (Some(a), Some(b), Some(c)) => target.fill([a, b, c], color, 0.0),
@@ -715,6 +809,41 @@ fn draw_mesh(target: &mut Target, view: &View, m: &SceneMesh) {
             }
         }
     }
+}
+
+/// For a closed mesh (every directed edge `i -> j` matched by exactly one
+/// `j -> i`), +1 if its triangles wind counter-clockwise seen from outside in
+/// the world (after the pose, which may mirror), -1 if clockwise; `None` for
+/// open or inconsistent meshes, which are then drawn without culling.
+fn outward_sign(m: &SceneMesh) -> Option<f64> {
+    if m.triangles.is_empty() {
+        return None;
+    }
+    let mut edges: HashMap<(u32, u32), u32> = HashMap::with_capacity(3 * m.triangles.len());
+    for t in &m.triangles {
+        for (a, b) in [(t[0], t[1]), (t[1], t[2]), (t[2], t[0])] {
+            *edges.entry((a, b)).or_insert(0) += 1;
+        }
+    }
+    if !edges
+        .iter()
+        .all(|(&(a, b), &count)| count == 1 && edges.get(&(b, a)) == Some(&1))
+    {
+        return None;
+    }
+    let p = |i: u32| {
+        let q = m.positions[i as usize];
+        [f64::from(q[0]), f64::from(q[1]), f64::from(q[2])]
+    };
+    let volume: f64 = m
+        .triangles
+        .iter()
+        .map(|t| dot(p(t[0]), cross(p(t[1]), p(t[2]))))
+        .sum();
+    let r = |i: usize| [m.pose[i][0], m.pose[i][1], m.pose[i][2]];
+    let det = dot(r(0), cross(r(1), r(2)));
+    let sign = volume * det;
+    (sign.abs() > 0.0 && sign.is_finite()).then_some(sign.signum())
 }
 
 fn fill_polygon(target: &mut Target, view: &View, poly: &[Cam], color: [u8; 3], bias: f32) {
@@ -728,7 +857,14 @@ fn fill_polygon(target: &mut Target, view: &View, poly: &[Cam], color: [u8; 3], 
 }
 
 /// A line `width` pixels wide (of the supersampled image), with square caps.
-fn draw_line(target: &mut Target, view: &View, a: [f64; 3], b: [f64; 3], color: [f32; 3], width: f32) {
+fn draw_line(
+    target: &mut Target,
+    view: &View,
+    a: [f64; 3],
+    b: [f64; 3],
+    color: [f32; 3],
+    width: f32,
+) {
     let (mut ca, mut cb) = (view.to_cam(a), view.to_cam(b));
     if ca.z < view.near && cb.z < view.near {
         return;
@@ -750,7 +886,11 @@ fn draw_line(target: &mut Target, view: &View, a: [f64; 3], b: [f64; 3], color: 
     let (dx, dy) = (pb.x - pa.x, pb.y - pa.y);
     let len = (dx * dx + dy * dy).sqrt();
     let half = (width.max(1.0)) / 2.0;
-    let (ux, uy) = if len > 1e-6 { (dx / len, dy / len) } else { (1.0, 0.0) };
+    let (ux, uy) = if len > 1e-6 {
+        (dx / len, dy / len)
+    } else {
+        (1.0, 0.0)
+    };
     let (nx, ny) = (-uy * half, ux * half);
     let (ex, ey) = (ux * half, uy * half);
     let corner = |p: Screen, sx: f32, sy: f32, s: f32| Screen {
@@ -790,7 +930,10 @@ fn draw_ground(target: &mut Target, view: &View, g: &Ground, ss: f32) {
     let e2 = cross(up, e1);
     let snap = |v: f64| (v / g.spacing).round() * g.spacing;
     let base = add(
-        add(scale(e1, snap(dot(g.centre, e1))), scale(e2, snap(dot(g.centre, e2)))),
+        add(
+            scale(e1, snap(dot(g.centre, e1))),
+            scale(e2, snap(dot(g.centre, e2))),
+        ),
         scale(up, g.height),
     );
     let reach = n as f64 * g.spacing;
