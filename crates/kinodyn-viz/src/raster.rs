@@ -675,7 +675,7 @@ impl Target {
     fn fill(&mut self, v: [Screen; 3], color: [u8; 3], bias: f32) {
         let [a, mut b, mut c] = v;
         let mut area = (b.x - a.x) * (c.y - a.y) - (b.y - a.y) * (c.x - a.x);
-        if !(area.abs() > 1e-6) {
+        if area.is_nan() || area.abs() <= 1e-6 {
             return;
         }
         if area < 0.0 {
@@ -726,7 +726,7 @@ impl Target {
                     hi = -1.0;
                 }
             }
-            if !(lo <= hi) {
+            if lo.is_nan() || hi.is_nan() || lo > hi {
                 continue;
             }
             let start = x0 + (lo.ceil() as usize).saturating_sub(1);
@@ -963,4 +963,26 @@ fn draw_title(rgb: &mut [u8], width: u32, height: u32, title: &str) -> Result<()
     root.draw_text(title, &style, (x, y))
         .map_err(|e| VizError::Draw(e.to_string()))?;
     root.present().map_err(|e| VizError::Draw(e.to_string()))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn closed_meshes_get_a_winding_sign() {
+        let cube = SceneMesh::cuboid([0.0; 3], [1.0; 3], [1.0; 3], IDENTITY_POSE);
+        let prism = SceneMesh::prism(1.0, 0.0, 2.0, 7, [1.0; 3], IDENTITY_POSE);
+        let (a, b) = (outward_sign(&cube), outward_sign(&prism));
+        assert!(a.is_some() && b.is_some());
+        let mut flipped = cube.clone();
+        flipped.triangles.iter_mut().for_each(|t| t.swap(0, 1));
+        assert_eq!(outward_sign(&flipped), a.map(|s| -s));
+        let mut mirrored = cube.clone();
+        mirrored.pose[0][0] = -1.0;
+        assert_eq!(outward_sign(&mirrored), a.map(|s| -s));
+        let mut open = cube;
+        open.triangles.pop();
+        assert_eq!(outward_sign(&open), None);
+    }
 }
