@@ -188,5 +188,17 @@ fn main() -> Result<(), VizError> {
             out.display()
         );
     }
+    // A second view from the other side, lower down.
+    let scene = robot(24);
+    let (lo, hi) = scene.bounds().unwrap_or(([0.0; 3], [1.0; 3]));
+    let camera = Camera::fit(lo, hi, [1.0, 0.8, -0.35], [0.0, 0.0, 1.0]);
+    let out = path.with_file_name(format!(
+        "{}_side.png",
+        path.file_stem()
+            .and_then(|s| s.to_str())
+            .unwrap_or("raster_demo")
+    ));
+    write_scene_png(&scene, &camera, &out, 800, 600)?;
+    println!("wrote {}", out.display());
     Ok(())
 }

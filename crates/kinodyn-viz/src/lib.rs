@@ -7,6 +7,11 @@
 //! the Okabe–Ito colour-blind-safe [`PALETTE`], and min/max decimation
 //! ([`decimate_min_max`]) so 100001-sample series draw fast and look the same.
 //!
+//! Still pictures of a robot come from a small software rasteriser: a
+//! [`Scene`] of [`SceneMesh`]es, [`SceneLine`]s (e.g. [`frame_lines`]) and an
+//! optional [`Ground`] grid, seen by a [`Camera`] (see [`Camera::fit`]), drawn
+//! by [`render_rgb`] or [`write_scene_png`].
+//!
 //! ```no_run
 //! use kinodyn_viz::{Figure, Panel, Series, SeriesStyle, write_both, DEFAULT_WIDTH, DEFAULT_HEIGHT};
 //! let t: Vec<f64> = (0..=1000).map(|i| i as f64 / 1000.0).collect();

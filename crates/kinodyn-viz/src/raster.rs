@@ -4,8 +4,11 @@
 //!
 //! The input is plain data (positions, triangles, 4x4 poses), so the crate
 //! stays independent of `kinodyn`. Triangles are lit from both sides (the
-//! normal is turned towards the camera), so meshes of either winding look the
-//! same. Triangles and lines crossing the near plane are clipped against it.
+//! normal is turned towards the camera); closed meshes are back-face culled
+//! with their winding found from their signed volume, open meshes are drawn
+//! two-sided, so meshes of either winding look the same. Triangles and lines
+//! crossing the near plane (at 1e-3 of the eye-target distance) are clipped
+//! against it, not discarded.
 
 use std::collections::HashMap;
 use std::io::{BufWriter, Write};
@@ -39,7 +42,7 @@ pub struct SceneMesh {
     pub positions: Vec<[f32; 3]>,
     /// Triangles as indices into `positions`; either winding is fine.
     pub triangles: Vec<[u32; 3]>,
-    /// Base colour, linear 0..1 per channel in sRGB terms (as shown when fully lit).
+    /// Base colour, 0..1 per channel (sRGB), as shown where fully lit.
     pub color: [f32; 3],
     /// World <- mesh transform, row-major homogeneous (the last row is ignored).
     pub pose: [[f64; 4]; 4],
