@@ -35,8 +35,8 @@ pub use decimate::decimate_min_max;
 pub use error::VizError;
 pub use figure::{Figure, PALETTE, Panel, Series, SeriesStyle, TickFormat};
 pub use raster::{
-    Camera, FIT_FOV_Y_DEG, Ground, IDENTITY_POSE, Scene, SceneLine, SceneMesh, frame_lines,
-    render_rgb, write_scene_png,
+    Camera, FIT_FOV_Y_DEG, Ground, IDENTITY_POSE, MAX_GRID_LINES, Scene, SceneLine, SceneMesh,
+    frame_lines, render_rgb, write_scene_png,
 };
 pub use write::{
     DEFAULT_HEIGHT, DEFAULT_WIDTH, render_png, render_svg, write_both, write_png, write_svg,

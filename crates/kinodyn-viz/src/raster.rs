@@ -61,7 +61,12 @@ pub struct SceneLine {
     pub width_px: f32,
 }
 
-/// A square grid of lines on the plane `dot(p, up) = height`.
+/// Most grid lines on each side of a [`Ground`] grid's centre.
+pub const MAX_GRID_LINES: f64 = 1000.0;
+
+/// A square grid of lines on the plane `dot(p, up) = height`, drawn with
+/// depth test (so the scene hides it). `spacing` must be positive and
+/// `half_extent / spacing` at most [`MAX_GRID_LINES`].
 #[derive(Debug, Clone, PartialEq)]
 pub struct Ground {
     /// Normal of the ground plane (need not be unit length).
@@ -458,6 +463,18 @@ fn validate(scene: &Scene, camera: &Camera, width: u32, height: u32) -> Result<(
             && g.half_extent.is_finite())
         {
             return bad("ground: all values must be finite".into());
+        }
+        if normalize(g.up).is_none() || g.spacing <= 0.0 || g.half_extent < 0.0 {
+            return bad(format!(
+                "ground: up must be non-zero, spacing ({}) positive and half extent ({}) >= 0",
+                g.spacing, g.half_extent
+            ));
+        }
+        if g.half_extent / g.spacing > MAX_GRID_LINES {
+            return bad(format!(
+                "ground: half extent / spacing = {} exceeds {MAX_GRID_LINES} lines",
+                g.half_extent / g.spacing
+            ));
         }
     }
     Ok(())
@@ -914,14 +931,9 @@ fn draw_line(
 
 fn draw_ground(target: &mut Target, view: &View, g: &Ground, ss: f32) {
     let Some(up) = normalize(g.up) else { return };
-    if !(g.spacing > 0.0 && g.half_extent > 0.0) {
-        return;
-    }
-    let lines = (g.half_extent / g.spacing).ceil();
-    if lines > 500.0 {
-        return;
-    }
-    let n = lines as i64;
+    let n = (g.half_extent / g.spacing)
+        .ceil()
+        .clamp(0.0, MAX_GRID_LINES) as i64;
     // The grid follows the first world axis that is not close to up.
     let axis = [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]]
         .into_iter()

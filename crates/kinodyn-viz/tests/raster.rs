@@ -170,6 +170,17 @@ fn ground_grid_is_drawn_under_the_scene() {
     let with = render_rgb(&scene, &cam, W, H).unwrap();
     assert!(differing(&with, &without) > 200);
     assert!(Ground::below(&Scene::default(), [0.0, 0.0, 1.0], 0.25, 0.5).is_none());
+    let mut bad = scene.clone();
+    bad.ground.as_mut().unwrap().spacing = 0.0;
+    assert!(matches!(
+        render_rgb(&bad, &cam, W, H),
+        Err(VizError::BadInput(_))
+    ));
+    bad.ground.as_mut().unwrap().spacing = 1e-6;
+    assert!(matches!(
+        render_rgb(&bad, &cam, W, H),
+        Err(VizError::BadInput(_))
+    ));
 }
 
 #[test]
