@@ -9,6 +9,10 @@
 //!
 //! [`viewer_html`] and [`write_viewer`] make a self-contained HTML/WebGL2 page
 //! that plays a robot's motion with plots synchronised to its time slider.
+//! Still pictures of a robot come from a small software rasteriser: a
+//! [`Scene`] of [`SceneMesh`]es, [`SceneLine`]s (e.g. [`frame_lines`]) and an
+//! optional [`Ground`] grid, seen by a [`Camera`] (see [`Camera::fit`]), drawn
+//! by [`render_rgb`] or [`write_scene_png`].
 //!
 //! ```no_run
 //! use kinodyn_viz::{Figure, Panel, Series, SeriesStyle, write_both, DEFAULT_WIDTH, DEFAULT_HEIGHT};
@@ -24,6 +28,7 @@ mod comparison;
 mod decimate;
 mod error;
 mod figure;
+mod raster;
 mod render;
 mod viewer;
 mod write;
@@ -32,6 +37,10 @@ pub use comparison::{Compared, ZERO_DIFFERENCE_HALF_RANGE, comparison_figure};
 pub use decimate::decimate_min_max;
 pub use error::VizError;
 pub use figure::{Figure, PALETTE, Panel, Series, SeriesStyle, TickFormat};
+pub use raster::{
+    Camera, FIT_FOV_Y_DEG, Ground, IDENTITY_POSE, MAX_GRID_LINES, Scene, SceneLine, SceneMesh,
+    frame_lines, render_rgb, write_scene_png,
+};
 pub use viewer::{ViewerJoint, ViewerMesh, ViewerPlot, ViewerScene, viewer_html, write_viewer};
 pub use write::{
     DEFAULT_HEIGHT, DEFAULT_WIDTH, render_png, render_svg, write_both, write_png, write_svg,

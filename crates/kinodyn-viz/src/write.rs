@@ -74,7 +74,7 @@ fn supersampling(width: u32, height: u32) -> u32 {
 }
 
 /// Average 2 x 2 blocks of an RGB image of `w` x `h` pixels.
-fn halve(buf: &[u8], w: usize, h: usize) -> Vec<u8> {
+pub(crate) fn halve(buf: &[u8], w: usize, h: usize) -> Vec<u8> {
     let (ow, oh) = (w / 2, h / 2);
     let mut out = vec![0u8; ow * oh * 3];
     for (oy, line) in out.chunks_exact_mut(ow * 3).enumerate() {
