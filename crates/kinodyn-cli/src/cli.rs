@@ -116,6 +116,14 @@ pub enum Command {
         "--no-stops; every stop and release is listed. --out writes SI columns (t, q, qd, applied forces, and the tracking ",
         "error with --track) and refuses to replace a file unless --force. Tables print mm and deg unless --si; --json is SI."))]
     Simulate(SimulateArgs),
+    /// Mass properties of a closed STL mesh of uniform density: volume, mass, centre of mass, inertia about it.
+    #[command(after_help = concat!(
+        "Examples:\n  kinodyn mass-properties models/meshes/cube_10mm.stl --density 2700 --unit mm\n",
+        "  kinodyn mass-properties models/meshes/cube_10mm.stl --density 2.7g/cm^3 --unit mm --json\n\n",
+        "--density takes units (kg/m^3 when bare; g/cm^3); --unit is the file's length unit (m, mm, cm, in). ",
+        "The mesh must be closed and outward-oriented. Results are SI, in the file's frame; --json keys volume, mass, ",
+        "com, inertia (3x3 row-major)."))]
+    MassProperties(MassPropertiesArgs),
 }
 
 /// `--robot`, shared by the commands that take a model.
@@ -135,6 +143,22 @@ pub struct OutputArgs {
     /// Print tables in SI (m, rad) instead of mm and deg.
     #[arg(long)]
     pub si: bool,
+}
+
+/// Arguments of `kinodyn mass-properties`.
+#[derive(Debug, Args)]
+pub struct MassPropertiesArgs {
+    /// The STL file (binary or ASCII).
+    pub file: std::path::PathBuf,
+    /// Density, e.g. 2700 (kg/m^3) or 2.7g/cm^3.
+    #[arg(long, allow_hyphen_values = true)]
+    pub density: String,
+    /// Length unit of the file's coordinates (m, mm, cm, in).
+    #[arg(long, default_value = "m")]
+    pub unit: String,
+    /// Print JSON instead of a table.
+    #[arg(long)]
+    pub json: bool,
 }
 
 /// Arguments of `kinodyn robots`.

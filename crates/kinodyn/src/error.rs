@@ -152,6 +152,10 @@ pub enum Error {
     /// The requested operation does not apply to this model.
     #[error("{0}")]
     Unsupported(String),
+    /// A triangle mesh that does not bound a solid (open or inconsistently
+    /// oriented edges, inward faces), e.g. `mesh is not closed: 12 open edges`.
+    #[error("{0}")]
+    InvalidMesh(String),
     /// An argument is invalid (sizes, names, options).
     #[error("{0}")]
     InvalidArgument(String),

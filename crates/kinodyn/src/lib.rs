@@ -4,6 +4,7 @@
 pub mod data;
 pub mod dynamics;
 pub mod error;
+pub mod geometry;
 pub mod io;
 pub mod kinematics;
 pub mod math;

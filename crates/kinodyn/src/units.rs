@@ -48,6 +48,8 @@ pub enum Dimension {
     Torque,
     /// Seconds.
     Time,
+    /// Density, kg/m^3.
+    Density,
     /// A pure number (no unit accepted).
     Dimensionless,
 }
@@ -67,6 +69,7 @@ impl Dimension {
             Dimension::Force => "a force",
             Dimension::Torque => "a torque",
             Dimension::Time => "a time",
+            Dimension::Density => "a density",
             Dimension::Dimensionless => "a plain number",
         }
     }
@@ -85,6 +88,7 @@ impl Dimension {
             Dimension::Force => "N",
             Dimension::Torque => "N m",
             Dimension::Time => "s",
+            Dimension::Density => "kg/m^3",
             Dimension::Dimensionless => "",
         }
     }
@@ -179,6 +183,8 @@ const UNITS: &[UnitDef] = &[
     u("s", &["s"], D::Time, Pow10(0)),
     u("ms", &["ms"], D::Time, Pow10(-3)),
     u("min", &["min"], D::Time, Factor(60.0)),
+    u("kg/m^3", &["kg/m3"], D::Density, Pow10(0)),
+    u("g/cm^3", &["g/cm3"], D::Density, Pow10(3)),
 ];
 
 /// Drops spaces, `*`, `·`, `^` and maps `²` to `2`, `µ`/`μ` to `u`, so that
@@ -350,6 +356,7 @@ fn qerr(input: &str, msg: String) -> Error {
 /// | force | N, kN |
 /// | torque | N m (N*m, Nm, N·m), N mm |
 /// | time | s, ms, min |
+/// | density | kg/m^3, g/cm^3 |
 ///
 /// Errors ([`Error::Quantity`]): empty input, not a number, not finite (NaN,
 /// infinity or overflow), an unknown unit (the message lists the accepted
@@ -416,6 +423,7 @@ fn example(dim: Dimension) -> &'static str {
         Dimension::Force => "10 N",
         Dimension::Torque => "2 N m",
         Dimension::Time => "1.5 s",
+        Dimension::Density => "2700 kg/m^3",
         Dimension::Dimensionless => "0.5",
     }
 }

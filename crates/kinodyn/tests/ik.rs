@@ -462,6 +462,7 @@ fn numeric_reports_non_convergence() {
         limits: Limits::default(),
         inertial: None,
         drive: Default::default(),
+        visuals: Vec::new(),
     };
     let table = DhTable {
         convention: DhConvention::Standard,

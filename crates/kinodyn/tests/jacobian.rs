@@ -268,6 +268,7 @@ fn tree_jacobian_has_zero_columns_off_the_support_path() {
             name: format!("l{i}"),
             t_joint_link: random_pose(&mut r),
             inertial: None,
+            visuals: Vec::new(),
         })
         .collect();
     let parts = ModelParts {

@@ -5,6 +5,7 @@ mod support;
 
 mod dynamics;
 mod fk;
+mod geometry;
 mod ik;
 mod io_values;
 mod jacobian;

@@ -270,7 +270,7 @@ fn unknown_keys_are_rejected_with_a_suggestion_and_line() {
     let (_, msg) = parse_err(&MINIMAL_DH.replace("a = \"300 mm\"", "zzzzzz = 1"));
     assert_eq!(
         msg,
-        "unknown key \"zzzzzz\" in joints[1] (accepted: name, link, type, a, alpha, d, theta, offset, flip, limits, inertial, drive)"
+        "unknown key \"zzzzzz\" in joints[1] (accepted: name, link, type, a, alpha, d, theta, offset, flip, limits, inertial, drive, visual)"
     );
     let (_, msg) = parse_err(&MINIMAL_DH.replace("a = \"300 mm\"", "axis = [0, 0, 1]"));
     assert!(

@@ -71,6 +71,7 @@ pub fn random_dh_table(rng: &mut impl Rng, n: usize, convention: DhConvention) -
                 limits: Limits::default(),
                 inertial: Some(random_inertial(rng)),
                 drive: kinodyn::Drive::default(),
+                visuals: random_visuals(rng),
             }
         })
         .collect();
@@ -290,6 +291,7 @@ pub fn random_tree_robot(rng: &mut impl Rng, n: usize) -> Model {
             name: format!("link-{}", i + 1),
             t_joint_link,
             inertial: rng.random_bool(0.8).then(|| random_inertial(rng)),
+            visuals: random_visuals(rng),
         });
     }
     let parts = ModelParts {
@@ -331,4 +333,57 @@ pub fn random_payload(rng: &mut impl Rng) -> Inertial {
     } else {
         random_inertial(rng)
     }
+}
+
+/// 0 to 3 random visuals of every kind, some with origins and colours.
+pub fn random_visuals(rng: &mut impl Rng) -> Vec<kinodyn::geometry::Visual> {
+    use kinodyn::geometry::{Shape, Visual};
+    let n = rng.random_range(0..4);
+    (0..n)
+        .map(|_| {
+            let shape = match rng.random_range(0..4) {
+                0 => Shape::Box {
+                    size: Vec3::new(
+                        rng.random_range(0.01..0.5),
+                        rng.random_range(0.01..0.5),
+                        rng.random_range(0.01..0.5),
+                    ),
+                },
+                1 => Shape::Cylinder {
+                    radius: rng.random_range(0.01..0.2),
+                    length: if rng.random_bool(0.5) {
+                        0.25
+                    } else {
+                        rng.random_range(0.01..1.0)
+                    },
+                },
+                2 => Shape::Sphere {
+                    radius: rng.random_range(0.01..0.2),
+                },
+                _ => Shape::Mesh {
+                    path: format!("meshes/part \"{}\".stl", rng.random_range(0..100)),
+                    scale: if rng.random_bool(0.5) {
+                        0.001
+                    } else {
+                        rng.random_range(0.1..2.0)
+                    },
+                },
+            };
+            Visual {
+                shape,
+                origin: if rng.random_bool(0.3) {
+                    kinodyn::Se3::identity()
+                } else {
+                    random_pose(rng)
+                },
+                color: rng.random_bool(0.5).then(|| {
+                    [
+                        rng.random_range(0.0..=1.0f32),
+                        rng.random_range(0.0..=1.0f32),
+                        0.25,
+                    ]
+                }),
+            }
+        })
+        .collect()
 }

@@ -4,6 +4,7 @@ mod dynamics;
 mod fk;
 mod ik;
 mod jacobian;
+mod mass_properties;
 mod model;
 mod robots;
 mod sim_csv;
@@ -26,6 +27,7 @@ pub fn run(cli: Cli) -> anyhow::Result<()> {
         Command::Traj(a) => traj::run(&a),
         Command::Study(a) => study::run(&a),
         Command::Simulate(a) => simulate::run(&a),
+        Command::MassProperties(a) => mass_properties::run(&a),
     }
 }
 

@@ -8,6 +8,7 @@
 //! form, like URDF) and the model is built by [`Model::from_parts`].
 
 use crate::error::{Error, Result};
+use crate::geometry::{Shape, Visual, visuals_inertial};
 use crate::math::{Mat3, Vec3};
 use crate::model::dh::DhExtras;
 use crate::model::{
@@ -40,7 +41,7 @@ const ROOT_KEYS: &[&str] = &[
 const DH_KEYS: &[&str] = &["convention"];
 const DH_JOINT_KEYS: &[&str] = &[
     "name", "link", "type", "a", "alpha", "d", "theta", "offset", "flip", "limits", "inertial",
-    "drive",
+    "drive", "visual",
 ];
 const TREE_JOINT_KEYS: &[&str] = &[
     "name",
@@ -55,11 +56,15 @@ const TREE_JOINT_KEYS: &[&str] = &[
     "limits",
     "inertial",
     "drive",
+    "visual",
+];
+const VISUAL_KEYS: &[&str] = &[
+    "type", "size", "radius", "length", "file", "scale", "origin", "color",
 ];
 const POSE_KEYS: &[&str] = &["xyz", "rpy", "rotation"];
 const DRIVE_KEYS: &[&str] = &["rotor_inertia", "gear_ratio", "viscous", "coulomb"];
 const LIMIT_KEYS: &[&str] = &["position", "velocity", "effort"];
-const INERTIAL_KEYS: &[&str] = &["mass", "com", "inertia", "frame"];
+const INERTIAL_KEYS: &[&str] = &["mass", "com", "inertia", "frame", "density"];
 const INERTIA_KEYS: &[&str] = &["xx", "yy", "zz", "xy", "xz", "yz", "yx", "zx", "zy"];
 const ANGLE_COORD_KEYS: &[&str] = &["type", "axis", "reference", "tool_axis"];
 const POSITION_COORD_KEYS: &[&str] = &["type", "axis"];
@@ -68,6 +73,8 @@ const POSITION_COORD_KEYS: &[&str] = &["type", "axis"];
 struct Ctx<'a> {
     file: &'a str,
     text: &'a str,
+    /// Directory that relative mesh paths are resolved against.
+    base_dir: Option<&'a Path>,
 }
 
 impl Ctx<'_> {
@@ -370,6 +377,7 @@ struct JointCommon {
     limits: Limits,
     inertial: Option<Inertial>,
     drive: Drive,
+    visuals: Vec<Visual>,
 }
 
 fn joint_kind(t: &Tab) -> Result<JointKind> {
@@ -424,11 +432,142 @@ fn limits(t: &Tab, kind: JointKind) -> Result<Limits> {
     })
 }
 
-fn inertial(t: &Tab) -> Result<Option<Inertial>> {
+fn inertial(t: &Tab, visuals: &[Visual]) -> Result<Option<Inertial>> {
     match t.table("inertial")? {
-        Some(it) => inertial_table(&it, true).map(Some),
+        Some(it) => inertial_table(&it, true, visuals).map(Some),
         None => Ok(None),
     }
+}
+
+/// `[[joints.visual]]` entries.
+fn visuals(t: &Tab) -> Result<Vec<Visual>> {
+    let Some(v) = t.get("visual") else {
+        return Ok(Vec::new());
+    };
+    let DeValue::Array(items) = v.get_ref() else {
+        return Err(t.wrong_type("visual", v, "[[joints.visual]] entries"));
+    };
+    let mut out = Vec::with_capacity(items.len());
+    for (k, item) in items.iter().enumerate() {
+        let path = format!("{}[{}]", t.key_path("visual"), k + 1);
+        let DeValue::Table(map) = item.get_ref() else {
+            return Err(t.ctx.err(
+                Some(&item.span()),
+                format!(
+                    "{path}: expected a table, found {}",
+                    item.get_ref().type_str()
+                ),
+            ));
+        };
+        let vt = Tab {
+            ctx: t.ctx,
+            path,
+            map,
+            span: Some(item.span()),
+        };
+        out.push(visual(&vt)?);
+    }
+    Ok(out)
+}
+
+fn visual(vt: &Tab) -> Result<Visual> {
+    vt.check_keys(VISUAL_KEYS, |_| None)?;
+    let kinds = "\"box\", \"cylinder\", \"sphere\" or \"mesh\"";
+    let ty = vt.req_string("type", kinds)?;
+    let own: &[&str] = match ty.as_str() {
+        "box" => &["size"],
+        "cylinder" => &["radius", "length"],
+        "sphere" => &["radius"],
+        "mesh" => &["file", "scale"],
+        other => {
+            let span = vt.get("type").map(|v| v.span());
+            let hint = units::nearest(other, ["box", "cylinder", "sphere", "mesh"])
+                .map(|h| format!("; did you mean \"{h}\"?"))
+                .unwrap_or_default();
+            return Err(vt.ctx.err(
+                span.as_ref(),
+                format!(
+                    "{}: expected {kinds}, found \"{other}\"{hint}",
+                    vt.key_path("type")
+                ),
+            ));
+        }
+    };
+    for key in ["size", "radius", "length", "file", "scale"] {
+        if let (Some(v), false) = (vt.get(key), own.contains(&key)) {
+            return Err(vt.ctx.err(
+                Some(&v.span()),
+                format!(
+                    "{}: a {ty} has no \"{key}\" (it takes {})",
+                    vt.key_path(key),
+                    own.join(", ")
+                ),
+            ));
+        }
+    }
+    let len = |key: &str| -> Result<f64> {
+        vt.quantity(key, Dimension::Length)?
+            .ok_or_else(|| vt.missing(key, "a length"))
+    };
+    let shape = match ty.as_str() {
+        "box" => Shape::Box {
+            size: vt.req_vec3("size", Dimension::Length, "edge lengths [x, y, z]")?,
+        },
+        "cylinder" => Shape::Cylinder {
+            radius: len("radius")?,
+            length: len("length")?,
+        },
+        "sphere" => Shape::Sphere {
+            radius: len("radius")?,
+        },
+        _ => {
+            let scale = match vt.get("scale") {
+                None => 1.0,
+                Some(v) => match v.get_ref() {
+                    DeValue::String(s) => units::parse(&format!("1 {s}"), Dimension::Length)
+                        .map_err(|e| {
+                            vt.ctx.err(
+                                Some(&v.span()),
+                                format!(
+                                    "{}: expected a number or a length unit such as \"mm\": {}",
+                                    vt.key_path("scale"),
+                                    quantity_msg(e)
+                                ),
+                            )
+                        })?,
+                    _ => quantity(vt.ctx, &vt.key_path("scale"), v, Dimension::Dimensionless)?,
+                },
+            };
+            Shape::Mesh {
+                path: vt.req_string("file", "the STL file, relative to the model file")?,
+                scale,
+            }
+        }
+    };
+    if let Err(e) = shape.validate() {
+        return Err(vt.ctx.err(vt.span.as_ref(), format!("{}: {e}", vt.path)));
+    }
+    let color = match vt.get("color") {
+        None => None,
+        Some(v) => {
+            let c = vec3(vt.ctx, &vt.key_path("color"), v, Dimension::Dimensionless)?;
+            if c.iter().any(|x| !(0.0..=1.0).contains(x)) {
+                return Err(vt.ctx.err(
+                    Some(&v.span()),
+                    format!(
+                        "{}: each of r, g, b must be in [0, 1]",
+                        vt.key_path("color")
+                    ),
+                ));
+            }
+            Some([c.x as f32, c.y as f32, c.z as f32])
+        }
+    };
+    Ok(Visual {
+        shape,
+        origin: vt.pose("origin")?.unwrap_or_else(Se3::identity),
+        color,
+    })
 }
 
 /// `drive = { rotor_inertia, gear_ratio, viscous, coulomb }`, all optional.
@@ -457,8 +596,37 @@ fn drive(t: &Tab, kind: JointKind) -> Result<Drive> {
 }
 
 /// An inertial table; `inertia` may be left out (a point mass) unless `inertia_required`.
-fn inertial_table(it: &Tab, inertia_required: bool) -> Result<Inertial> {
+fn inertial_table(it: &Tab, inertia_required: bool, visuals: &[Visual]) -> Result<Inertial> {
     it.check_keys(INERTIAL_KEYS, |_| None)?;
+    let from_geometry = matches!(
+        it.get("inertia").map(|v| v.get_ref()),
+        Some(DeValue::String(s)) if s.as_ref() == "from geometry"
+    );
+    let density = it.quantity("density", Dimension::Density)?;
+    if from_geometry {
+        for key in ["mass", "com", "frame"] {
+            if let Some(v) = it.get(key) {
+                return Err(it.ctx.err(
+                    Some(&v.span()),
+                    format!("{}: with inertia = \"from geometry\" the mass properties come from the visuals and density", it.key_path(key)),
+                ));
+            }
+        }
+        let density = density.ok_or_else(|| it.missing("density", "e.g. \"2700 kg/m^3\""))?;
+        return visuals_inertial(visuals, density, it.ctx.base_dir).map_err(|e| {
+            it.ctx
+                .err(it.span.as_ref(), format!("{}: from geometry: {e}", it.path))
+        });
+    }
+    if let Some(v) = it.get("density") {
+        return Err(it.ctx.err(
+            Some(&v.span()),
+            format!(
+                "{}: density is only used with inertia = \"from geometry\"",
+                it.key_path("density")
+            ),
+        ));
+    }
     let mass = it
         .quantity("mass", Dimension::Mass)?
         .ok_or_else(|| it.missing("mass", "kg"))?;
@@ -489,6 +657,7 @@ fn inertial_table(it: &Tab, inertia_required: bool) -> Result<Inertial> {
 fn joint_common(t: &Tab, index: usize) -> Result<JointCommon> {
     let name = t.req_string("name", "the joint's name")?;
     let kind = joint_kind(t)?;
+    let visuals = visuals(t)?;
     Ok(JointCommon {
         name,
         link: t
@@ -498,8 +667,9 @@ fn joint_common(t: &Tab, index: usize) -> Result<JointCommon> {
         flip: t.bool("flip")?.unwrap_or(false),
         offset: t.quantity("offset", joint_dim(kind))?.unwrap_or(0.0),
         limits: limits(t, kind)?,
-        inertial: inertial(t)?,
+        inertial: inertial(t, &visuals)?,
         drive: drive(t, kind)?,
+        visuals,
     })
 }
 
@@ -551,6 +721,7 @@ fn dh_joint(t: &Tab, index: usize) -> Result<DhRow> {
         limits: c.limits,
         inertial: c.inertial,
         drive: c.drive,
+        visuals: c.visuals,
     })
 }
 
@@ -602,6 +773,7 @@ fn tree_joint(t: &Tab, index: usize, earlier: &[Joint]) -> Result<(Joint, Link)>
         name: c.link,
         t_joint_link: t.pose("link_frame")?.unwrap_or_else(Se3::identity),
         inertial: c.inertial,
+        visuals: c.visuals,
     };
     Ok((joint, link))
 }
@@ -717,6 +889,7 @@ pub fn parse_model_str(text: &str, file_name: &str) -> Result<Model> {
     let ctx = Ctx {
         file: file_name,
         text,
+        base_dir: Path::new(file_name).parent(),
     };
     let doc = DeTable::parse(text).map_err(|e| {
         let line = e.span().map(|s| ctx.line(&s));
@@ -744,7 +917,7 @@ pub fn parse_model_str(text: &str, file_name: &str) -> Result<Model> {
     let tool_link = root.string("tool_link")?;
     let task = task_space(&root)?;
     let payload = match root.table("payload")? {
-        Some(t) => Some(inertial_table(&t, false)?),
+        Some(t) => Some(inertial_table(&t, false, &[])?),
         None => None,
     };
     let convention = match root.table("dh")? {
@@ -1026,6 +1199,66 @@ fn write_inertial(out: &mut String, i: &Inertial) {
     let _ = writeln!(out, "inertia = {{ {} }}", inertia_inline(&i.inertia));
 }
 
+/// Shortest text of a colour channel that reads back to the same `f32`.
+fn color_text(c: f32) -> String {
+    let short = format!("{c:?}");
+    if short.parse::<f64>().map(|v| v as f32) == Ok(c) {
+        short
+    } else {
+        si(f64::from(c))
+    }
+}
+
+fn write_visuals(out: &mut String, visuals: &[Visual]) {
+    for v in visuals {
+        let _ = writeln!(out, "\n[[joints.visual]]");
+        match &v.shape {
+            Shape::Box { size } => {
+                let _ = writeln!(
+                    out,
+                    "type = \"box\"\nsize = {}",
+                    q_array(size.as_slice(), Dimension::Length)
+                );
+            }
+            Shape::Cylinder { radius, length } => {
+                let _ = writeln!(
+                    out,
+                    "type = \"cylinder\"\nradius = {}\nlength = {}",
+                    q(*radius, Dimension::Length),
+                    q(*length, Dimension::Length)
+                );
+            }
+            Shape::Sphere { radius } => {
+                let _ = writeln!(
+                    out,
+                    "type = \"sphere\"\nradius = {}",
+                    q(*radius, Dimension::Length)
+                );
+            }
+            Shape::Mesh { path, scale } => {
+                let _ = writeln!(
+                    out,
+                    "type = \"mesh\"\nfile = {}\nscale = {}",
+                    toml_str(path),
+                    si(*scale)
+                );
+            }
+        }
+        if v.origin != Se3::identity() {
+            let _ = writeln!(out, "origin = {}", pose_inline(&v.origin));
+        }
+        if let Some(c) = v.color {
+            let _ = writeln!(
+                out,
+                "color = [{}, {}, {}]",
+                color_text(c[0]),
+                color_text(c[1]),
+                color_text(c[2])
+            );
+        }
+    }
+}
+
 fn inertia_inline(m: &Mat3) -> String {
     let mut t = format!(
         "xx = {}, yy = {}, zz = {}, xy = {}, xz = {}, yz = {}",
@@ -1139,6 +1372,7 @@ pub fn model_to_toml(model: &Model) -> String {
                 if let Some(i) = &r.inertial {
                     write_inertial(&mut out, i);
                 }
+                write_visuals(&mut out, &r.visuals);
             }
         }
         None => {
@@ -1166,6 +1400,7 @@ pub fn model_to_toml(model: &Model) -> String {
                 if let Some(i) = &l.inertial {
                     write_inertial(&mut out, i);
                 }
+                write_visuals(&mut out, &l.visuals);
             }
         }
     }

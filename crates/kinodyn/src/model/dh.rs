@@ -64,6 +64,8 @@ pub struct DhRow {
     pub inertial: Option<Inertial>,
     /// Rotor inertia, gear and friction of the joint.
     pub drive: Drive,
+    /// Shapes in the link's D-H frame {i}; empty for the defaults.
+    pub visuals: Vec<crate::geometry::Visual>,
 }
 
 /// A D-H table: convention and rows.
@@ -172,6 +174,7 @@ impl DhTable {
                 name: r.link_name.clone(),
                 t_joint_link,
                 inertial: r.inertial,
+                visuals: r.visuals.clone(),
             });
         }
         let parts = ModelParts {

@@ -232,6 +232,9 @@ pub struct Link {
     pub t_joint_link: Se3,
     /// Mass properties in the link frame; `None` when not given (massless).
     pub inertial: Option<Inertial>,
+    /// Shapes in the link frame; empty for the defaults
+    /// ([`crate::geometry::default_visuals`]).
+    pub visuals: Vec<crate::geometry::Visual>,
 }
 
 /// A validated, immutable robot model. Build one with [`Model::from_parts`],

@@ -39,6 +39,7 @@ pub fn scara_table() -> DhTable {
         limits,
         inertial,
         drive: Default::default(),
+        visuals: Vec::new(),
     };
     use JointKind::{Prismatic, Revolute};
     DhTable {
