@@ -269,10 +269,7 @@ fn help_examples_work_as_printed() {
     // run from a scratch copy of the workspace's models/, as a user in a checkout would
     let dir = tmpdir("help");
     std::fs::create_dir_all(dir.join("models")).unwrap();
-    for f in std::fs::read_dir(workspace_root().join("models")).unwrap() {
-        let f = f.unwrap().path();
-        std::fs::copy(&f, dir.join("models").join(f.file_name().unwrap())).unwrap();
-    }
+    copy_dir(&workspace_root().join("models"), &dir.join("models"));
     let mut ran = 0;
     for sub in [
         None,
@@ -285,6 +282,7 @@ fn help_examples_work_as_printed() {
         Some("study"),
         Some("traj"),
         Some("simulate"),
+        Some("mass-properties"),
     ] {
         let args: Vec<&str> = sub.into_iter().chain(["--help"]).collect();
         let help = stdout(&kinodyn(&args));
@@ -1153,5 +1151,100 @@ fn study_never_replaces_a_folder_without_force() {
         &["study", "--profile", "lspb", "--out", "/nonexistent/x"],
         2,
         "continuous acceleration",
+    );
+}
+
+fn copy_dir(from: &Path, to: &Path) {
+    std::fs::create_dir_all(to).unwrap();
+    for f in std::fs::read_dir(from).unwrap() {
+        let f = f.unwrap().path();
+        let target = to.join(f.file_name().unwrap());
+        if f.is_dir() {
+            copy_dir(&f, &target);
+        } else {
+            std::fs::copy(&f, target).unwrap();
+        }
+    }
+}
+
+#[test]
+fn mass_properties_of_the_10mm_cube() {
+    let cube = "models/meshes/cube_10mm.stl";
+    let v = json(&[
+        "mass-properties",
+        cube,
+        "--density",
+        "2700",
+        "--unit",
+        "mm",
+        "--json",
+    ]);
+    let rel = |a: f64, b: f64| ((a - b) / b).abs();
+    assert!(rel(v["volume"].as_f64().unwrap(), 1e-6) < 1e-9);
+    assert!(rel(v["mass"].as_f64().unwrap(), 2.7e-3) < 1e-9);
+    let i = 2.7e-3 * 0.01 * 0.01 / 6.0;
+    for r in 0..3 {
+        assert!(v["com"][r].as_f64().unwrap().abs() < 1e-12);
+        for c in 0..3 {
+            let x = v["inertia"][r][c].as_f64().unwrap();
+            if r == c {
+                assert!(rel(x, i) < 1e-9, "{x}");
+            } else {
+                assert!(x.abs() < 1e-15);
+            }
+        }
+    }
+    let g = json(&[
+        "mass-properties",
+        cube,
+        "--density",
+        "2.7 g/cm^3",
+        "--unit",
+        "mm",
+        "--json",
+    ]);
+    assert!(rel(g["mass"].as_f64().unwrap(), 2.7e-3) < 1e-9);
+    let o = kinodyn(&["mass-properties", cube, "--density", "2700", "--unit", "mm"]);
+    assert!(o.status.success());
+    let text = stdout(&o);
+    assert!(
+        text.contains("volume") && text.contains("m^3") && text.contains("kg m^2"),
+        "{text}"
+    );
+}
+
+#[test]
+fn mass_properties_errors() {
+    let cube = "models/meshes/cube_10mm.stl";
+    fails(&["mass-properties", cube, "--density", "0"], 2, "density");
+    fails(&["mass-properties", cube, "--density", "-5"], 2, "density");
+    fails(
+        &[
+            "mass-properties",
+            "models/meshes/nope.stl",
+            "--density",
+            "1",
+        ],
+        2,
+        "nope.stl",
+    );
+    // an open mesh: the cube without its last triangle
+    let dir = tmpdir("open-mesh");
+    let bytes = std::fs::read(workspace_root().join(cube)).unwrap();
+    let mut open = bytes[..bytes.len() - 50].to_vec();
+    open[80..84].copy_from_slice(&11u32.to_le_bytes());
+    let path = dir.join("open.stl");
+    std::fs::write(&path, open).unwrap();
+    fails(
+        &["mass-properties", path.to_str().unwrap(), "--density", "1"],
+        2,
+        "mesh is not closed: 3 open edges",
+    );
+    let trunc = dir.join("trunc.stl");
+    std::fs::write(&trunc, &bytes[..100]).unwrap();
+    fails(
+        &["mass-properties", trunc.to_str().unwrap(), "--density", "1"],
+        2,
+        "trunc.stl",
     );
 }
