@@ -151,6 +151,7 @@ pub fn default_visuals(model: &Model) -> Vec<Vec<Visual>> {
 /// resolved against `base_dir` (the model file's directory) when given.
 ///
 /// Errors: an invalid shape, or a mesh file that cannot be read.
+#[allow(clippy::type_complexity)] // the signature the viewer code is written against
 pub fn link_meshes(
     model: &Model,
     base_dir: Option<&Path>,
