@@ -264,6 +264,18 @@ pub(crate) fn validate(p: &ModelParts) -> Result<()> {
         if let Some(inertial) = &l.inertial {
             check_inertial(inertial, &ll)?;
         }
+        for (k, v) in l.visuals.iter().enumerate() {
+            let at = format!("{ll} visual {}", k + 1);
+            v.shape
+                .validate()
+                .map_err(|e| Error::model(at.clone(), e.to_string()))?;
+            check_pose(&v.origin, &at, "origin")?;
+            if let Some(c) = v.color {
+                if c.iter().any(|x| !(0.0..=1.0).contains(x)) {
+                    return Err(Error::model(at, "color channels must be in [0, 1]"));
+                }
+            }
+        }
     }
     finite_vec(&p.gravity, "model", "gravity")?;
     check_pose(&p.t_world_base, "model", "base transform")?;
