@@ -91,8 +91,19 @@ pub enum Command {
         "500mm,60deg,-30deg,-50mm in 1 s with 100001 samples. --from/--to take one value per joint with units (800mm, 60deg; ",
         "bare numbers are m and rad); --duration a time (1s, 800ms). Writes --out (default study/; refuses a non-empty folder ",
         "unless --force): trajectory.csv, torques.csv, simulation.csv (SI columns, units in the headers), summary.json, and ",
-        "trajectory, torques (Fig. 6) and tracking plots as PNG and SVG. Forces are N for prismatic joints, N m for revolute ones."))]
+        "trajectory, torques (Fig. 6) and tracking plots as PNG and SVG, viewer.html (3D viewer, opens from disk) and the stills ",
+        "initial.png and final.png (the report's Fig. 4). Forces are N for prismatic joints, N m for revolute ones."))]
     Study(StudyArgs),
+    /// See the robot: a self-contained 3D viewer page (HTML, WebGL2) playing a trajectory, and/or a still picture (PNG).
+    #[command(after_help = concat!(
+        "Examples:\n  kinodyn view --out robot.html\n",
+        "  kinodyn view --q 800mm,0,90deg,100mm --png initial.png\n",
+        "  kinodyn view --q 500mm,60deg,-30deg,-50mm --png final.png --out final.html\n\n",
+        "--traj takes a trajectory CSV as `kinodyn traj --out` writes it (the page plays it; --at picks the time of ",
+        "--png, a time with units: 0.5s, 200ms); without --traj the robot stands at --q (one value per joint with units, ",
+        "800mm, 90deg; default all zero). The page opens from disk, needs no server or network, and shows joint values ",
+        "in mm and deg. Existing files are kept unless --force."))]
+    View(ViewArgs),
     /// Forward simulation: the robot under recorded torques, tracking a trajectory file with a controller, or passive; hard stops at the joint limits.
     #[command(after_help = concat!(
         "Examples:\n",
@@ -289,6 +300,34 @@ pub struct StudyArgs {
     /// Print the summary as JSON (SI) instead of a table.
     #[arg(long)]
     pub json: bool,
+}
+
+/// Arguments of `kinodyn view`.
+#[derive(Debug, Args)]
+pub struct ViewArgs {
+    #[command(flatten)]
+    pub robot: RobotArg,
+    /// A trajectory CSV to play (as written by `kinodyn traj --out`).
+    #[arg(long, value_name = "CSV", conflicts_with = "q")]
+    pub traj: Option<std::path::PathBuf>,
+    /// A fixed configuration, one value per joint (e.g. `800mm,0,90deg,100mm`).
+    #[arg(long, value_name = "Q", allow_hyphen_values = true)]
+    pub q: Option<String>,
+    /// Write the viewer page here (.html).
+    #[arg(long, value_name = "FILE")]
+    pub out: Option<std::path::PathBuf>,
+    /// Write a still picture here (.png), at --at.
+    #[arg(long, value_name = "FILE")]
+    pub png: Option<std::path::PathBuf>,
+    /// Time of the still picture along --traj (default 0).
+    #[arg(long, value_name = "T", requires = "png")]
+    pub at: Option<String>,
+    /// Most frames embedded in the page (the trajectory's samples are thinned to this).
+    #[arg(long, default_value_t = 1001)]
+    pub frames: usize,
+    /// Replace existing output files.
+    #[arg(long)]
+    pub force: bool,
 }
 
 /// Which IK solver to use.

@@ -6,6 +6,7 @@
 mod cli;
 mod cmd;
 mod output;
+mod scene;
 
 use clap::Parser;
 use std::process::ExitCode;

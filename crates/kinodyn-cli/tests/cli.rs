@@ -280,6 +280,7 @@ fn help_examples_work_as_printed() {
         Some("ik"),
         Some("dynamics"),
         Some("study"),
+        Some("view"),
         Some("traj"),
         Some("simulate"),
         Some("mass-properties"),
@@ -1036,6 +1037,9 @@ fn study_writes_the_whole_case_study() {
         "torques.svg",
         "tracking.png",
         "tracking.svg",
+        "viewer.html",
+        "initial.png",
+        "final.png",
     ] {
         assert!(out.join(f).is_file(), "missing {f}");
     }
@@ -1246,5 +1250,52 @@ fn mass_properties_errors() {
         &["mass-properties", trunc.to_str().unwrap(), "--density", "1"],
         2,
         "trunc.stl",
+    );
+}
+
+#[test]
+fn view_writes_a_page_and_stills_and_escapes_names() {
+    let dir = tmpdir("view");
+    let good = std::fs::read_to_string(workspace_root().join("models/scara.toml")).unwrap();
+    let evil = good.replacen(
+        "name = \"scara\"",
+        "name = \"<script>alert(1)</script>\"",
+        1,
+    );
+    assert!(evil.contains("<script>alert(1)</script>"));
+    std::fs::write(dir.join("evil.toml"), evil).unwrap();
+    let o = kinodyn_in(
+        &dir,
+        &[
+            "view",
+            "--robot",
+            "evil.toml",
+            "--out",
+            "evil.html",
+            "--png",
+            "evil.png",
+        ],
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    let html = std::fs::read_to_string(dir.join("evil.html")).unwrap();
+    assert!(
+        !html.contains("<script>alert(1)"),
+        "the model name went into the page unescaped"
+    );
+    assert!(
+        html.contains("&lt;script&gt;alert(1)&lt;/script&gt;")
+            || html.contains("\\u003cscript\\u003ealert(1)")
+    );
+    let png = std::fs::read(dir.join("evil.png")).unwrap();
+    assert_eq!(&png[..8], b"\x89PNG\r\n\x1a\n");
+    // never overwrites without --force
+    let o = kinodyn_in(&dir, &["view", "--out", "evil.html"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("exists; pass --force"));
+    fails(&["view"], 2, "nothing to do");
+    fails(
+        &["view", "--q", "1,2", "--png", "/nonexistent/x.png"],
+        2,
+        "expected 4 joint values",
     );
 }

@@ -249,10 +249,28 @@
       }
       return { link: m.link, color: m.color, ...makeVao(data) };
     });
+    // display frame: the world rotated so that its up direction is +z
+    const UP = (() => { const u = S.up || [0, 0, 1]; const l = Math.hypot(u[0], u[1], u[2]); return l > 0 ? [u[0] / l, u[1] / l, u[2] / l] : [0, 0, 1]; })();
+    const Wr = (() => { // rows of the rotation taking UP to +z (Rodrigues)
+      const z = [0, 0, 1], c = UP[2];
+      const a = [UP[1] * z[2] - UP[2] * z[1], UP[2] * z[0] - UP[0] * z[2], UP[0] * z[1] - UP[1] * z[0]];
+      const s = Math.hypot(a[0], a[1], a[2]);
+      if (s < 1e-12) return c > 0 ? [[1, 0, 0], [0, 1, 0], [0, 0, 1]] : [[1, 0, 0], [0, -1, 0], [0, 0, -1]];
+      const k = a.map((x) => x / s), K = [[0, -k[2], k[1]], [k[2], 0, -k[0]], [-k[1], k[0], 0]];
+      const R = [[1, 0, 0], [0, 1, 0], [0, 0, 1]];
+      for (let i = 0; i < 3; i++) for (let j = 0; j < 3; j++) {
+        let kk = 0; for (let m = 0; m < 3; m++) kk += K[i][m] * K[m][j];
+        R[i][j] += s * K[i][j] + (1 - c) * kk;
+      }
+      return R;
+    })();
+    const W = new Float32Array([Wr[0][0], Wr[1][0], Wr[2][0], 0, Wr[0][1], Wr[1][1], Wr[2][1], 0, Wr[0][2], Wr[1][2], Wr[2][2], 0, 0, 0, 0, 1]);
+    const Winv = new Float32Array([Wr[0][0], Wr[0][1], Wr[0][2], 0, Wr[1][0], Wr[1][1], Wr[1][2], 0, Wr[2][0], Wr[2][1], Wr[2][2], 0, 0, 0, 0, 1]);
+    const toDisplay = (p) => [0, 1, 2].map((i) => Wr[i][0] * p[0] + Wr[i][1] * p[1] + Wr[i][2] * p[2]);
     const [lo, hi] = boundsOf();
     const ext = [hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]].map((e) => (isFinite(e) ? e : 0));
     sceneSize = Math.max(0.2, Math.hypot(ext[0], ext[1], ext[2]));
-    cam.target = [0, 1, 2].map((k) => (isFinite(lo[k]) ? (lo[k] + hi[k]) / 2 : 0));
+    cam.target = toDisplay([0, 1, 2].map((k) => (isFinite(lo[k]) ? (lo[k] + hi[k]) / 2 : 0)));
     cam.dist = sceneSize * 1.9;
     // ground grid in z = 0 around the scene
     const niceStep = (x) => { const p = Math.pow(10, Math.floor(Math.log10(x))); const r = x / p; return (r < 2 ? 1 : r < 5 ? 2 : 5) * p; };
@@ -285,7 +303,7 @@
       const V = new Float32Array([s[0], u[0], -f[0], 0, s[1], u[1], -f[1], 0, s[2], u[2], -f[2], 0, -dot(s, e), -dot(u, e), dot(f, e), 1]);
       const near = cam.dist * 0.01, far = cam.dist * 20 + sceneSize * 4, fy = 1 / Math.tan(Math.PI / 8);
       const Pm = new Float32Array([fy / aspect, 0, 0, 0, 0, fy, 0, 0, 0, 0, (far + near) / (near - far), -1, 0, 0, 2 * far * near / (near - far), 0]);
-      return mul(Pm, V);
+      return mul(mul(Pm, V), W);
     }
 
     draw = function () {
@@ -296,7 +314,7 @@
       const VP = viewProj(w / Math.max(1, h));
       gl.useProgram(lineProg); gl.uniformMatrix4fv(lU.vp, false, VP);
       const lines = (obj, M) => { gl.uniformMatrix4fv(lU.m, false, M); gl.bindVertexArray(obj.vao); gl.drawArrays(gl.LINES, 0, obj.count); };
-      lines(grid, IDENT);
+      lines(grid, Winv); // the grid is laid out in the display frame
       gl.useProgram(meshProg); gl.uniformMatrix4fv(mU.vp, false, VP);
       meshes.forEach((m) => {
         gl.uniformMatrix4fv(mU.m, false, mat4FromPose(cur.links, 12 * m.link));

@@ -78,6 +78,9 @@ pub struct ViewerScene {
     pub base_pose: [f32; 12],
     /// Plots synchronised with the slider, e.g. the study's joint torques.
     pub plots: Vec<ViewerPlot>,
+    /// The world's up direction (against gravity); the page shows it up and
+    /// lays the ground grid across it. All zero means +z.
+    pub up: [f32; 3],
 }
 
 /// The viewer page of `scene` as one self-contained HTML document (no
@@ -322,6 +325,8 @@ fn scene_json(scene: &ViewerScene) -> String {
         json_f32s(o, &m.color);
         o.push('}');
     });
+    o.push_str(",\"up\":");
+    json_f32s(&mut o, &scene.up);
     o.push_str(",\"times\":");
     json_f64s(&mut o, &scene.times);
     o.push_str(",\"jointValues\":");

@@ -48,6 +48,7 @@ fn scene(title: &str, link_name: &str) -> ViewerScene {
         link_poses,
         tool_poses,
         base_pose: IDENTITY,
+        up: [0.0, 0.0, 1.0],
         plots: vec![ViewerPlot {
             title: link_name.into(),
             unit: "N m".into(),

@@ -11,6 +11,7 @@ mod sim_csv;
 mod simulate;
 mod study;
 mod traj;
+mod view;
 
 use crate::cli::{Cli, Command};
 use anyhow::Context;
@@ -26,6 +27,7 @@ pub fn run(cli: Cli) -> anyhow::Result<()> {
         Command::Dynamics(a) => dynamics::run(&a),
         Command::Traj(a) => traj::run(&a),
         Command::Study(a) => study::run(&a),
+        Command::View(a) => view::run(&a),
         Command::Simulate(a) => simulate::run(&a),
         Command::MassProperties(a) => mass_properties::run(&a),
     }

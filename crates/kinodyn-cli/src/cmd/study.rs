@@ -122,7 +122,8 @@ pub fn run(args: &StudyArgs) -> anyhow::Result<()> {
         let plots = if args.no_plots {
             Ok(0.0)
         } else {
-            write_plots(&model, &report, &partial).map(|()| t.elapsed().as_secs_f64())
+            write_plots(&model, &report, &partial, base_dir(&args.robot.robot))
+                .map(|()| t.elapsed().as_secs_f64())
         };
         (files.join(), plots)
     });
@@ -204,7 +205,61 @@ fn write_files(model: &Model, r: &StudyReport, dir: &Path) -> anyhow::Result<()>
     )
 }
 
-fn write_plots(model: &Model, r: &StudyReport, dir: &Path) -> anyhow::Result<()> {
+/// The folder of a model file (mesh paths are relative to it), if `spec` is a file.
+fn base_dir(spec: &str) -> Option<&Path> {
+    let p = Path::new(spec);
+    p.is_file().then(|| p.parent()).flatten()
+}
+
+/// The viewer page (at most 1001 frames, every one a sample time, with the
+/// joint forces of both methods) and the initial and final stills.
+fn write_robot_views(
+    model: &Model,
+    r: &StudyReport,
+    dir: &Path,
+    base: Option<&Path>,
+) -> anyhow::Result<()> {
+    let meshes = crate::scene::robot_meshes(model, base)?;
+    let frames = crate::scene::frame_indices(r.samples(), 1001);
+    let pick = |v: &[f64]| -> Vec<f64> { frames.iter().map(|&k| v[k]).collect() };
+    let plots = model
+        .joints()
+        .iter()
+        .enumerate()
+        .map(|(j, joint)| kinodyn_viz::ViewerPlot {
+            title: format!(
+                "{} {}: RNEA (solid), Euler–Lagrange (dashed)",
+                tau_name(j, joint.kind),
+                joint.name
+            ),
+            unit: effort_unit(joint.kind).to_string(),
+            values: pick(r.tau_rnea(j)),
+            second: Some(("Euler–Lagrange".to_string(), pick(r.tau_lagrange(j)))),
+        })
+        .collect();
+    let scene = crate::scene::viewer_scene(model, &meshes, &r.trajectory, &frames, plots);
+    kinodyn_viz::write_viewer(&scene, &dir.join("viewer.html"))?;
+    for (name, q, when) in [
+        ("initial", &r.spec.q_start, "initial"),
+        ("final", &r.spec.q_end, "final"),
+    ] {
+        let (scene, camera) = crate::scene::still_scene(
+            model,
+            &meshes,
+            q.as_slice(),
+            &format!("{}: {when} pose", model.name()),
+        );
+        kinodyn_viz::write_scene_png(&scene, &camera, &dir.join(format!("{name}.png")), 1200, 900)?;
+    }
+    Ok(())
+}
+
+fn write_plots(
+    model: &Model,
+    r: &StudyReport,
+    dir: &Path,
+    base: Option<&Path>,
+) -> anyhow::Result<()> {
     let t = r.trajectory.times();
     let mut panels = Vec::new();
     for (j, joint) in model.joints().iter().enumerate() {
@@ -295,12 +350,19 @@ fn write_plots(model: &Model, r: &StudyReport, dir: &Path) -> anyhow::Result<()>
         (&tracking, "tracking"),
     ];
     std::thread::scope(|scope| {
+        let views = scope.spawn(|| write_robot_views(model, r, dir, base));
         let handles: Vec<_> = figures
             .iter()
             .map(|(fig, name)| {
-                scope.spawn(move || write_both(fig, &dir.join(name), DEFAULT_WIDTH, DEFAULT_HEIGHT))
+                scope.spawn(move || {
+                    write_both(fig, &dir.join(name), DEFAULT_WIDTH, DEFAULT_HEIGHT)
+                        .map_err(anyhow::Error::from)
+                })
             })
             .collect();
+        views
+            .join()
+            .map_err(|_| anyhow::anyhow!("the viewer thread panicked"))??;
         for h in handles {
             h.join()
                 .map_err(|_| anyhow::anyhow!("a plot thread panicked"))??;
@@ -410,7 +472,7 @@ fn summary_text(
     text += "\n";
     text += &tt.render();
     text += &format!(
-        "\nwrote {}/: trajectory.csv, torques.csv, simulation.csv, summary.json, trajectory/torques/tracking .png and .svg\n",
+        "\nwrote {}/: trajectory.csv, torques.csv, simulation.csv, summary.json, trajectory/torques/tracking .png and .svg, viewer.html, initial.png, final.png\n",
         out.display()
     );
     text

@@ -1,0 +1,175 @@
+//! The robot as plain data for `kinodyn-viz`: its link meshes, its motion
+//! frame by frame (the viewer page) and its pose at one time (still pictures).
+
+use anyhow::Context;
+use kinodyn::geometry::{TriMesh, link_meshes};
+use kinodyn::kinematics::fk;
+use kinodyn::math::Vec3;
+use kinodyn::trajectory::{SampledTrajectory, TrajectoryPoint};
+use kinodyn::{Data, Model, Se3};
+use kinodyn_viz::{
+    Camera, Ground, Scene, SceneMesh, ViewerJoint, ViewerMesh, ViewerPlot, ViewerScene, frame_lines,
+};
+use std::path::Path;
+
+/// Each link's meshes in its link frame, with colours.
+pub type LinkMeshes = Vec<Vec<(TriMesh, [f32; 3])>>;
+
+/// The link meshes of `model` (its visuals, or shapes derived from its D-H
+/// table); mesh files are looked up relative to `base_dir`.
+pub fn robot_meshes(model: &Model, base_dir: Option<&Path>) -> anyhow::Result<LinkMeshes> {
+    link_meshes(model, base_dir).context("building the robot's geometry")
+}
+
+fn pose12(t: &Se3) -> [f32; 12] {
+    let (r, p) = (&t.rotation, &t.translation);
+    [
+        r[(0, 0)] as f32,
+        r[(0, 1)] as f32,
+        r[(0, 2)] as f32,
+        p.x as f32,
+        r[(1, 0)] as f32,
+        r[(1, 1)] as f32,
+        r[(1, 2)] as f32,
+        p.y as f32,
+        r[(2, 0)] as f32,
+        r[(2, 1)] as f32,
+        r[(2, 2)] as f32,
+        p.z as f32,
+    ]
+}
+
+fn pose44(t: &Se3) -> [[f64; 4]; 4] {
+    let (r, p) = (&t.rotation, &t.translation);
+    [
+        [r[(0, 0)], r[(0, 1)], r[(0, 2)], p.x],
+        [r[(1, 0)], r[(1, 1)], r[(1, 2)], p.y],
+        [r[(2, 0)], r[(2, 1)], r[(2, 2)], p.z],
+        [0.0, 0.0, 0.0, 1.0],
+    ]
+}
+
+fn f32s(v: &Vec3) -> [f32; 3] {
+    [v.x as f32, v.y as f32, v.z as f32]
+}
+
+/// Sample indices for at most `max_frames` viewer frames: every k-th sample
+/// and the last, so every frame time is exactly a sample time.
+pub fn frame_indices(samples: usize, max_frames: usize) -> Vec<usize> {
+    let step = samples.div_ceil(max_frames.max(2) - 1).max(1);
+    let mut idx: Vec<usize> = (0..samples).step_by(step).collect();
+    if idx.last() != Some(&(samples - 1)) {
+        idx.push(samples - 1);
+    }
+    idx
+}
+
+/// The viewer page's scene: `traj` at `frames` (sample indices), the meshes,
+/// and `plots` (one value per frame).
+pub fn viewer_scene(
+    model: &Model,
+    meshes: &LinkMeshes,
+    traj: &SampledTrajectory,
+    frames: &[usize],
+    plots: Vec<ViewerPlot>,
+) -> ViewerScene {
+    let n = model.dof();
+    let mut data = Data::new(model);
+    let mut p = TrajectoryPoint::zeros(n);
+    let mut scene = ViewerScene {
+        title: model.name().to_string(),
+        links: model.links().iter().map(|l| l.name.clone()).collect(),
+        joints: model
+            .joints()
+            .iter()
+            .map(|j| ViewerJoint {
+                name: j.name.clone(),
+                unit: j.kind.si_unit().to_string(),
+            })
+            .collect(),
+        meshes: meshes
+            .iter()
+            .enumerate()
+            .flat_map(|(link, list)| {
+                list.iter().map(move |(m, color)| ViewerMesh {
+                    link,
+                    positions: m.vertices.iter().map(f32s).collect(),
+                    triangles: m.triangles.clone(),
+                    color: *color,
+                })
+            })
+            .collect(),
+        base_pose: pose12(model.t_world_base()),
+        up: f32s(&up_direction(model)),
+        plots,
+        ..ViewerScene::default()
+    };
+    for &k in frames {
+        traj.point(k, &mut p);
+        fk(model, &mut data, p.q.as_slice());
+        scene.times.push(traj.times()[k]);
+        scene.joint_values.extend_from_slice(p.q.as_slice());
+        for t in &data.t_world_link {
+            scene.link_poses.extend_from_slice(&pose12(t));
+        }
+        scene
+            .tool_poses
+            .extend_from_slice(&pose12(&data.t_world_tool));
+    }
+    scene
+}
+
+/// The world's up direction: against gravity, or +z without gravity.
+pub fn up_direction(model: &Model) -> Vec3 {
+    let g = model.gravity();
+    if g.norm() > 0.0 {
+        -g / g.norm()
+    } else {
+        Vec3::z()
+    }
+}
+
+/// A still picture of the robot at `q`: shaded links, base and tool frames,
+/// a ground grid under the robot, from an oblique camera.
+pub fn still_scene(model: &Model, meshes: &LinkMeshes, q: &[f64], title: &str) -> (Scene, Camera) {
+    let mut data = Data::new(model);
+    fk(model, &mut data, q);
+    let mut scene = Scene {
+        title: Some(title.to_string()),
+        ..Scene::default()
+    };
+    for (link, list) in meshes.iter().enumerate() {
+        for (m, color) in list {
+            scene.meshes.push(SceneMesh {
+                positions: m.vertices.iter().map(f32s).collect(),
+                triangles: m.triangles.clone(),
+                color: *color,
+                pose: pose44(&data.t_world_link[link]),
+            });
+        }
+    }
+    let (lo, hi) = scene.bounds().unwrap_or(([-0.5; 3], [0.5; 3]));
+    let size = (0..3)
+        .map(|k| hi[k] - lo[k])
+        .fold(0.0f64, f64::max)
+        .max(0.1);
+    scene
+        .lines
+        .extend(frame_lines(&pose44(model.t_world_base()), 0.15 * size, 3.0));
+    scene
+        .lines
+        .extend(frame_lines(&pose44(&data.t_world_tool), 0.12 * size, 3.0));
+    let up = up_direction(model);
+    let upa = [up.x, up.y, up.z];
+    scene.ground = Ground::below(&scene, upa, (size / 10.0).max(0.01), 0.3 * size);
+    // look from the front-right and above: a direction with a downward part
+    let side = if up.cross(&Vec3::x()).norm() > 0.5 {
+        Vec3::x()
+    } else {
+        Vec3::y()
+    };
+    let across = up.cross(&side).normalize();
+    let view = (-side * 0.8 - across * 1.0 - up * 0.6).normalize();
+    let camera = Camera::fit(lo, hi, [view.x, view.y, view.z], upa);
+    (scene, camera)
+}
