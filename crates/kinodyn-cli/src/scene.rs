@@ -12,13 +12,17 @@ use kinodyn_viz::{
 };
 use std::path::Path;
 
-/// Each link's meshes in its link frame, with colours.
+/// Each link's meshes in its link frame, with colours, and then (one more
+/// entry) the meshes fixed to the base, in the base frame.
 pub type LinkMeshes = Vec<Vec<(TriMesh, [f32; 3])>>;
 
 /// The link meshes of `model` (its visuals, or shapes derived from its D-H
-/// table); mesh files are looked up relative to `base_dir`.
+/// table; mesh files are looked up relative to `base_dir`), followed by the
+/// base's shapes (e.g. the rail under a prismatic first joint).
 pub fn robot_meshes(model: &Model, base_dir: Option<&Path>) -> anyhow::Result<LinkMeshes> {
-    link_meshes(model, base_dir).context("building the robot's geometry")
+    let mut m = link_meshes(model, base_dir).context("building the robot's geometry")?;
+    m.push(kinodyn::geometry::base_meshes(model).context("building the base's geometry")?);
+    Ok(m)
 }
 
 fn pose12(t: &Se3) -> [f32; 12] {
@@ -78,7 +82,13 @@ pub fn viewer_scene(
     let mut p = TrajectoryPoint::zeros(n);
     let mut scene = ViewerScene {
         title: model.name().to_string(),
-        links: model.links().iter().map(|l| l.name.clone()).collect(),
+        // the base's shapes ride on one more, fixed "link"
+        links: model
+            .links()
+            .iter()
+            .map(|l| l.name.clone())
+            .chain(["base".to_string()])
+            .collect(),
         joints: model
             .joints()
             .iter()
@@ -113,6 +123,9 @@ pub fn viewer_scene(
             scene.link_poses.extend_from_slice(&pose12(t));
         }
         scene
+            .link_poses
+            .extend_from_slice(&pose12(model.t_world_base()));
+        scene
             .tool_poses
             .extend_from_slice(&pose12(&data.t_world_tool));
     }
@@ -144,7 +157,7 @@ pub fn still_scene(model: &Model, meshes: &LinkMeshes, q: &[f64], title: &str) -
                 positions: m.vertices.iter().map(f32s).collect(),
                 triangles: m.triangles.clone(),
                 color: *color,
-                pose: pose44(&data.t_world_link[link]),
+                pose: pose44(data.t_world_link.get(link).unwrap_or(model.t_world_base())),
             });
         }
     }

@@ -215,11 +215,32 @@ fn scara_defaults_show_rail_arms_and_quill() {
     let m = crate::support::scara();
     let v = default_visuals(&m);
     assert_eq!(v.len(), 4);
-    // the carriage's ram is as long as joint 1's travel (1.7 m)
-    let ram = v[0]
-        .iter()
-        .any(|x| matches!(x.shape, Shape::Box { size } if (size.z - 1.7).abs() < 1e-12));
-    assert!(ram);
+    // the carriage slides on a fixed rail on the base, as long as joint 1's
+    // travel (1.7 m) plus the carriage (3 r, r = 5 % of the 400 mm link)
+    let rail = kinodyn::geometry::default_base_visuals(&m);
+    assert_eq!(rail.len(), 1);
+    assert!(
+        matches!(rail[0].shape, Shape::Box { size } if (size.z - (1.7 + 3.0 * 0.02)).abs() < 1e-12),
+        "{rail:?}"
+    );
+    // the rail runs along the base's z (the report's rail along z1)
+    assert!((rail[0].origin.rotation.column(2).into_owned() - Vec3::z()).norm() < 1e-12);
+    // no ram trails the carriage any more; the quill (joint 4) keeps its sleeve
+    assert!(
+        !v[0]
+            .iter()
+            .any(|x| matches!(x.shape, Shape::Box { size } if size.z > 1.0))
+    );
+    assert!(
+        v[3].iter()
+            .any(|x| matches!(x.shape, Shape::Box { size } if (size.z - 0.3).abs() < 1e-12))
+    );
+    assert!(
+        kinodyn::geometry::base_meshes(&m)
+            .unwrap()
+            .iter()
+            .all(|(mesh, _)| check_closed(mesh).is_ok())
+    );
     // the arm rods are 400 mm and 250 mm long
     for (link, len) in [(1, 0.4), (2, 0.25)] {
         assert!(v[link].iter().any(

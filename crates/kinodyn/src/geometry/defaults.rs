@@ -117,15 +117,19 @@ pub fn default_visuals(model: &Model) -> Vec<Vec<Visual>> {
                         origin: Se3::new(on_axis, pj),
                         color: None,
                     });
-                    // the body moves by sign * q along the axis; the ram trails behind
-                    let back = axis * (-j.sign() * travel / 2.0);
-                    v.push(Visual {
-                        shape: Shape::Box {
-                            size: Vec3::new(1.4 * r, 1.4 * r, travel),
-                        },
-                        origin: Se3::new(on_axis, pj + back),
-                        color: None,
-                    });
+                    // the body moves by sign * q along the axis; the ram trails
+                    // behind. A joint on the base slides on a fixed rail instead
+                    // (see [`default_base_visuals`]).
+                    if j.parent.is_some() {
+                        let back = axis * (-j.sign() * travel / 2.0);
+                        v.push(Visual {
+                            shape: Shape::Box {
+                                size: Vec3::new(1.4 * r, 1.4 * r, travel),
+                            },
+                            origin: Se3::new(on_axis, pj + back),
+                            color: None,
+                        });
+                    }
                 }
             }
         }
@@ -143,6 +147,68 @@ pub fn default_visuals(model: &Model) -> Vec<Vec<Visual>> {
         out.push(v);
     }
     out
+}
+
+/// Shapes fixed to the base, in the base frame: a rail under every prismatic
+/// joint on the base (a D-H model's), along its axis over its whole travel
+/// (its position limits, `6 r` without) plus the carriage, grey. Empty for
+/// other models.
+pub fn default_base_visuals(model: &Model) -> Vec<Visual> {
+    if model.dh_table().is_none() {
+        return Vec::new();
+    }
+    let mut longest: f64 = 0.0;
+    for (j, l) in model.joints().iter().zip(model.links()) {
+        longest = longest
+            .max(j.t_parent_joint.translation.norm())
+            .max(l.t_joint_link.translation.norm());
+    }
+    let r = if longest > 0.0 { 0.05 * longest } else { 0.05 };
+    let mut out = Vec::new();
+    for j in model
+        .joints()
+        .iter()
+        .filter(|j| j.parent.is_none() && j.kind == JointKind::Prismatic)
+    {
+        // the motion values the joint reaches along its axis
+        let (lo, hi) = match j.limits.position {
+            Some((a, b)) if a.is_finite() && b.is_finite() => {
+                let (va, vb) = (j.motion_value(a), j.motion_value(b));
+                (va.min(vb), va.max(vb))
+            }
+            _ => (j.offset - 3.0 * r, j.offset + 3.0 * r),
+        };
+        let axis = j.axis.normalize();
+        let mid = j
+            .t_parent_joint
+            .transform_point(&(axis * (0.5 * (lo + hi))));
+        let rot = j.t_parent_joint.rotation * z_onto(&axis);
+        out.push(Visual {
+            shape: Shape::Box {
+                size: Vec3::new(1.8 * r, 1.8 * r, hi - lo + 3.0 * r),
+            },
+            origin: Se3::new(rot, mid),
+            color: Some([0.55, 0.57, 0.6]),
+        });
+    }
+    out
+}
+
+/// The base's shapes ([`default_base_visuals`]) tessellated, in the base frame, with colours.
+///
+/// Errors: an invalid shape.
+pub fn base_meshes(model: &Model) -> Result<Vec<(TriMesh, [f32; 3])>> {
+    default_base_visuals(model)
+        .iter()
+        .map(|v| {
+            Ok((
+                v.shape
+                    .tessellate_in(SEGMENTS, None)?
+                    .transformed(&v.origin),
+                v.color.unwrap_or([0.55, 0.57, 0.6]),
+            ))
+        })
+        .collect()
 }
 
 /// Every link's shapes (its visuals, or [`default_visuals`] when it has none)

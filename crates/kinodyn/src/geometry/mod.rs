@@ -10,7 +10,9 @@ mod defaults;
 mod mass;
 mod stl;
 
-pub use defaults::{default_visuals, link_meshes, palette_color};
+pub use defaults::{
+    base_meshes, default_base_visuals, default_visuals, link_meshes, palette_color,
+};
 pub use mass::{MassProperties, check_closed, mass_properties};
 pub use stl::{read_stl, stl_binary_bytes, write_stl_binary};
 
