@@ -193,7 +193,38 @@ async function main() {
   }
 }
 
-main().then(() => {
+// 5. (optional, XSS_PAGE=page.html) a page whose model name and link names
+// are `<script>alert(1)</script>` shows that text and runs no script of it
+async function xssCheck(xssPath) {
+  const browser = await chromium.launch({
+    executablePath: process.env.CHROMIUM || '/usr/bin/chromium',
+    headless: true,
+    timeout: 30000,
+    args: ['--no-sandbox', '--disable-gpu', '--no-first-run', '--disable-background-networking',
+      '--disable-component-update', '--disable-sync', '--use-angle=swiftshader', '--enable-unsafe-swiftshader'],
+  });
+  try {
+    const page = await browser.newPage({ viewport: { width: 1000, height: 700 } });
+    page.setDefaultTimeout(20000);
+    const dialogs = [];
+    page.on('dialog', (d) => { dialogs.push(d.message()); d.dismiss().catch(() => {}); });
+    await page.goto(pathToFileURL(path.resolve(xssPath)).href + '?t=0');
+    await page.waitForSelector('body[data-ready="1"]');
+    await page.waitForTimeout(300);
+    const title = await page.$eval('#title', (e) => e.textContent);
+    const injected = await page.$$eval('script', (xs) => xs.filter((x) => /alert\(1\)/.test(x.textContent) && x.type !== 'application/json').length);
+    if (dialogs.length) fail(`the page ran a script from a name: dialog "${dialogs.join(', ')}"`);
+    else if (!title.includes('<script>alert(1)</script>')) fail(`the page does not show the model's name as text (title "${title}")`);
+    else if (injected) fail(`a <script> element with the name's code exists in the page (${injected})`);
+    else ok('a model named <script>alert(1)</script> is shown as text and runs no script');
+  } finally {
+    await browser.close();
+  }
+}
+
+main().then(async () => {
+  if (process.env.XSS_PAGE) await xssCheck(process.env.XSS_PAGE);
+}).then(() => {
   if (failures) { console.error(`browser-test: FAILED (${failures} check(s))`); process.exit(1); }
   console.log(`browser-test: passed; screenshots in ${outDir}`);
 }, (e) => { console.error('browser-test: FAILED: ' + (e && e.stack || e)); process.exit(1); });

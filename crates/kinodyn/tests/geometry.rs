@@ -107,6 +107,33 @@ fn sphere_converges_to_the_closed_form() {
     close_mat(&p.inertia, &diag([1.0; 3]).scale(0.4 * mass * r * r), 1e-4);
 }
 
+/// The tessellation error of a UV sphere falls as 1/N^2 in the segment count,
+/// so one Richardson step on N = 256 and 512 leaves the integration itself:
+/// it must meet the sphere's closed forms to 1e-6.
+#[test]
+fn sphere_richardson_extrapolation_meets_the_closed_form_to_1e_6() {
+    let (r, rho) = (0.3, 2700.0);
+    let p1 = mass_properties(&tessellate(&Shape::Sphere { radius: r }, 256).unwrap(), rho).unwrap();
+    let p2 = mass_properties(&tessellate(&Shape::Sphere { radius: r }, 512).unwrap(), rho).unwrap();
+    let extrapolate = |a: f64, b: f64| (4.0 * b - a) / 3.0;
+    let mass = rho * 4.0 / 3.0 * PI * r * r * r;
+    let volume = 4.0 / 3.0 * PI * r * r * r;
+    assert!(rel(extrapolate(p1.volume, p2.volume), volume) < 1e-6);
+    assert!(
+        rel(extrapolate(p1.mass, p2.mass), mass) < 1e-6,
+        "{}",
+        rel(extrapolate(p1.mass, p2.mass), mass)
+    );
+    for k in 0..3 {
+        let i = extrapolate(p1.inertia[(k, k)], p2.inertia[(k, k)]);
+        assert!(
+            rel(i, 0.4 * mass * r * r) < 1e-6,
+            "I{k}{k}: {}",
+            rel(i, 0.4 * mass * r * r)
+        );
+    }
+}
+
 #[test]
 fn open_mesh_is_rejected_with_its_edge_count() {
     let mut m = tessellate(
