@@ -98,7 +98,8 @@ pub enum Command {
     #[command(after_help = concat!(
         "Examples:\n  kinodyn view --out robot.html\n",
         "  kinodyn view --q 800mm,0,90deg,100mm --png initial.png\n",
-        "  kinodyn view --q 500mm,60deg,-30deg,-50mm --png final.png --out final.html\n\n",
+        "  kinodyn view --q 500mm,60deg,-30deg,-50mm --png final.png --out final.html\n",
+        "  kinodyn view --q 800mm,0,90deg,100mm --png top.png --camera top\n\n",
         "--traj takes a trajectory CSV as `kinodyn traj --out` writes it (the page plays it; --at picks the time of ",
         "--png, a time with units: 0.5s, 200ms); without --traj the robot stands at --q (one value per joint with units, ",
         "800mm, 90deg; default all zero). The page opens from disk, needs no server or network, and shows joint values ",
@@ -322,6 +323,14 @@ pub struct ViewArgs {
     /// Time of the still picture along --traj (default 0).
     #[arg(long, value_name = "T", requires = "png")]
     pub at: Option<String>,
+    /// Camera of the still picture: iso, front, side, top, or a view direction x,y,z (world frame).
+    #[arg(
+        long,
+        default_value = "iso",
+        value_name = "VIEW",
+        allow_hyphen_values = true
+    )]
+    pub camera: String,
     /// Most frames embedded in the page (the trajectory's samples are thinned to this).
     #[arg(long, default_value_t = 1001)]
     pub frames: usize,

@@ -142,9 +142,55 @@ pub fn up_direction(model: &Model) -> Vec3 {
     }
 }
 
+/// Where a still picture is taken from.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum CameraView {
+    /// Oblique, from the front-right and above (the default).
+    Iso,
+    /// Level, from the front.
+    Front,
+    /// Level, from the side.
+    Side,
+    /// From above, looking down against the up direction.
+    Top,
+    /// Looking along this world direction.
+    Direction(Vec3),
+}
+
+impl CameraView {
+    /// `iso`, `front`, `side`, `top`, or a view direction `x,y,z` (world frame).
+    pub fn parse(text: &str) -> anyhow::Result<CameraView> {
+        Ok(match text.trim() {
+            "iso" => CameraView::Iso,
+            "front" => CameraView::Front,
+            "side" => CameraView::Side,
+            "top" => CameraView::Top,
+            other => {
+                let v: Vec<f64> = other
+                    .split(',')
+                    .map(|x| x.trim().parse::<f64>())
+                    .collect::<Result<_, _>>()
+                    .map_err(|_| anyhow::anyhow!("--camera: expected iso, front, side, top or a direction x,y,z, got `{other}`"))?;
+                if v.len() != 3 || v.iter().any(|x| !x.is_finite()) || v.iter().all(|x| *x == 0.0) {
+                    anyhow::bail!(
+                        "--camera: a direction needs three finite numbers, not all zero, got `{other}`"
+                    );
+                }
+                CameraView::Direction(Vec3::new(v[0], v[1], v[2]))
+            }
+        })
+    }
+}
+
 /// A still picture of the robot at `q`: shaded links, base and tool frames,
-/// a ground grid under the robot, from an oblique camera.
-pub fn still_scene(model: &Model, meshes: &LinkMeshes, q: &[f64], title: &str) -> (Scene, Camera) {
+/// a ground grid under the robot, seen from `view`.
+pub fn still_scene(
+    model: &Model,
+    meshes: &LinkMeshes,
+    q: &[f64],
+    title: &str,
+    view: CameraView,
+) -> (Scene, Camera) {
     let mut data = Data::new(model);
     fk(model, &mut data, q);
     let mut scene = Scene {
@@ -175,14 +221,21 @@ pub fn still_scene(model: &Model, meshes: &LinkMeshes, q: &[f64], title: &str) -
     let up = up_direction(model);
     let upa = [up.x, up.y, up.z];
     scene.ground = Ground::below(&scene, upa, (size / 10.0).max(0.01), 0.3 * size);
-    // look from the front-right and above: a direction with a downward part
+    // a level direction and the one across it; the default looks from the front-right and above
     let side = if up.cross(&Vec3::x()).norm() > 0.5 {
         Vec3::x()
     } else {
         Vec3::y()
     };
     let across = up.cross(&side).normalize();
-    let view = (-side * 0.8 - across * 1.0 - up * 0.6).normalize();
-    let camera = Camera::fit(lo, hi, [view.x, view.y, view.z], upa);
+    let dir = match view {
+        CameraView::Iso => -side * 0.8 - across * 1.0 - up * 0.6,
+        CameraView::Front => -across,
+        CameraView::Side => -side,
+        CameraView::Top => -up + across * 1e-3,
+        CameraView::Direction(d) => d,
+    }
+    .normalize();
+    let camera = Camera::fit(lo, hi, [dir.x, dir.y, dir.z], upa);
     (scene, camera)
 }

@@ -248,6 +248,7 @@ fn write_robot_views(
             &meshes,
             q.as_slice(),
             &format!("{}: {when} pose", model.name()),
+            crate::scene::CameraView::Iso,
         );
         kinodyn_viz::write_scene_png(&scene, &camera, &dir.join(format!("{name}.png")), 1200, 900)?;
     }

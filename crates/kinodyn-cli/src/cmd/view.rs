@@ -59,11 +59,13 @@ pub fn run(args: &ViewArgs) -> anyhow::Result<()> {
         }
         let mut p = TrajectoryPoint::zeros(n);
         kinodyn::trajectory::JointTrajectory::eval(&traj, t, &mut p);
+        let view = crate::scene::CameraView::parse(&args.camera)?;
         let (scene, camera) = still_scene(
             &model,
             &meshes,
             p.q.as_slice(),
             &format!("{} at t = {t} s", model.name()),
+            view,
         );
         kinodyn_viz::write_scene_png(&scene, &camera, png, 1200, 900)?;
         said += &format!("wrote {} (the robot at t = {t} s)\n", png.display());
