@@ -46,6 +46,13 @@ pub fn load_robot(spec: &str) -> anyhow::Result<kinodyn::Model> {
     }
 }
 
+/// The folder of a model file given to `--robot` (mesh paths are relative
+/// to it); `None` for a built-in name.
+pub fn model_dir(spec: &str) -> Option<&std::path::Path> {
+    let p = std::path::Path::new(spec);
+    p.is_file().then(|| p.parent()).flatten()
+}
+
 /// Parses `--q` for `model`.
 pub fn parse_q(model: &kinodyn::Model, text: &str) -> anyhow::Result<kinodyn::math::DVec> {
     kinodyn::io::parse_joint_vector(text, model).with_context(|| "--q")

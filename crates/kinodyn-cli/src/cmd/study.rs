@@ -122,8 +122,13 @@ pub fn run(args: &StudyArgs) -> anyhow::Result<()> {
         let plots = if args.no_plots {
             Ok(0.0)
         } else {
-            write_plots(&model, &report, &partial, base_dir(&args.robot.robot))
-                .map(|()| t.elapsed().as_secs_f64())
+            write_plots(
+                &model,
+                &report,
+                &partial,
+                super::model_dir(&args.robot.robot),
+            )
+            .map(|()| t.elapsed().as_secs_f64())
         };
         (files.join(), plots)
     });
@@ -203,12 +208,6 @@ fn write_files(model: &Model, r: &StudyReport, dir: &Path) -> anyhow::Result<()>
         &dir.join("simulation.csv"),
         false,
     )
-}
-
-/// The folder of a model file (mesh paths are relative to it), if `spec` is a file.
-fn base_dir(spec: &str) -> Option<&Path> {
-    let p = Path::new(spec);
-    p.is_file().then(|| p.parent()).flatten()
 }
 
 /// The viewer page (at most 1001 frames, every one a sample time, with the

@@ -9,17 +9,10 @@ use kinodyn::io::parse_joint_vector;
 use kinodyn::io::trajectory_csv::read_trajectory_csv;
 use kinodyn::trajectory::{SampledTrajectory, TrajectoryPoint};
 use kinodyn::units::{Dimension, parse};
-use std::path::Path;
-
-/// The base directory for mesh files: the model file's folder.
-fn base_dir(spec: &str) -> Option<&Path> {
-    let p = Path::new(spec);
-    (p.is_file()).then(|| p.parent()).flatten()
-}
 
 pub fn run(args: &ViewArgs) -> anyhow::Result<()> {
     let model = load_robot(&args.robot.robot)?;
-    let meshes = robot_meshes(&model, base_dir(&args.robot.robot))?;
+    let meshes = robot_meshes(&model, super::model_dir(&args.robot.robot))?;
     let n = model.dof();
     let traj = match (&args.traj, &args.q) {
         (Some(path), _) => read_trajectory_csv(path, &model)?,
