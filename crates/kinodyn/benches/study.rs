@@ -7,21 +7,13 @@ use kinodyn::Data;
 use kinodyn::dynamics::{lagrange, rnea};
 use kinodyn::simulation::{FeedForward, Integrator, Outputs, SimOptions, simulate};
 use kinodyn::study::{StudySpec, run_study};
-use kinodyn::trajectory::{
-    PolynomialTrajectory, SampledTrajectory, TrajectoryPoint, sample, sample_into,
-};
+use kinodyn::trajectory::{SampledTrajectory, TrajectoryPoint, sample, sample_into};
 use std::hint::black_box;
 
 fn stages(c: &mut Criterion) {
     let model = kinodyn::model::library::scara();
     let spec = StudySpec::report();
-    let reference = PolynomialTrajectory::new(
-        spec.profile,
-        spec.q_start.as_slice(),
-        spec.q_end.as_slice(),
-        spec.duration,
-    )
-    .expect("valid");
+    let reference = kinodyn::study::reference_trajectory(&spec).expect("valid");
     let traj = sample(&reference, spec.samples).expect("valid");
     let mut g = c.benchmark_group("study");
     g.sample_size(10);

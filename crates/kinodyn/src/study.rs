@@ -236,12 +236,7 @@ pub fn run_study(
     };
 
     progress(StudyStage::Trajectory, 0.0);
-    let reference = PolynomialTrajectory::new(
-        spec.profile,
-        spec.q_start.as_slice(),
-        spec.q_end.as_slice(),
-        spec.duration,
-    )?;
+    let reference = reference_trajectory(spec)?;
     let trajectory = sample(&reference, spec.samples)?;
     progress(StudyStage::Trajectory, 1.0);
     lap(StudyStage::Trajectory, &mut timings);
@@ -316,12 +311,13 @@ pub fn run_study(
     })
 }
 
-/// The reference trajectory of a spec, evaluated exactly at any t.
-pub fn reference_trajectory(spec: &StudySpec) -> Result<Box<dyn JointTrajectory>> {
-    Ok(Box::new(PolynomialTrajectory::new(
+/// The reference trajectory of a spec, evaluated exactly at any t (what the
+/// study samples and what its simulation's feed-forward evaluates).
+pub fn reference_trajectory(spec: &StudySpec) -> Result<PolynomialTrajectory> {
+    PolynomialTrajectory::new(
         spec.profile,
         spec.q_start.as_slice(),
         spec.q_end.as_slice(),
         spec.duration,
-    )?))
+    )
 }

@@ -23,7 +23,7 @@ use crate::model::{JointKind, Model};
 /// # Panics
 /// If a slice is not of length `model.dof()`.
 pub fn rnea<'a>(model: &Model, data: &'a mut Data, q: &[f64], qd: &[f64], qdd: &[f64]) -> &'a DVec {
-    rnea_impl(model, data, q, qd, qdd, true, None);
+    rnea_impl(model, data, q, qd, qdd, None);
     &data.tau
 }
 
@@ -39,7 +39,7 @@ pub fn rnea_with_wrench<'a>(
     qdd: &[f64],
     wrench: &Vec6,
 ) -> &'a DVec {
-    rnea_impl(model, data, q, qd, qdd, true, Some(wrench));
+    rnea_impl(model, data, q, qd, qdd, Some(wrench));
     &data.tau
 }
 
@@ -47,7 +47,7 @@ pub fn rnea_with_wrench<'a>(
 /// Writes `data.gravity` (and `data.tau`) and returns `data.gravity`.
 pub fn gravity_torques<'a>(model: &Model, data: &'a mut Data, q: &[f64]) -> &'a DVec {
     let z = std::mem::take(&mut data.zeros);
-    rnea_impl(model, data, q, z.as_slice(), z.as_slice(), true, None);
+    rnea_impl(model, data, q, z.as_slice(), z.as_slice(), None);
     data.zeros = z;
     data.gravity.copy_from(&data.tau);
     &data.gravity
@@ -57,18 +57,17 @@ pub fn gravity_torques<'a>(model: &Model, data: &'a mut Data, q: &[f64]) -> &'a 
 /// Writes and returns `data.tau`.
 pub fn nonlinear_effects<'a>(model: &Model, data: &'a mut Data, q: &[f64], qd: &[f64]) -> &'a DVec {
     let z = std::mem::take(&mut data.zeros);
-    rnea_impl(model, data, q, qd, z.as_slice(), true, None);
+    rnea_impl(model, data, q, qd, z.as_slice(), None);
     data.zeros = z;
     &data.tau
 }
 
-pub(crate) fn rnea_impl(
+fn rnea_impl(
     model: &Model,
     data: &mut Data,
     q: &[f64],
     qd: &[f64],
     qdd: &[f64],
-    gravity: bool,
     wrench: Option<&Vec6>,
 ) {
     let n = model.dof();
@@ -77,11 +76,7 @@ pub(crate) fn rnea_impl(
         "rnea: qd or qdd has the wrong length"
     );
     parent_body_transforms(model, data, q);
-    let g = if gravity {
-        model.gravity()
-    } else {
-        Vec3::zeros()
-    };
+    let g = model.gravity();
     for i in 0..n {
         let t = data.t_parent_body[i];
         let (wp, vp, dwp, dvp) = match model.joints()[i].parent {
