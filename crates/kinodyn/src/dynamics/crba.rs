@@ -11,24 +11,107 @@
 
 use super::joint_step::subspace_dot;
 use crate::data::Data;
-use crate::math::{DMat, Vec3};
+use crate::math::{DMat, Vec3, sin_cos};
 use crate::model::Model;
-use crate::model::kin::{Axis, KinJoint};
-use crate::spatial::elementary::{CompactInertia, DhStep, Pair, Step, Transport};
+use crate::model::kin::{Axis, KinJoint, Shape};
+use crate::spatial::elementary::{
+    CompactInertia, Pair, Step, TWIST_ANY, TWIST_NONE, TWIST_QUARTER, Transport, ZxStep,
+};
+use multiversion::multiversion;
 
-/// `F = I S` for joint `k`'s motion subspace `S` (Featherstone eq. 6.13's
-/// `F_i = I^c_i S_i`): `(I s, s x h)` for a revolute joint, `(h x s, m s)`
-/// for a prismatic one; for a z-axis revolute joint `sign (I e_z, e_z x h)`.
-#[inline(always)]
-fn force_column(k: &KinJoint, ic: &CompactInertia) -> Pair {
-    let h = &ic.h;
-    match (k.revolute, k.axis) {
-        (true, Axis::Z) => [
+/// A joint's motion subspace `S` as CRBA uses it: the force column
+/// `F = I S` (Featherstone eq. 6.13's `F_i = I^c_i S_i`) and `S^T f`.
+/// Implemented once per [`Shape`], so each is compiled without branches.
+trait Subspace {
+    fn column(k: &KinJoint, ic: &CompactInertia) -> Pair;
+    fn dot(k: &KinJoint, f: &Pair) -> f64;
+}
+
+/// Revolute about z: `F = sign (I e_z, e_z x h)`, `S^T f = sign n_z`.
+struct RevoluteZ;
+/// Prismatic along z: `F = sign (h x e_z, m e_z)`, `S^T f = sign f_z`.
+struct PrismaticZ;
+/// Any axis: `(I s, s x h)` or `(h x s, m s)`.
+struct AnyAxis;
+
+impl Subspace for RevoluteZ {
+    #[inline(always)]
+    fn column(k: &KinJoint, ic: &CompactInertia) -> Pair {
+        let h = &ic.h;
+        [
             ic.i.column(2) * k.sign,
             Vec3::new(-h.y * k.sign, h.x * k.sign, 0.0),
-        ],
-        (true, _) => [ic.i.mul(&k.s), k.s.cross(h)],
-        (false, _) => [h.cross(&k.s), k.s * ic.mass],
+        ]
+    }
+    #[inline(always)]
+    fn dot(k: &KinJoint, f: &Pair) -> f64 {
+        k.sign * f[0].z
+    }
+}
+
+impl Subspace for PrismaticZ {
+    #[inline(always)]
+    fn column(k: &KinJoint, ic: &CompactInertia) -> Pair {
+        let h = &ic.h;
+        [
+            Vec3::new(h.y * k.sign, -h.x * k.sign, 0.0),
+            Vec3::new(0.0, 0.0, ic.mass * k.sign),
+        ]
+    }
+    #[inline(always)]
+    fn dot(k: &KinJoint, f: &Pair) -> f64 {
+        k.sign * f[1].z
+    }
+}
+
+impl Subspace for AnyAxis {
+    #[inline(always)]
+    fn column(k: &KinJoint, ic: &CompactInertia) -> Pair {
+        let h = &ic.h;
+        match (k.revolute, k.axis) {
+            (true, Axis::Z) => RevoluteZ::column(k, ic),
+            (false, Axis::Z) => PrismaticZ::column(k, ic),
+            (true, _) => [ic.i.mul(&k.s), k.s.cross(h)],
+            (false, _) => [h.cross(&k.s), k.s * ic.mass],
+        }
+    }
+    #[inline(always)]
+    fn dot(k: &KinJoint, f: &Pair) -> f64 {
+        subspace_dot(k, f)
+    }
+}
+
+/// Joint `k`'s D-H-shaped step at `q` (its [`Shape`] says it has one): the
+/// turn `Rz(theta)` when `TURN`, else the travel `theta` along the body z,
+/// after the twist `Rx(alpha)`.
+#[inline(always)]
+fn zx_step<const TWIST: u8, const TURN: bool>(k: &KinJoint, q: f64) -> ZxStep<TWIST, TURN> {
+    use crate::model::kin::FixedRotation;
+    let (ca, sa) = match k.t_pj.kind {
+        FixedRotation::X { c, s } => (c, s),
+        _ => (1.0, 0.0),
+    };
+    let theta = k.sign * q + k.offset;
+    let t = &k.t_pj.t.translation;
+    if TURN {
+        let (s, c) = sin_cos(theta);
+        ZxStep {
+            c,
+            s,
+            ca,
+            sa,
+            p: *t,
+        }
+    } else {
+        // Rx(alpha) (theta e_z)
+        let p = Vec3::new(t.x, t.y - sa * theta, t.z + ca * theta);
+        ZxStep {
+            c: 1.0,
+            s: 0.0,
+            ca,
+            sa,
+            p,
+        }
     }
 }
 
@@ -52,8 +135,14 @@ fn force_column(k: &KinJoint, ic: &CompactInertia) -> Pair {
 /// # Panics
 /// If `q.len() != model.dof()`.
 pub fn crba<'a>(model: &Model, data: &'a mut Data, q: &[f64]) -> &'a DMat {
+    assert_eq!(q.len(), model.dof(), "crba: q has the wrong length");
+    crba_kernel(model, data, q);
+    &data.mass_matrix
+}
+
+#[multiversion(targets("x86_64+avx2"))]
+fn crba_kernel(model: &Model, data: &mut Data, q: &[f64]) {
     let n = model.dof();
-    assert_eq!(q.len(), n, "crba: q has the wrong length");
     let kin = &model.kin[..n];
     let composite = &mut data.crba_ic[..n];
     let columns = &mut data.crba_f[..n];
@@ -73,60 +162,99 @@ pub fn crba<'a>(model: &Model, data: &'a mut Data, q: &[f64]) -> &'a DMat {
         let k = &kin[i];
         let mut ic = CompactInertia::of(&k.inertia);
         ic += if chain { carry } else { composite[i] };
-        columns[i] = force_column(k, &ic);
-        m[i * n + i] = subspace_dot(k, &columns[i]) + k.armature;
         let subtree = |j: usize| chain || ancestor[i * n + j];
-        match k.parent {
-            Some(p) => {
-                let moved = match DhStep::of_joint(k, q[i]) {
-                    Some(DhStep::Any(t)) => lift(&t, k, i, &ic, columns, m, subtree),
-                    Some(DhStep::None(t)) => lift(&t, k, i, &ic, columns, m, subtree),
-                    Some(DhStep::Quarter(t)) => lift(&t, k, i, &ic, columns, m, subtree),
-                    None => lift(&Step::of_joint(k, q[i]), k, i, &ic, columns, m, subtree),
-                };
-                if chain {
-                    carry = moved;
-                } else {
-                    composite[p] += moved;
-                }
+        let body = Body {
+            k,
+            i,
+            ic: &ic,
+            columns: &mut *columns,
+            m: &mut *m,
+        };
+        let moved = match (k.parent.is_some(), k.shape) {
+            (false, Shape::RevoluteZ(_)) => body.root::<RevoluteZ>(subtree),
+            (false, Shape::PrismaticZ(_)) => body.root::<PrismaticZ>(subtree),
+            (false, Shape::General) => body.root::<AnyAxis>(subtree),
+            (true, Shape::RevoluteZ(TWIST_NONE)) => {
+                body.lift::<RevoluteZ, _>(&zx_step::<TWIST_NONE, true>(k, q[i]), subtree)
             }
-            None => {
-                for j in i + 1..n {
-                    if subtree(j) {
-                        let x = subspace_dot(k, &columns[j]);
-                        m[i * n + j] = x;
-                        m[j * n + i] = x;
-                    }
-                }
+            (true, Shape::RevoluteZ(TWIST_QUARTER)) => {
+                body.lift::<RevoluteZ, _>(&zx_step::<TWIST_QUARTER, true>(k, q[i]), subtree)
+            }
+            (true, Shape::RevoluteZ(_)) => {
+                body.lift::<RevoluteZ, _>(&zx_step::<TWIST_ANY, true>(k, q[i]), subtree)
+            }
+            (true, Shape::PrismaticZ(TWIST_NONE)) => {
+                body.lift::<PrismaticZ, _>(&zx_step::<TWIST_NONE, false>(k, q[i]), subtree)
+            }
+            (true, Shape::PrismaticZ(TWIST_QUARTER)) => {
+                body.lift::<PrismaticZ, _>(&zx_step::<TWIST_QUARTER, false>(k, q[i]), subtree)
+            }
+            (true, Shape::PrismaticZ(_)) => {
+                body.lift::<PrismaticZ, _>(&zx_step::<TWIST_ANY, false>(k, q[i]), subtree)
+            }
+            (true, Shape::General) => body.lift::<AnyAxis, _>(&Step::of_joint(k, q[i]), subtree),
+        };
+        if let Some(p) = k.parent {
+            if chain {
+                carry = moved;
+            } else {
+                composite[p] += moved;
             }
         }
     }
-    &data.mass_matrix
 }
 
-/// Steps 2 and 3 of [`crba`] for body `i` with a parent, transform `t`:
-/// row i of M from the subtree's force columns, which move on to the parent,
-/// and the composite inertia in the parent's frame.
-#[inline(always)]
-fn lift<T: Transport>(
-    t: &T,
-    k: &KinJoint,
+/// Body `i` of [`crba`] with its composite inertia `ic`, the force columns
+/// and M being filled.
+struct Body<'a> {
+    k: &'a KinJoint,
     i: usize,
-    ic: &CompactInertia,
-    columns: &mut [Pair],
-    m: &mut [f64],
-    subtree: impl Fn(usize) -> bool,
-) -> CompactInertia {
-    let n = columns.len();
-    columns[i] = t.force_to_parent(&columns[i]);
-    for j in i + 1..n {
-        if subtree(j) {
-            let f = &mut columns[j];
-            let x = subspace_dot(k, f);
-            m[i * n + j] = x;
-            m[j * n + i] = x;
-            *f = t.force_to_parent(f);
+    ic: &'a CompactInertia,
+    columns: &'a mut [Pair],
+    m: &'a mut [f64],
+}
+
+impl Body<'_> {
+    /// Steps 1 and 2 of [`crba`] for a root body: its force column and row
+    /// i of M. Returns nothing to pass on (a default inertia).
+    #[inline(always)]
+    fn root<S: Subspace>(self, subtree: impl Fn(usize) -> bool) -> CompactInertia {
+        let (k, i, n) = (self.k, self.i, self.columns.len());
+        let f = S::column(k, self.ic);
+        self.m[i * n + i] = S::dot(k, &f) + k.armature;
+        self.columns[i] = f;
+        for j in i + 1..n {
+            if subtree(j) {
+                let x = S::dot(k, &self.columns[j]);
+                self.m[i * n + j] = x;
+                self.m[j * n + i] = x;
+            }
         }
+        CompactInertia::default()
     }
-    t.inertia_to_parent(ic)
+
+    /// Steps 1 to 3 of [`crba`] for body `i` with a parent, transform `t`:
+    /// row i of M from the subtree's force columns, which move on to the
+    /// parent, and the composite inertia in the parent's frame.
+    #[inline(always)]
+    fn lift<S: Subspace, T: Transport>(
+        self,
+        t: &T,
+        subtree: impl Fn(usize) -> bool,
+    ) -> CompactInertia {
+        let (k, i, n) = (self.k, self.i, self.columns.len());
+        let f = S::column(k, self.ic);
+        self.m[i * n + i] = S::dot(k, &f) + k.armature;
+        self.columns[i] = t.force_to_parent(&f);
+        for j in i + 1..n {
+            if subtree(j) {
+                let f = &mut self.columns[j];
+                let x = S::dot(k, f);
+                self.m[i * n + j] = x;
+                self.m[j * n + i] = x;
+                *f = t.force_to_parent(f);
+            }
+        }
+        t.inertia_to_parent(self.ic)
+    }
 }

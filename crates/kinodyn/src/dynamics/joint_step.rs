@@ -5,7 +5,7 @@
 
 use crate::math::sin_cos;
 use crate::model::kin::{Axis, FixedRotation, KinJoint};
-use crate::spatial::elementary::{DhStep, Pair, Step, Turn};
+use crate::spatial::elementary::{Pair, Step, Turn};
 use crate::spatial::rotation_about;
 
 /// `S^T f` for joint `k`'s motion subspace `S` (a force's component along
@@ -54,25 +54,5 @@ impl Step {
                 p: k.t_pj.t.translation + fixed.apply(&(k.axis.unit() * theta)),
             }
         }
-    }
-}
-
-impl DhStep {
-    /// Joint `k` at `q` when it is a revolute joint about its z axis placed
-    /// by a rotation about x (or none): `Step::of_joint(k, q)` in D-H shape.
-    #[inline(always)]
-    pub(crate) fn of_joint(k: &KinJoint, q: f64) -> Option<Self> {
-        if !k.revolute || k.axis != Axis::Z {
-            return None;
-        }
-        let (ca, sa) = match k.t_pj.kind {
-            FixedRotation::X { c, s } => (c, s),
-            FixedRotation::Identity => (1.0, 0.0),
-            FixedRotation::ZX { .. } | FixedRotation::Axes { .. } | FixedRotation::General => {
-                return None;
-            }
-        };
-        let (s, c) = sin_cos(k.sign * q + k.offset);
-        Some(DhStep::new(c, s, ca, sa, k.t_pj.t.translation))
     }
 }

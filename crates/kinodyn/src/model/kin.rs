@@ -74,6 +74,8 @@ impl Axis {
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub(crate) struct KinJoint {
     pub parent: Option<usize>,
+    /// How the kernels step across this joint, classified once (see [`Shape`]).
+    pub shape: Shape,
     pub revolute: bool,
     /// Motion axis in the kernel frame (`Axis::Z` in canonical kernel frames).
     pub axis: Axis,
@@ -188,6 +190,39 @@ pub(crate) enum FixedRotation {
         signs: [f64; 3],
     },
     General,
+}
+
+/// A joint's motion and placement as the kernels take them, classified
+/// once when the model is built so each shape is compiled separately.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum Shape {
+    /// Revolute about the kernel z axis, placed by `Rx(alpha)` (or no
+    /// rotation); the twist's code is one of `spatial::elementary`'s
+    /// `TWIST_*`.
+    RevoluteZ(u8),
+    /// Prismatic along the kernel z axis, placed as [`Shape::RevoluteZ`].
+    PrismaticZ(u8),
+    /// Any other axis or placement.
+    General,
+}
+
+impl Shape {
+    /// The shape of a joint moving about/along `axis`, placed by `kind`.
+    pub(crate) fn of(revolute: bool, axis: Axis, kind: FixedRotation) -> Shape {
+        use crate::spatial::elementary::{TWIST_ANY, TWIST_NONE, TWIST_QUARTER};
+        let twist = match kind {
+            FixedRotation::Identity => TWIST_NONE,
+            FixedRotation::X { c, s } if c == 1.0 && s == 0.0 => TWIST_NONE,
+            FixedRotation::X { c, s } if c == 0.0 && (s == 1.0 || s == -1.0) => TWIST_QUARTER,
+            FixedRotation::X { .. } => TWIST_ANY,
+            _ => return Shape::General,
+        };
+        match (axis, revolute) {
+            (Axis::Z, true) => Shape::RevoluteZ(twist),
+            (Axis::Z, false) => Shape::PrismaticZ(twist),
+            _ => Shape::General,
+        }
+    }
 }
 
 /// A constant placement, with its rotation classified once.
@@ -441,6 +476,7 @@ pub(crate) fn kernel_joints(
         let inertia = RigidInertia::from_inertial(&link_inertials[i]).transformed(&t_jl);
         out.push(KinJoint {
             parent: j.parent,
+            shape: Shape::of(revolute, axis, placement.kind),
             revolute,
             axis,
             sign,

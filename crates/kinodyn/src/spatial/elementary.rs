@@ -380,9 +380,11 @@ pub(crate) const TWIST_QUARTER: u8 = 2;
 
 /// The D-H shape of a [`Step`]: `R = Rx(alpha) Rz(theta)` by the cosines and
 /// sines `(ca, sa)` and `(c, s)`, body origin at `p` in the parent; `TWIST`
-/// says which products the twist needs (see [`TWIST_ANY`]).
+/// says which products the twist needs (see [`TWIST_ANY`]). With `TURN`
+/// false the joint turn is the identity (`c = 1`, `s = 0`: a prismatic
+/// joint along z, its travel in `p`) and its products are skipped.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub(crate) struct ZxStep<const TWIST: u8> {
+pub(crate) struct ZxStep<const TWIST: u8, const TURN: bool = true> {
     pub c: f64,
     pub s: f64,
     pub ca: f64,
@@ -447,10 +449,14 @@ fn quarter_vec(v: &Vec3, sa: f64) -> Vec3 {
     Vec3::new(v.x, -sa * v.z, sa * v.y)
 }
 
-impl<const TWIST: u8> Transport for ZxStep<TWIST> {
+impl<const TWIST: u8, const TURN: bool> Transport for ZxStep<TWIST, TURN> {
     #[inline(always)]
     fn rotate(&self, v: &Vec3) -> Vec3 {
-        let v = turn_vec::<0, 1>(v, self.c, self.s);
+        let v = if TURN {
+            turn_vec::<0, 1>(v, self.c, self.s)
+        } else {
+            *v
+        };
         match TWIST {
             TWIST_NONE => v,
             TWIST_QUARTER => quarter_vec(&v, self.sa),
@@ -464,11 +470,19 @@ impl<const TWIST: u8> Transport for ZxStep<TWIST> {
             TWIST_QUARTER => quarter_vec(v, -self.sa),
             _ => turn_vec::<1, 2>(v, self.ca, -self.sa),
         };
-        turn_vec::<0, 1>(&v, self.c, -self.s)
+        if TURN {
+            turn_vec::<0, 1>(&v, self.c, -self.s)
+        } else {
+            v
+        }
     }
     #[inline(always)]
     fn sandwich(&self, m: &Sym3) -> Sym3 {
-        let m = m.turned::<0, 1, 2>(self.c, self.s);
+        let m = if TURN {
+            m.turned::<0, 1, 2>(self.c, self.s)
+        } else {
+            *m
+        };
         match TWIST {
             TWIST_NONE => m,
             TWIST_QUARTER => {
@@ -482,7 +496,11 @@ impl<const TWIST: u8> Transport for ZxStep<TWIST> {
     }
     #[inline(always)]
     fn sandwich_general(&self, b: &[[f64; 3]; 3]) -> [[f64; 3]; 3] {
-        let b = turn_general::<0, 1>(b, self.c, self.s);
+        let b = if TURN {
+            turn_general::<0, 1>(b, self.c, self.s)
+        } else {
+            *b
+        };
         match TWIST {
             TWIST_NONE => b,
             TWIST_QUARTER => {
