@@ -18,6 +18,7 @@ use crate::spatial::elementary::{
     CompactInertia, Pair, Step, TWIST_ANY, TWIST_NONE, TWIST_QUARTER, Transport, ZxStep,
 };
 use multiversion::multiversion;
+use std::marker::PhantomData;
 
 /// A joint's motion subspace `S` as CRBA uses it: the force column
 /// `F = I S` (Featherstone eq. 6.13's `F_i = I^c_i S_i`) and `S^T f`.
@@ -25,6 +26,12 @@ use multiversion::multiversion;
 trait Subspace {
     fn column(k: &KinJoint, ic: &CompactInertia) -> Pair;
     fn dot(k: &KinJoint, f: &Pair) -> f64;
+    /// `S^T (X^* f)`: the entry of a force moved to this joint's body by
+    /// `t`, without forming the components the entry does not read.
+    #[inline(always)]
+    fn dot_moved<T: Transport>(k: &KinJoint, t: &T, f: &Pair) -> f64 {
+        Self::dot(k, &t.force_to_parent(f))
+    }
 }
 
 /// Revolute about z: `F = sign (I e_z, e_z x h)`, `S^T f = sign n_z`.
@@ -47,6 +54,12 @@ impl Subspace for RevoluteZ {
     fn dot(k: &KinJoint, f: &Pair) -> f64 {
         k.sign * f[0].z
     }
+    /// `sign ((R n)_z + (p x R f)_z)`.
+    #[inline(always)]
+    fn dot_moved<T: Transport>(k: &KinJoint, t: &T, f: &Pair) -> f64 {
+        let (rn, rf, p) = (t.rotate(&f[0]), t.rotate(&f[1]), t.p());
+        k.sign * (rn.z + (p.x * rf.y - p.y * rf.x))
+    }
 }
 
 impl Subspace for PrismaticZ {
@@ -61,6 +74,11 @@ impl Subspace for PrismaticZ {
     #[inline(always)]
     fn dot(k: &KinJoint, f: &Pair) -> f64 {
         k.sign * f[1].z
+    }
+    /// `sign (R f)_z`.
+    #[inline(always)]
+    fn dot_moved<T: Transport>(k: &KinJoint, t: &T, f: &Pair) -> f64 {
+        k.sign * t.rotate(&f[1]).z
     }
 }
 
@@ -162,45 +180,65 @@ fn crba_kernel(model: &Model, data: &mut Data, q: &[f64]) {
         let k = &kin[i];
         let mut ic = CompactInertia::of(&k.inertia);
         ic += if chain { carry } else { composite[i] };
-        let subtree = |j: usize| chain || ancestor[i * n + j];
         let body = Body {
             k,
             i,
             ic: &ic,
             columns: &mut *columns,
             m: &mut *m,
+            ancestor,
+            chain,
         };
-        let moved = match (k.parent.is_some(), k.shape) {
-            (false, Shape::RevoluteZ(_)) => body.root::<RevoluteZ>(subtree),
-            (false, Shape::PrismaticZ(_)) => body.root::<PrismaticZ>(subtree),
-            (false, Shape::General) => body.root::<AnyAxis>(subtree),
-            (true, Shape::RevoluteZ(TWIST_NONE)) => {
-                body.lift::<RevoluteZ, _>(&zx_step::<TWIST_NONE, true>(k, q[i]), subtree)
-            }
-            (true, Shape::RevoluteZ(TWIST_QUARTER)) => {
-                body.lift::<RevoluteZ, _>(&zx_step::<TWIST_QUARTER, true>(k, q[i]), subtree)
-            }
-            (true, Shape::RevoluteZ(_)) => {
-                body.lift::<RevoluteZ, _>(&zx_step::<TWIST_ANY, true>(k, q[i]), subtree)
-            }
-            (true, Shape::PrismaticZ(TWIST_NONE)) => {
-                body.lift::<PrismaticZ, _>(&zx_step::<TWIST_NONE, false>(k, q[i]), subtree)
-            }
-            (true, Shape::PrismaticZ(TWIST_QUARTER)) => {
-                body.lift::<PrismaticZ, _>(&zx_step::<TWIST_QUARTER, false>(k, q[i]), subtree)
-            }
-            (true, Shape::PrismaticZ(_)) => {
-                body.lift::<PrismaticZ, _>(&zx_step::<TWIST_ANY, false>(k, q[i]), subtree)
-            }
-            (true, Shape::General) => body.lift::<AnyAxis, _>(&Step::of_joint(k, q[i]), subtree),
+        let Some(p) = k.parent else {
+            body.root();
+            continue;
         };
-        if let Some(p) = k.parent {
-            if chain {
-                carry = moved;
-            } else {
-                composite[p] += moved;
+        let kp = &kin[p];
+        let moved = if kp.parent.is_some() {
+            with_step(k, q[i], Lift::<Moves>(body, kp, PhantomData))
+        } else {
+            // the parent is a root: its row is read off the columns here
+            match kp.shape {
+                Shape::RevoluteZ(_) => {
+                    with_step(k, q[i], Lift::<Root<RevoluteZ>>(body, kp, PhantomData))
+                }
+                Shape::PrismaticZ(_) => {
+                    with_step(k, q[i], Lift::<Root<PrismaticZ>>(body, kp, PhantomData))
+                }
+                Shape::General => with_step(k, q[i], Lift::<Root<AnyAxis>>(body, kp, PhantomData)),
             }
+        };
+        if chain {
+            carry = moved;
+        } else {
+            composite[p] += moved;
         }
+    }
+}
+
+/// A computation over joint `k`'s subspace and its parent-to-body step,
+/// compiled once per [`Shape`] by [`with_step`].
+trait Visit {
+    fn visit<S: Subspace, T: Transport>(self, t: &T) -> CompactInertia;
+}
+
+/// `v` with joint `k`'s subspace and its step at `q`, by the joint's shape.
+#[inline(always)]
+fn with_step<V: Visit>(k: &KinJoint, q: f64, v: V) -> CompactInertia {
+    match k.shape {
+        Shape::RevoluteZ(TWIST_NONE) => v.visit::<RevoluteZ, _>(&zx_step::<TWIST_NONE, true>(k, q)),
+        Shape::RevoluteZ(TWIST_QUARTER) => {
+            v.visit::<RevoluteZ, _>(&zx_step::<TWIST_QUARTER, true>(k, q))
+        }
+        Shape::RevoluteZ(_) => v.visit::<RevoluteZ, _>(&zx_step::<TWIST_ANY, true>(k, q)),
+        Shape::PrismaticZ(TWIST_NONE) => {
+            v.visit::<PrismaticZ, _>(&zx_step::<TWIST_NONE, false>(k, q))
+        }
+        Shape::PrismaticZ(TWIST_QUARTER) => {
+            v.visit::<PrismaticZ, _>(&zx_step::<TWIST_QUARTER, false>(k, q))
+        }
+        Shape::PrismaticZ(_) => v.visit::<PrismaticZ, _>(&zx_step::<TWIST_ANY, false>(k, q)),
+        Shape::General => v.visit::<AnyAxis, _>(&Step::of_joint(k, q)),
     }
 }
 
@@ -212,49 +250,98 @@ struct Body<'a> {
     ic: &'a CompactInertia,
     columns: &'a mut [Pair],
     m: &'a mut [f64],
+    ancestor: &'a [bool],
+    chain: bool,
 }
 
 impl Body<'_> {
-    /// Steps 1 and 2 of [`crba`] for a root body: its force column and row
-    /// i of M. Returns nothing to pass on (a default inertia).
+    /// Body j is in body i's subtree (j > i).
     #[inline(always)]
-    fn root<S: Subspace>(self, subtree: impl Fn(usize) -> bool) -> CompactInertia {
-        let (k, i, n) = (self.k, self.i, self.columns.len());
-        let f = S::column(k, self.ic);
-        self.m[i * n + i] = S::dot(k, &f) + k.armature;
-        self.columns[i] = f;
-        for j in i + 1..n {
-            if subtree(j) {
-                let x = S::dot(k, &self.columns[j]);
-                self.m[i * n + j] = x;
-                self.m[j * n + i] = x;
-            }
-        }
-        CompactInertia::default()
+    fn subtree(&self, j: usize) -> bool {
+        self.chain || self.ancestor[self.i * self.columns.len() + j]
     }
 
-    /// Steps 1 to 3 of [`crba`] for body `i` with a parent, transform `t`:
-    /// row i of M from the subtree's force columns, which move on to the
-    /// parent, and the composite inertia in the parent's frame.
+    /// A root body: its diagonal entry. The rest of its row was read off
+    /// the columns by its children ([`Root`]).
     #[inline(always)]
-    fn lift<S: Subspace, T: Transport>(
-        self,
-        t: &T,
-        subtree: impl Fn(usize) -> bool,
-    ) -> CompactInertia {
+    fn root(self) {
         let (k, i, n) = (self.k, self.i, self.columns.len());
-        let f = S::column(k, self.ic);
-        self.m[i * n + i] = S::dot(k, &f) + k.armature;
-        self.columns[i] = t.force_to_parent(&f);
+        let diag = match k.shape {
+            Shape::RevoluteZ(_) => RevoluteZ::dot(k, &RevoluteZ::column(k, self.ic)),
+            Shape::PrismaticZ(_) => PrismaticZ::dot(k, &PrismaticZ::column(k, self.ic)),
+            Shape::General => AnyAxis::dot(k, &AnyAxis::column(k, self.ic)),
+        };
+        self.m[i * n + i] = diag + k.armature;
+    }
+}
+
+/// What body `i` does with a force column after reading its own entry:
+/// move it on to the parent ([`Moves`]), or, when the parent is a root
+/// with subspace `S0`, read the parent's entry off it ([`Root`]).
+trait Onward {
+    /// The columns move on (else the parent's entries are read).
+    const MOVES: bool;
+    /// The parent's entry `S0^T (X^* f)` (only when not `MOVES`).
+    fn parent_entry<T: Transport>(kp: &KinJoint, t: &T, f: &Pair) -> f64;
+}
+
+/// The parent has a parent: columns move on.
+struct Moves;
+/// The parent is a root with subspace `S0`.
+struct Root<S0>(PhantomData<S0>);
+
+impl Onward for Moves {
+    const MOVES: bool = true;
+    #[inline(always)]
+    fn parent_entry<T: Transport>(_: &KinJoint, _: &T, _: &Pair) -> f64 {
+        0.0
+    }
+}
+
+impl<S0: Subspace> Onward for Root<S0> {
+    const MOVES: bool = false;
+    #[inline(always)]
+    fn parent_entry<T: Transport>(kp: &KinJoint, t: &T, f: &Pair) -> f64 {
+        S0::dot_moved(kp, t, f)
+    }
+}
+
+/// Steps 1 to 3 of [`crba`] for body `i` with parent `kp`: row i of M from
+/// the subtree's force columns, which move on to the parent (or give the
+/// parent's row when it is a root), and the composite inertia in the
+/// parent's frame.
+struct Lift<'a, O>(Body<'a>, &'a KinJoint, PhantomData<O>);
+
+impl<O: Onward> Visit for Lift<'_, O> {
+    #[inline(always)]
+    fn visit<S: Subspace, T: Transport>(self, t: &T) -> CompactInertia {
+        let Lift(body, kp, _) = self;
+        let (k, i, n) = (body.k, body.i, body.columns.len());
+        let p = k.parent.unwrap_or(0);
+        let f = S::column(k, body.ic);
+        body.m[i * n + i] = S::dot(k, &f) + k.armature;
+        if O::MOVES {
+            body.columns[i] = t.force_to_parent(&f);
+        } else {
+            let x = O::parent_entry(kp, t, &f);
+            body.m[p * n + i] = x;
+            body.m[i * n + p] = x;
+        }
         for j in i + 1..n {
-            if subtree(j) {
-                let f = &mut self.columns[j];
+            if body.subtree(j) {
+                let f = &mut body.columns[j];
                 let x = S::dot(k, f);
-                self.m[i * n + j] = x;
-                self.m[j * n + i] = x;
-                *f = t.force_to_parent(f);
+                body.m[i * n + j] = x;
+                body.m[j * n + i] = x;
+                if O::MOVES {
+                    *f = t.force_to_parent(f);
+                } else {
+                    let y = O::parent_entry(kp, t, f);
+                    body.m[p * n + j] = y;
+                    body.m[j * n + p] = y;
+                }
             }
         }
-        t.inertia_to_parent(self.ic)
+        t.inertia_to_parent(body.ic)
     }
 }
