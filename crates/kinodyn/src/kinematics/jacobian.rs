@@ -16,10 +16,11 @@ use super::fk::fk;
 use super::fk::task_value;
 use crate::data::Data;
 use crate::error::{Error, Result};
-use crate::math::{DMat, Mat3, Vec3};
-use crate::model::kin::Fixed;
+use crate::math::{DMat, Mat3, Vec3, sin_cos};
+use crate::model::kin::{Fixed, FixedRotation, KinJoint, Shape};
 use crate::model::{Model, TaskCoord};
 use crate::spatial::Se3;
+use crate::spatial::elementary::{TWIST_ANY, TWIST_NONE, TWIST_QUARTER};
 use serde::Serialize;
 
 /// The pose in the world of the frame fixed at `t_kernel_frame` in the
@@ -49,12 +50,28 @@ fn chain_jacobian(
     let mut body = Se3::identity();
     for &i in &chain {
         let k = &model.kin[i];
-        let t_world_joint = match k.parent {
-            Some(_) => k.t_pj.after(&body),
-            None => k.t_pj.t,
+        let z;
+        (body, z) = match (k.parent.is_some(), k.shape) {
+            (true, Shape::RevoluteZ(TWIST_NONE)) => zx_step::<TWIST_NONE, true>(k, &body, q[i]),
+            (true, Shape::RevoluteZ(TWIST_QUARTER)) => {
+                zx_step::<TWIST_QUARTER, true>(k, &body, q[i])
+            }
+            (true, Shape::RevoluteZ(_)) => zx_step::<TWIST_ANY, true>(k, &body, q[i]),
+            (true, Shape::PrismaticZ(TWIST_NONE)) => zx_step::<TWIST_NONE, false>(k, &body, q[i]),
+            (true, Shape::PrismaticZ(TWIST_QUARTER)) => {
+                zx_step::<TWIST_QUARTER, false>(k, &body, q[i])
+            }
+            (true, Shape::PrismaticZ(_)) => zx_step::<TWIST_ANY, false>(k, &body, q[i]),
+            (has_parent, _) => {
+                let t_world_joint = if has_parent {
+                    k.t_pj.after(&body)
+                } else {
+                    k.t_pj.t
+                };
+                let z = k.axis.rotated(&t_world_joint.rotation) * k.sign;
+                (k.moved(&t_world_joint, q[i]), z)
+            }
         };
-        let z = k.axis.rotated(&t_world_joint.rotation) * k.sign;
-        body = k.moved(&t_world_joint, q[i]);
         let col = &mut cols[6 * i..6 * i + 6];
         if k.revolute {
             // the origin for now; `s z x (p - o)` once p is known
@@ -76,6 +93,47 @@ fn chain_jacobian(
     }
     data.support[link] = chain;
     frame
+}
+
+/// Joint `k` (of [`Shape`] `RevoluteZ` or `PrismaticZ` with twist code
+/// `TWIST`, `TURN` for revolute) below the body pose `body`: its body pose
+/// and `s z` (z its kernel z axis in the world). The placement is
+/// `Rx(alpha)` and a translation, the motion `Rz(theta)` or `theta` along z:
+/// `Fixed::after` and `KinJoint::moved` without their matches.
+#[inline(always)]
+fn zx_step<const TWIST: u8, const TURN: bool>(k: &KinJoint, body: &Se3, q: f64) -> (Se3, Vec3) {
+    let r = &body.rotation;
+    let (c0, c1, c2) = (r.column(0), r.column(1), r.column(2));
+    let (ca, sa) = match k.t_pj.kind {
+        FixedRotation::X { c, s } => (c, s),
+        _ => (1.0, 0.0),
+    };
+    // the joint frame's y and z columns: Rx(alpha) turns y towards z
+    let (y, z) = match TWIST {
+        TWIST_NONE => (c1.into_owned(), c2.into_owned()),
+        TWIST_QUARTER => (c2 * sa, c1 * -sa),
+        _ => (c1 * ca + c2 * sa, c2 * ca - c1 * sa),
+    };
+    let origin = if k.t_pj.moves {
+        r * k.t_pj.t.translation + body.translation
+    } else {
+        body.translation
+    };
+    let theta = k.sign * q + k.offset;
+    let pose = if TURN {
+        let (s, c) = sin_cos(theta);
+        let x = c0.into_owned();
+        Se3 {
+            rotation: Mat3::from_columns(&[x * c + y * s, y * c - x * s, z]),
+            translation: origin,
+        }
+    } else {
+        Se3 {
+            rotation: Mat3::from_columns(&[c0.into_owned(), y, z]),
+            translation: origin + z * theta,
+        }
+    };
+    (pose, z * k.sign)
 }
 
 /// Re-expresses a world-axes Jacobian in the axes of a frame with rotation `r_world_frame`.
