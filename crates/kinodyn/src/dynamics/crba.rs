@@ -190,15 +190,17 @@ fn crba_kernel(model: &Model, data: &mut Data, q: &[f64]) {
             chain,
         };
         let Some(p) = k.parent else {
-            body.root();
+            // in a chain the root's entries were written by its child
+            if !(chain && i + 1 < n) {
+                body.root();
+            }
             continue;
         };
         let kp = &kin[p];
-        let moved = if kp.parent.is_some() {
-            with_step(k, q[i], Lift::<Moves>(body, kp, PhantomData))
-        } else {
-            // the parent is a root: its row is read off the columns here
-            match kp.shape {
+        if chain && kp.parent.is_none() {
+            // the parent is the chain's root: its row and diagonal are read
+            // off here, and nothing moves on
+            let _ = match kp.shape {
                 Shape::RevoluteZ(_) => {
                     with_step(k, q[i], Lift::<Root<RevoluteZ>>(body, kp, PhantomData))
                 }
@@ -206,8 +208,10 @@ fn crba_kernel(model: &Model, data: &mut Data, q: &[f64]) {
                     with_step(k, q[i], Lift::<Root<PrismaticZ>>(body, kp, PhantomData))
                 }
                 Shape::General => with_step(k, q[i], Lift::<Root<AnyAxis>>(body, kp, PhantomData)),
-            }
-        };
+            };
+            continue;
+        }
+        let moved = with_step(k, q[i], Lift::<Moves>(body, kp, PhantomData));
         if chain {
             carry = moved;
         } else {
@@ -261,17 +265,28 @@ impl Body<'_> {
         self.chain || self.ancestor[self.i * self.columns.len() + j]
     }
 
-    /// A root body: its diagonal entry. The rest of its row was read off
-    /// the columns by its children ([`Root`]).
+    /// Steps 1 and 2 of [`crba`] for a root body: its force column's
+    /// entry and row i of M.
     #[inline(always)]
     fn root(self) {
+        match self.k.shape {
+            Shape::RevoluteZ(_) => self.root_as::<RevoluteZ>(),
+            Shape::PrismaticZ(_) => self.root_as::<PrismaticZ>(),
+            Shape::General => self.root_as::<AnyAxis>(),
+        }
+    }
+
+    #[inline(always)]
+    fn root_as<S: Subspace>(self) {
         let (k, i, n) = (self.k, self.i, self.columns.len());
-        let diag = match k.shape {
-            Shape::RevoluteZ(_) => RevoluteZ::dot(k, &RevoluteZ::column(k, self.ic)),
-            Shape::PrismaticZ(_) => PrismaticZ::dot(k, &PrismaticZ::column(k, self.ic)),
-            Shape::General => AnyAxis::dot(k, &AnyAxis::column(k, self.ic)),
-        };
-        self.m[i * n + i] = diag + k.armature;
+        self.m[i * n + i] = S::dot(k, &S::column(k, self.ic)) + k.armature;
+        for j in i + 1..n {
+            if self.subtree(j) {
+                let x = S::dot(k, &self.columns[j]);
+                self.m[i * n + j] = x;
+                self.m[j * n + i] = x;
+            }
+        }
     }
 }
 
@@ -283,6 +298,9 @@ trait Onward {
     const MOVES: bool;
     /// The parent's entry `S0^T (X^* f)` (only when not `MOVES`).
     fn parent_entry<T: Transport>(kp: &KinJoint, t: &T, f: &Pair) -> f64;
+    /// The parent's diagonal entry `S0^T Ic S0` from its composite inertia
+    /// `Ic` (only when not `MOVES`).
+    fn parent_diagonal(kp: &KinJoint, ic: &CompactInertia) -> f64;
 }
 
 /// The parent has a parent: columns move on.
@@ -296,6 +314,10 @@ impl Onward for Moves {
     fn parent_entry<T: Transport>(_: &KinJoint, _: &T, _: &Pair) -> f64 {
         0.0
     }
+    #[inline(always)]
+    fn parent_diagonal(_: &KinJoint, _: &CompactInertia) -> f64 {
+        0.0
+    }
 }
 
 impl<S0: Subspace> Onward for Root<S0> {
@@ -304,12 +326,16 @@ impl<S0: Subspace> Onward for Root<S0> {
     fn parent_entry<T: Transport>(kp: &KinJoint, t: &T, f: &Pair) -> f64 {
         S0::dot_moved(kp, t, f)
     }
+    #[inline(always)]
+    fn parent_diagonal(kp: &KinJoint, ic: &CompactInertia) -> f64 {
+        S0::dot(kp, &S0::column(kp, ic)) + kp.armature
+    }
 }
 
 /// Steps 1 to 3 of [`crba`] for body `i` with parent `kp`: row i of M from
-/// the subtree's force columns, which move on to the parent (or give the
-/// parent's row when it is a root), and the composite inertia in the
-/// parent's frame.
+/// the subtree's force columns, which move on to the parent, and the
+/// composite inertia in the parent's frame; or, when the parent is a
+/// chain's root, the root's row and diagonal entry as well.
 struct Lift<'a, O>(Body<'a>, &'a KinJoint, PhantomData<O>);
 
 impl<O: Onward> Visit for Lift<'_, O> {
@@ -342,6 +368,14 @@ impl<O: Onward> Visit for Lift<'_, O> {
                 }
             }
         }
-        t.inertia_to_parent(body.ic)
+        let moved = t.inertia_to_parent(body.ic);
+        if !O::MOVES {
+            // the root of a chain: its composite inertia is its own and the
+            // child's (only the components its entry reads are formed)
+            let mut ic = CompactInertia::of(&kp.inertia);
+            ic += moved;
+            body.m[p * n + p] = O::parent_diagonal(kp, &ic);
+        }
+        moved
     }
 }
