@@ -1378,3 +1378,59 @@ fn a_diverging_simulation_names_the_joint() {
         "{msg}"
     );
 }
+
+/// The recorded feed-forward torques come from one batched inverse dynamics
+/// (`Controller::torques_at`, RNEA's lane kernel): bit for bit the torques
+/// of `Controller::torque` per sample, on random robots with drives
+/// (rotor inertia, viscous and Coulomb friction), both D-H conventions.
+#[test]
+fn batched_feed_forward_torques_equal_per_sample_torques() {
+    use kinodyn::simulation::{Controller, FeedForward};
+    use kinodyn::trajectory::{PolynomialProfile, PolynomialTrajectory};
+    use rand::Rng;
+    for seed in 0..6 {
+        let mut r = support::rng(300 + seed);
+        let n = 2 + seed as usize;
+        let convention = if seed % 2 == 0 {
+            DhConvention::Standard
+        } else {
+            DhConvention::Modified
+        };
+        let mut table = support::random_dh_table(&mut r, n, convention);
+        for row in &mut table.rows {
+            row.drive = kinodyn::Drive {
+                rotor_inertia: r.random_range(0.0..1e-4),
+                gear_ratio: r.random_range(1.0..100.0),
+                viscous: r.random_range(0.0..0.5),
+                coulomb: r.random_range(0.0..0.3),
+            };
+        }
+        let model = table
+            .to_model(kinodyn::model::dh::DhExtras::default())
+            .unwrap();
+        let (q0, q1) = (
+            support::random_q(&mut r, &model),
+            support::random_q(&mut r, &model),
+        );
+        let reference =
+            PolynomialTrajectory::new(PolynomialProfile::Septic4567, &q0, &q1, 1.5).unwrap();
+        // 37 samples: not a multiple of the lane count; one before the start
+        let times: Vec<f64> = (0..37).map(|k| -0.1 + 1.7 * k as f64 / 36.0).collect();
+        let mut sys = RobotSystem::new(&model).unwrap();
+        let mut ff = FeedForward::new(&reference);
+        let states = vec![0.0; n * times.len()];
+        let mut batched = vec![0.0; n * times.len()];
+        ff.torques_at(&mut sys, &times, &states, &states, &mut batched)
+            .unwrap();
+        for (k, &t) in times.iter().enumerate() {
+            let mut tau = vec![0.0; n];
+            let zero = vec![0.0; n];
+            ff.torque(&mut sys, t, &zero, &zero, &mut tau).unwrap();
+            assert_eq!(
+                &batched[k * n..(k + 1) * n],
+                &tau[..],
+                "seed {seed}, sample {k}"
+            );
+        }
+    }
+}

@@ -26,6 +26,25 @@ pub trait Controller {
         qd: &[f64],
         tau: &mut [f64],
     ) -> Result<()>;
+    /// [`Controller::torque`] at many samples `(times[k], q[k], qd[k])`, the
+    /// states one after another (n values each) into `tau` likewise: the
+    /// torques a simulation records at its output times. The default calls
+    /// `torque` per sample; a controller may batch it, with the same results.
+    fn torques_at(
+        &mut self,
+        system: &mut dyn MechanicalSystem,
+        times: &[f64],
+        q: &[f64],
+        qd: &[f64],
+        tau: &mut [f64],
+    ) -> Result<()> {
+        let n = system.dof().max(1);
+        let states = times.iter().zip(q.chunks_exact(n)).zip(qd.chunks_exact(n));
+        for (((&t, q), qd), tau) in states.zip(tau.chunks_exact_mut(n)) {
+            self.torque(system, t, q, qd, tau)?;
+        }
+        Ok(())
+    }
 }
 
 /// Zero torque: the passive system.
@@ -238,6 +257,28 @@ impl Controller for FeedForward<'_> {
         self.reference.eval(t, &mut self.point);
         let p = &self.point;
         system.inverse_dynamics(p.q.as_slice(), p.qd.as_slice(), p.qdd.as_slice(), tau)
+    }
+    /// The reference at every time, then one batched inverse dynamics
+    /// ([`MechanicalSystem::inverse_dynamics_many`]).
+    fn torques_at(
+        &mut self,
+        system: &mut dyn MechanicalSystem,
+        times: &[f64],
+        _q: &[f64],
+        _qd: &[f64],
+        tau: &mut [f64],
+    ) -> Result<()> {
+        let n = self.reference.dof();
+        let mut refs = [(); 3].map(|_| vec![0.0; n * times.len()]);
+        for (k, &t) in times.iter().enumerate() {
+            self.reference.eval(t, &mut self.point);
+            let p = &self.point;
+            for (r, v) in refs.iter_mut().zip([&p.q, &p.qd, &p.qdd]) {
+                r[k * n..(k + 1) * n].copy_from_slice(v.as_slice());
+            }
+        }
+        let [q_r, qd_r, qdd_r] = &refs;
+        system.inverse_dynamics_many(q_r, qd_r, qdd_r, tau)
     }
 }
 

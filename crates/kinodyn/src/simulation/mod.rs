@@ -689,7 +689,7 @@ fn simulate_inner(
     let mut k_out = 0;
     let mut next_progress = 0.01;
     while k_out < times.len() && times[k_out] <= 0.0 {
-        write_sample(&mut plant, &mut result, k_out, 0.0, &x)?;
+        write_sample(&mut plant, &mut result, k_out, &x)?;
         k_out += 1;
     }
     while t < t_end {
@@ -763,7 +763,7 @@ fn simulate_inner(
         let t_valid = first.as_ref().map_or(t_b, |(te, _)| *te);
         while k_out < times.len() && times[k_out] <= t_valid {
             stepper.interpolate(times[k_out], &mut xi);
-            write_sample(&mut plant, &mut result, k_out, times[k_out], &xi)?;
+            write_sample(&mut plant, &mut result, k_out, &xi)?;
             k_out += 1;
         }
         match first {
@@ -812,9 +812,22 @@ fn simulate_inner(
     // Output times equal to t_end are written by the last step; guard rounding.
     while k_out < times.len() {
         stepper.interpolate(times[k_out], &mut xi);
-        write_sample(&mut plant, &mut result, k_out, times[k_out], &xi)?;
+        write_sample(&mut plant, &mut result, k_out, &xi)?;
         k_out += 1;
     }
+    // the controller's torques at the output samples, all at once (samples
+    // at or before the start are taken at t = 0, as the state is)
+    let sample_times: Vec<f64> = times
+        .iter()
+        .map(|&t| if t <= 0.0 { 0.0 } else { t })
+        .collect();
+    plant.controller.torques_at(
+        &mut *plant.system,
+        &sample_times,
+        &result.q,
+        &result.qd,
+        &mut result.tau,
+    )?;
     if let Some(cb) = progress {
         cb(1.0);
     }
@@ -822,21 +835,19 @@ fn simulate_inner(
     Ok(result)
 }
 
+/// Records the state `x` at output sample `k`; the controller's
+/// torques at the samples are recorded once the run ends
+/// ([`Controller::torques_at`]).
 fn write_sample(
     plant: &mut Plant<'_, '_>,
     result: &mut SimResult,
     k: usize,
-    t: f64,
     x: &[f64],
 ) -> Result<()> {
     let n = plant.n;
     let (q, qd) = x.split_at(n);
-    plant
-        .controller
-        .torque(&mut *plant.system, t, q, qd, &mut plant.tau)?;
     result.q[k * n..(k + 1) * n].copy_from_slice(q);
     result.qd[k * n..(k + 1) * n].copy_from_slice(qd);
-    result.tau[k * n..(k + 1) * n].copy_from_slice(&plant.tau);
     Ok(())
 }
 

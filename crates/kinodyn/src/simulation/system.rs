@@ -1,6 +1,7 @@
 //! The mechanical system a simulation integrates: `M(q) qdd + h(q, qd) = tau`,
 //! seen through its forward and inverse dynamics.
 
+use crate::batch::{States, StatesMut, rnea_batch};
 use crate::data::Data;
 use crate::dynamics::{aba, kinetic_energy, potential_energy, rnea};
 use crate::error::Result;
@@ -31,6 +32,27 @@ pub trait MechanicalSystem {
         qdd: &[f64],
         tau: &mut [f64],
     ) -> Result<()>;
+    /// [`MechanicalSystem::inverse_dynamics`] at many states at once: `q`,
+    /// `qd`, `qdd` and `tau` hold the states one after another (n values
+    /// each). The default calls `inverse_dynamics` per state; a system may
+    /// batch it, with the same results.
+    fn inverse_dynamics_many(
+        &mut self,
+        q: &[f64],
+        qd: &[f64],
+        qdd: &[f64],
+        tau: &mut [f64],
+    ) -> Result<()> {
+        let n = self.dof().max(1);
+        let states = q
+            .chunks_exact(n)
+            .zip(qd.chunks_exact(n))
+            .zip(qdd.chunks_exact(n));
+        for (((q, qd), qdd), tau) in states.zip(tau.chunks_exact_mut(n)) {
+            self.inverse_dynamics(q, qd, qdd, tau)?;
+        }
+        Ok(())
+    }
     /// Total energy `T(q, qd) + V(q)`, where the system knows it (`None` otherwise).
     fn energy(&mut self, _q: &[f64], _qd: &[f64]) -> Result<Option<f64>> {
         Ok(None)
@@ -91,6 +113,24 @@ impl MechanicalSystem for RobotSystem<'_> {
     ) -> Result<()> {
         tau.copy_from_slice(rnea(self.model, &mut self.data, q, qd, qdd).as_slice());
         Ok(())
+    }
+    /// By [`rnea_batch`] (the lane kernel, on rayon's threads): each state's
+    /// torques equal [`rnea`]'s bit for bit.
+    fn inverse_dynamics_many(
+        &mut self,
+        q: &[f64],
+        qd: &[f64],
+        qdd: &[f64],
+        tau: &mut [f64],
+    ) -> Result<()> {
+        let n = self.model.dof();
+        rnea_batch(
+            self.model,
+            States::state_major(q, n),
+            States::state_major(qd, n),
+            States::state_major(qdd, n),
+            StatesMut::state_major(tau, n),
+        )
     }
     fn energy(&mut self, q: &[f64], qd: &[f64]) -> Result<Option<f64>> {
         let t = kinetic_energy(self.model, &mut self.data, q, qd);
