@@ -46,58 +46,99 @@ pub fn write_columns_to(
         .clamp(1, 8)
         .min(rows.div_ceil(BLOCK))
         .max(1);
-    let mut bufs: Vec<Vec<u8>> = (0..threads)
-        .map(|_| Vec::with_capacity(BLOCK * 20 * cols.len()))
-        .collect();
+    // each block's bytes at most: per number ROOM, plus a comma or newline
+    let block_bytes = BLOCK * cols.len().max(1) * (ROOM + 1);
+    let mut bufs: Vec<(Vec<u8>, usize)> = (0..threads).map(|_| (Vec::new(), 0)).collect();
     let mut k0 = 0;
     while k0 < rows {
         if threads == 1 {
-            format_rows(cols, k0, (k0 + BLOCK).min(rows), &mut bufs[0]);
+            let (buf, len) = &mut bufs[0];
+            *len = format_rows(cols, k0, (k0 + BLOCK).min(rows), buf, block_bytes);
         } else {
             std::thread::scope(|scope| {
-                for (j, buf) in bufs.iter_mut().enumerate() {
+                for (j, (buf, len)) in bufs.iter_mut().enumerate() {
                     let a = (k0 + j * BLOCK).min(rows);
                     let b = (a + BLOCK).min(rows);
-                    scope.spawn(move || format_rows(cols, a, b, buf));
+                    scope.spawn(move || *len = format_rows(cols, a, b, buf, block_bytes));
                 }
             });
         }
-        for buf in &bufs {
-            out.write_all(buf).map_err(io)?;
+        for (buf, len) in &bufs {
+            out.write_all(&buf[..*len]).map_err(io)?;
         }
         k0 += threads * BLOCK;
     }
     Ok(())
 }
 
-/// Rows `a..b` of `cols` as CSV lines into `buf` (cleared first).
-fn format_rows(cols: &[&[f64]], a: usize, b: usize, buf: &mut Vec<u8>) {
-    buf.clear();
+/// The most bytes a number takes (`-2.2250738585072014e-308` is 24).
+const ROOM: usize = 24;
+
+/// Rows `a..b` of `cols` as CSV lines into `buf` (grown to `bytes` once and
+/// kept at that length, so it is zero-filled only the first time); returns
+/// the length written. Numbers are copied in fixed-size pieces, not by a
+/// `memcpy` call per number.
+fn format_rows(cols: &[&[f64]], a: usize, b: usize, buf: &mut Vec<u8>, bytes: usize) -> usize {
+    if buf.len() < bytes {
+        buf.resize(bytes, 0);
+    }
     let mut num = zmij::Buffer::new();
+    let mut pos = 0;
     for k in a..b {
-        for (c, col) in cols.iter().enumerate() {
-            if c > 0 {
-                buf.push(b',');
-            }
-            push_number(buf, &mut num, col[k]);
+        for col in cols {
+            pos += put_number(&mut buf[pos..], &mut num, col[k]);
+            buf[pos] = b',';
+            pos += 1;
         }
-        buf.push(b'\n');
+        if !cols.is_empty() {
+            // the last comma becomes the line end
+            buf[pos - 1] = b'\n';
+        } else {
+            buf[pos] = b'\n';
+            pos += 1;
+        }
+    }
+    pos
+}
+
+/// `s` (at most [`ROOM`] bytes) to the start of `dst` (at least [`ROOM`]
+/// long) by two or three overlapping fixed-size copies.
+#[inline(always)]
+fn put(dst: &mut [u8], s: &[u8]) {
+    let l = s.len();
+    if l >= 8 {
+        dst[..8].copy_from_slice(&s[..8]);
+        if l > 16 {
+            dst[8..16].copy_from_slice(&s[8..16]);
+        }
+        dst[l - 8..l].copy_from_slice(&s[l - 8..]);
+    } else if l >= 4 {
+        dst[..4].copy_from_slice(&s[..4]);
+        dst[l - 4..l].copy_from_slice(&s[l - 4..]);
+    } else {
+        for (d, &c) in dst.iter_mut().zip(s) {
+            *d = c;
+        }
     }
 }
 
-/// The shortest round-trip decimal of a finite `v`, exactly as `ryu` writes
-/// it (`0.00001`, `2.5e-8`, `1e16`). zmij finds the same digits ~1.7 times
+/// The shortest round-trip decimal of a finite `v` at the start of `dst` (at
+/// least [`ROOM`] bytes), exactly as `ryu` writes it (`0.00001`, `2.5e-8`,
+/// `1e16`); returns its length. zmij finds the same digits ~1.7 times
 /// faster but writes a positive exponent as `e+16`; the `+` is dropped.
-fn push_number(buf: &mut Vec<u8>, num: &mut zmij::Buffer, v: f64) {
+#[inline(always)]
+fn put_number(dst: &mut [u8], num: &mut zmij::Buffer, v: f64) -> usize {
     let s = num.format_finite(v).as_bytes();
     // Only numbers of magnitude >= 1e16 get a positive exponent.
     if v.abs() >= 1e15
         && let Some(p) = s.iter().position(|&c| c == b'+')
     {
-        buf.extend_from_slice(&s[..p]);
-        buf.extend_from_slice(&s[p + 1..]);
+        dst[..p].copy_from_slice(&s[..p]);
+        dst[p..s.len() - 1].copy_from_slice(&s[p + 1..]);
+        s.len() - 1
     } else {
-        buf.extend_from_slice(s);
+        put(dst, s);
+        s.len()
     }
 }
 
@@ -116,7 +157,7 @@ pub fn write_columns_csv(
 
 #[cfg(test)]
 mod tests {
-    use super::push_number;
+    use super::{ROOM, put_number};
 
     /// Every number is written exactly as ryu writes it.
     #[test]
@@ -126,8 +167,9 @@ mod tests {
             if !v.is_finite() {
                 return;
             }
-            let mut buf = Vec::new();
-            push_number(&mut buf, &mut num, v);
+            let mut buf = vec![0u8; ROOM];
+            let len = put_number(&mut buf, &mut num, v);
+            buf.truncate(len);
             let mut r = ryu::Buffer::new();
             assert_eq!(
                 std::str::from_utf8(&buf).ok(),
