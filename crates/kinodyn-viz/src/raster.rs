@@ -735,7 +735,7 @@ impl Target {
         let mut t = Target {
             w,
             h,
-            color: vec![0u8; w * h * 3],
+            color: Vec::with_capacity(w * h * 3),
             depth: vec![0.0; w * h],
         };
         t.paint_background();
@@ -745,17 +745,36 @@ impl Target {
     /// Back to the state of [`Target::new`] (after an image was drawn and
     /// perhaps halved in place), in the same memory.
     fn reset(&mut self) {
-        self.color.resize(self.w * self.h * 3, 0);
         self.paint_background();
         self.depth.fill(0.0);
     }
 
+    /// `color` becomes the [`background`] gradient (of `w * h * 3` bytes, in
+    /// its existing memory). A row repeats the row above when their colours
+    /// agree (most rows: the gradient has few steps), else its first pixel
+    /// is copied into it in doubling runs; so every byte is written once, by
+    /// `memcpy`.
     fn paint_background(&mut self) {
         let (w, h) = (self.w, self.h);
-        for (y, row) in self.color.chunks_exact_mut(w * 3).enumerate() {
+        let row = 3 * w;
+        let color = &mut self.color;
+        color.clear();
+        color.reserve_exact(row * h);
+        let mut above = None;
+        for y in 0..h {
             let c = background(y, h);
-            for px in row.chunks_exact_mut(3) {
-                px.copy_from_slice(&c);
+            let start = color.len();
+            if above == Some(c) {
+                color.extend_from_within(start - row..start);
+                continue;
+            }
+            above = Some(c);
+            if row > 0 {
+                color.extend_from_slice(&c);
+            }
+            while color.len() - start < row {
+                let have = color.len() - start;
+                color.extend_from_within(start..start + have.min(row - have));
             }
         }
     }
@@ -1053,6 +1072,27 @@ fn draw_title(rgb: &mut [u8], width: u32, height: u32, title: &str) -> Result<()
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The gradient pixel by pixel (the definition `paint_background` must keep).
+    fn background_reference(w: usize, h: usize) -> Vec<u8> {
+        (0..h)
+            .flat_map(|y| (0..w).flat_map(move |_| background(y, h)))
+            .collect()
+    }
+
+    #[test]
+    fn background_is_the_gradient_when_new_and_after_reset() {
+        for (w, h) in [(0, 0), (1, 1), (1, 7), (7, 1), (2, 3), (5, 300), (333, 64), (2400, 40)] {
+            let mut t = Target::new(w as u32, h as u32);
+            assert_eq!(t.color, background_reference(w, h), "new {w} x {h}");
+            t.color.iter_mut().step_by(7).for_each(|v| *v = 0);
+            halve_in_place(&mut t.color, w, h);
+            t.depth.iter_mut().for_each(|d| *d = 1.0);
+            t.reset();
+            assert_eq!(t.color, background_reference(w, h), "reset {w} x {h}");
+            assert!(t.depth.iter().all(|&d| d == 0.0));
+        }
+    }
 
     #[test]
     fn closed_meshes_get_a_winding_sign() {

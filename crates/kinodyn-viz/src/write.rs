@@ -5,6 +5,7 @@ use std::fs;
 use std::io::{BufWriter, Write};
 use std::path::{Path, PathBuf};
 
+use multiversion::multiversion;
 use plotters::prelude::{BitMapBackend, IntoDrawingArea, SVGBackend};
 
 use crate::error::VizError;
@@ -140,31 +141,102 @@ fn supersampling(width: u32, height: u32) -> u32 {
 
 /// Average 2 x 2 blocks of an RGB image of `w` x `h` pixels, in place: the
 /// `w/2` x `h/2` result is the start of `buf`, which is truncated to it (no
-/// second image is allocated, so no fresh pages are touched).
+/// second image is allocated, so no fresh pages are touched). Each output
+/// byte is `(a + b + c + d + 2) >> 2` of its four input bytes (a box filter
+/// rounded half up); an odd last column or row is dropped.
 ///
-/// Per output row: the two input rows are summed into one row of `u16`
-/// (a loop the compiler vectorises), then neighbouring pixels of that row.
-/// Output row `oy` ends at byte `3 (oy + 1) w/2`, at or before input row
-/// `2 oy` begins (from `oy = 1`), and row 0 is read into the sums before it
-/// is written, so no input is overwritten before it is read.
+/// Per output row, with `t`, `b` the two input rows: `g[k]` is the rounded
+/// mean of `t[k], t[k+3], b[k], b[k+3]` for every byte `k` of the row (a
+/// straight loop of byte lanes that the compiler vectorises), and output
+/// pixel `j` is `g[6j..6j+3]`. Output row `oy` ends at byte `3 (oy + 1) w/2`,
+/// at or before input row `2 oy` begins (from `oy = 1`), and row 0 is read
+/// into `g` before it is written, so no input is overwritten before it is
+/// read. An AVX2 clone is picked at run time where the CPU has it.
 pub(crate) fn halve_in_place(buf: &mut Vec<u8>, w: usize, h: usize) {
     let (ow, oh) = (w / 2, h / 2);
-    let mut sum = vec![0u16; w * 3];
-    for oy in 0..oh {
-        {
-            let (top, bottom) = buf[2 * oy * w * 3..(2 * oy + 2) * w * 3].split_at(w * 3);
-            for ((s, &t), &b) in sum.iter_mut().zip(top).zip(bottom) {
-                *s = u16::from(t) + u16::from(b);
-            }
-        }
-        let line = &mut buf[oy * ow * 3..(oy + 1) * ow * 3];
-        for (o, p) in line.chunks_exact_mut(3).zip(sum.chunks_exact(6)) {
-            o[0] = ((p[0] + p[3] + 2) >> 2) as u8;
-            o[1] = ((p[1] + p[4] + 2) >> 2) as u8;
-            o[2] = ((p[2] + p[5] + 2) >> 2) as u8;
-        }
+    let row = 3 * w;
+    // `g` has room for whole blocks of `HALVE_BLOCK` output pixels.
+    let mut g = vec![0u8; row + 6 * HALVE_BLOCK];
+    if ow > 0 {
+        halve_rows(&mut buf[..2 * oh * row], w, &mut g);
     }
     buf.truncate(ow * oh * 3);
+}
+
+/// Output pixels gathered per block of [`halve_rows`] (fixed offsets, no
+/// bounds checks inside a block).
+const HALVE_BLOCK: usize = 16;
+
+/// The rows of [`halve_in_place`]: `buf` holds `2 oh` input rows of `w >= 2`
+/// pixels, `g` is scratch of at least `3 w + 6 HALVE_BLOCK` bytes.
+#[multiversion(targets("x86_64+avx2"))]
+fn halve_rows(buf: &mut [u8], w: usize, g: &mut [u8]) {
+    const LANES: usize = 64;
+    let row = 3 * w;
+    let ow = w / 2;
+    let n = row - 3;
+    for oy in 0..buf.len() / (2 * row) {
+        {
+            let (top, bot) = buf[2 * oy * row..(2 * oy + 2) * row].split_at(row);
+            let (t0, t3, b0, b3) = (&top[..n], &top[3..], &bot[..n], &bot[3..]);
+            let mut chunks = g[..n].chunks_exact_mut(LANES);
+            let mut i = 0;
+            for gc in &mut chunks {
+                let (a, b, c, d) = (
+                    &t0[i..i + LANES],
+                    &t3[i..i + LANES],
+                    &b0[i..i + LANES],
+                    &b3[i..i + LANES],
+                );
+                for k in 0..LANES {
+                    gc[k] = mean4(a[k], b[k], c[k], d[k]);
+                }
+                i += LANES;
+            }
+            let rest = chunks.into_remainder().iter_mut();
+            for ((((g, &a), &b), &c), &d) in rest
+                .zip(&t0[i..])
+                .zip(&t3[i..])
+                .zip(&b0[i..])
+                .zip(&b3[i..])
+            {
+                *g = mean4(a, b, c, d);
+            }
+        }
+        // Gather pixel j = g[6j..6j+3]; inside a block each pixel is copied
+        // as 4 bytes, the 4th overwritten by the next pixel.
+        let out = &mut buf[oy * ow * 3..(oy + 1) * ow * 3];
+        let mut blocks = out.chunks_exact_mut(3 * HALVE_BLOCK);
+        for (o, s) in (&mut blocks).zip(g.chunks_exact(6 * HALVE_BLOCK)) {
+            for j in 0..HALVE_BLOCK - 1 {
+                o[3 * j..3 * j + 4].copy_from_slice(&s[6 * j..6 * j + 4]);
+            }
+            let j = HALVE_BLOCK - 1;
+            o[3 * j..3 * j + 3].copy_from_slice(&s[6 * j..6 * j + 3]);
+        }
+        let done = ow / HALVE_BLOCK * HALVE_BLOCK;
+        let tail = blocks.into_remainder().chunks_exact_mut(3);
+        for (o, s) in tail.zip(g[6 * done..].chunks_exact(6)) {
+            o.copy_from_slice(&s[..3]);
+        }
+    }
+}
+
+/// `(a + b + 1) >> 1` without overflow (what SIMD `pavgb` computes).
+#[inline(always)]
+fn mean2_up(a: u8, b: u8) -> u8 {
+    ((u16::from(a) + u16::from(b) + 1) >> 1) as u8
+}
+
+/// `(a + b + c + d + 2) >> 2` in byte arithmetic: the rounded-up mean of the
+/// rounded-up means `p` of `a, c` and `q` of `b, d` is one too large exactly
+/// when `p + q` is odd and `a + c` or `b + d` was odd (both rounded up, or
+/// one did and `p + q + 1` is even), so that bit is subtracted.
+#[inline(always)]
+fn mean4(a: u8, b: u8, c: u8, d: u8) -> u8 {
+    let p = mean2_up(a, c);
+    let q = mean2_up(b, d);
+    mean2_up(p, q) - (((a ^ c) | (b ^ d)) & (p ^ q) & 1)
 }
 
 fn with_suffix(stem: &Path, suffix: &str) -> PathBuf {
@@ -289,4 +361,106 @@ pub(crate) fn atomic_write(
         let _ = fs::remove_file(&tmp);
     }
     result
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The first implementation (sum the two rows in `u16`, then add the
+    /// neighbouring pixels of the sums), kept as the reference.
+    fn halve_reference(buf: &mut Vec<u8>, w: usize, h: usize) {
+        let (ow, oh) = (w / 2, h / 2);
+        let mut sum = vec![0u16; w * 3];
+        for oy in 0..oh {
+            {
+                let (top, bottom) = buf[2 * oy * w * 3..(2 * oy + 2) * w * 3].split_at(w * 3);
+                for ((s, &t), &b) in sum.iter_mut().zip(top).zip(bottom) {
+                    *s = u16::from(t) + u16::from(b);
+                }
+            }
+            let line = &mut buf[oy * ow * 3..(oy + 1) * ow * 3];
+            for (o, p) in line.chunks_exact_mut(3).zip(sum.chunks_exact(6)) {
+                o[0] = ((p[0] + p[3] + 2) >> 2) as u8;
+                o[1] = ((p[1] + p[4] + 2) >> 2) as u8;
+                o[2] = ((p[2] + p[5] + 2) >> 2) as u8;
+            }
+        }
+        buf.truncate(ow * oh * 3);
+    }
+
+    /// xorshift64* bytes (a fixed seed per case).
+    fn noise(len: usize, seed: u64) -> Vec<u8> {
+        let mut x = seed.wrapping_mul(0x9E37_79B9_7F4A_7C15) | 1;
+        (0..len)
+            .map(|_| {
+                x ^= x >> 12;
+                x ^= x << 25;
+                x ^= x >> 27;
+                (x.wrapping_mul(0x2545_F491_4F6C_DD1D) >> 56) as u8
+            })
+            .collect()
+    }
+
+    #[test]
+    fn mean4_is_the_rounded_box_mean() {
+        // every (a, c) against a spread of (b, d), and the extremes
+        let probe: Vec<u8> = (0..=255u8).step_by(7).chain([1, 2, 254, 255]).collect();
+        for a in 0..=255u8 {
+            for c in 0..=255u8 {
+                for &b in &probe {
+                    for &d in &probe {
+                        let want = ((u16::from(a) + u16::from(b) + u16::from(c) + u16::from(d) + 2)
+                            >> 2) as u8;
+                        assert_eq!(mean4(a, b, c, d), want, "{a} {b} {c} {d}");
+                    }
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn halving_matches_the_reference_on_random_bitmaps() {
+        let sizes = [
+            (0, 0),
+            (1, 1),
+            (1, 5),
+            (5, 1),
+            (2, 2),
+            (3, 3),
+            (4, 2),
+            (7, 9),
+            (31, 2),
+            (32, 4),
+            (33, 7),
+            (34, 6),
+            (63, 5),
+            (64, 64),
+            (65, 3),
+            (97, 11),
+            (200, 150),
+            (321, 17),
+            (640, 2),
+        ];
+        for (case, &(w, h)) in sizes.iter().enumerate() {
+            let img = noise(w * h * 3, case as u64 + 1);
+            let mut want = img.clone();
+            halve_reference(&mut want, w, h);
+            let mut got = img.clone();
+            halve_in_place(&mut got, w, h);
+            assert_eq!(got, want, "{w} x {h}");
+        }
+        // flat and saturated images, where rounding ties are everywhere
+        for fill in [0u8, 1, 2, 3, 127, 128, 254, 255] {
+            let (w, h) = (130, 6);
+            let mut img = vec![fill; w * h * 3];
+            for (k, v) in img.iter_mut().enumerate().filter(|(k, _)| k % 5 == 0) {
+                *v = fill ^ (k as u8 & 3);
+            }
+            let mut want = img.clone();
+            halve_reference(&mut want, w, h);
+            halve_in_place(&mut img, w, h);
+            assert_eq!(img, want, "fill {fill}");
+        }
+    }
 }
