@@ -171,6 +171,13 @@ const HALVE_BLOCK: usize = 16;
 /// pixels, `g` is scratch of at least `3 w + 6 HALVE_BLOCK` bytes.
 #[multiversion(targets("x86_64+avx2"))]
 fn halve_rows(buf: &mut [u8], w: usize, g: &mut [u8]) {
+    halve_rows_body(buf, w, g);
+}
+
+/// [`halve_rows`]' body, compiled into each of its clones (and called as is,
+/// for the baseline CPU, by the tests).
+#[inline(always)]
+fn halve_rows_body(buf: &mut [u8], w: usize, g: &mut [u8]) {
     const LANES: usize = 64;
     let row = 3 * w;
     let ow = w / 2;
@@ -449,6 +456,14 @@ mod tests {
             let mut got = img.clone();
             halve_in_place(&mut got, w, h);
             assert_eq!(got, want, "{w} x {h}");
+            // the baseline body too (the dispatcher may pick the AVX2 clone)
+            let mut got = img.clone();
+            let mut g = vec![0u8; 3 * w + 6 * HALVE_BLOCK];
+            if w >= 2 {
+                halve_rows_body(&mut got[..h / 2 * 6 * w], w, &mut g);
+            }
+            got.truncate(w / 2 * (h / 2) * 3);
+            assert_eq!(got, want, "baseline {w} x {h}");
         }
         // flat and saturated images, where rounding ties are everywhere
         for fill in [0u8, 1, 2, 3, 127, 128, 254, 255] {
