@@ -1082,7 +1082,16 @@ mod tests {
 
     #[test]
     fn background_is_the_gradient_when_new_and_after_reset() {
-        for (w, h) in [(0, 0), (1, 1), (1, 7), (7, 1), (2, 3), (5, 300), (333, 64), (2400, 40)] {
+        for (w, h) in [
+            (0, 0),
+            (1, 1),
+            (1, 7),
+            (7, 1),
+            (2, 3),
+            (5, 300),
+            (333, 64),
+            (2400, 40),
+        ] {
             let mut t = Target::new(w as u32, h as u32);
             assert_eq!(t.color, background_reference(w, h), "new {w} x {h}");
             t.color.iter_mut().step_by(7).for_each(|v| *v = 0);

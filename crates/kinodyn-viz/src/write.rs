@@ -201,11 +201,8 @@ fn halve_rows_body(buf: &mut [u8], w: usize, g: &mut [u8]) {
                 i += LANES;
             }
             let rest = chunks.into_remainder().iter_mut();
-            for ((((g, &a), &b), &c), &d) in rest
-                .zip(&t0[i..])
-                .zip(&t3[i..])
-                .zip(&b0[i..])
-                .zip(&b3[i..])
+            for ((((g, &a), &b), &c), &d) in
+                rest.zip(&t0[i..]).zip(&t3[i..]).zip(&b0[i..]).zip(&b3[i..])
             {
                 *g = mean4(a, b, c, d);
             }
