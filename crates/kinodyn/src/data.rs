@@ -53,6 +53,8 @@ pub struct Data {
     // composite inertias, force columns, parent-to-body steps, articulated inertias.
     pub(crate) crba_ic: Vec<CompactInertia>,
     pub(crate) crba_f: Vec<Pair>,
+    /// CRBA's joint turns `(sin, cos)` (revolute joints), formed before its pass.
+    pub(crate) crba_sc: Vec<(f64, f64)>,
     pub(crate) aba_step: Vec<Step>,
     pub(crate) aba_ia: Vec<ArticulatedInertia>,
     /// Every joint's parent is the joint before it (no branches).
@@ -135,6 +137,7 @@ impl Data {
             n: vec![Vec3::zeros(); n],
             crba_ic: vec![CompactInertia::default(); n],
             crba_f: vec![[Vec3::zeros(); 2]; n],
+            crba_sc: vec![(0.0, 1.0); n],
             aba_step: vec![Step::default(); n],
             aba_ia: vec![ArticulatedInertia::default(); n],
             chain: (0..n).all(|i| model.joints()[i].parent == i.checked_sub(1)),

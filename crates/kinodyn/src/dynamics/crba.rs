@@ -100,10 +100,14 @@ impl Subspace for AnyAxis {
 }
 
 /// Joint `k`'s D-H-shaped step at `q` (its [`Shape`] says it has one): the
-/// turn `Rz(theta)` when `TURN`, else the travel `theta` along the body z,
-/// after the twist `Rx(alpha)`.
+/// turn `Rz(theta)` of sine and cosine `(s, c)` when `TURN`, else the travel
+/// `theta` along the body z, after the twist `Rx(alpha)`.
 #[inline(always)]
-fn zx_step<const TWIST: u8, const TURN: bool>(k: &KinJoint, q: f64) -> ZxStep<TWIST, TURN> {
+fn zx_step<const TWIST: u8, const TURN: bool>(
+    k: &KinJoint,
+    q: f64,
+    (s, c): (f64, f64),
+) -> ZxStep<TWIST, TURN> {
     use crate::model::kin::FixedRotation;
     let (ca, sa) = match k.t_pj.kind {
         FixedRotation::X { c, s } => (c, s),
@@ -112,7 +116,6 @@ fn zx_step<const TWIST: u8, const TURN: bool>(k: &KinJoint, q: f64) -> ZxStep<TW
     let theta = k.sign * q + k.offset;
     let t = &k.t_pj.t.translation;
     if TURN {
-        let (s, c) = sin_cos(theta);
         ZxStep {
             c,
             s,
@@ -174,6 +177,15 @@ fn crba_kernel(model: &Model, data: &mut Data, q: &[f64]) {
         data.mass_matrix.fill(0.0);
         composite.fill(CompactInertia::default());
     }
+    // every revolute joint's turn first: independent of each other, off the
+    // path the composite inertia takes from the tip to the base
+    let sc = &mut data.crba_sc[..n];
+    for ((k, q), sc) in kin.iter().zip(q).zip(sc.iter_mut()) {
+        if k.revolute {
+            *sc = sin_cos(k.sign * q + k.offset);
+        }
+    }
+    let sc = &*sc;
     let mut carry = CompactInertia::default();
     let m = data.mass_matrix.as_mut_slice();
     for i in (0..n).rev() {
@@ -201,17 +213,25 @@ fn crba_kernel(model: &Model, data: &mut Data, q: &[f64]) {
             // the parent is the chain's root: its row and diagonal are read
             // off here, and nothing moves on
             let _ = match kp.shape {
-                Shape::RevoluteZ(_) => {
-                    with_step(k, q[i], Lift::<Root<RevoluteZ>>(body, kp, PhantomData))
+                Shape::RevoluteZ(_) => with_step(
+                    k,
+                    q[i],
+                    sc[i],
+                    Lift::<Root<RevoluteZ>>(body, kp, PhantomData),
+                ),
+                Shape::PrismaticZ(_) => with_step(
+                    k,
+                    q[i],
+                    sc[i],
+                    Lift::<Root<PrismaticZ>>(body, kp, PhantomData),
+                ),
+                Shape::General => {
+                    with_step(k, q[i], sc[i], Lift::<Root<AnyAxis>>(body, kp, PhantomData))
                 }
-                Shape::PrismaticZ(_) => {
-                    with_step(k, q[i], Lift::<Root<PrismaticZ>>(body, kp, PhantomData))
-                }
-                Shape::General => with_step(k, q[i], Lift::<Root<AnyAxis>>(body, kp, PhantomData)),
             };
             continue;
         }
-        let moved = with_step(k, q[i], Lift::<Moves>(body, kp, PhantomData));
+        let moved = with_step(k, q[i], sc[i], Lift::<Moves>(body, kp, PhantomData));
         if chain {
             carry = moved;
         } else {
@@ -228,20 +248,22 @@ trait Visit {
 
 /// `v` with joint `k`'s subspace and its step at `q`, by the joint's shape.
 #[inline(always)]
-fn with_step<V: Visit>(k: &KinJoint, q: f64, v: V) -> CompactInertia {
+fn with_step<V: Visit>(k: &KinJoint, q: f64, sc: (f64, f64), v: V) -> CompactInertia {
     match k.shape {
-        Shape::RevoluteZ(TWIST_NONE) => v.visit::<RevoluteZ, _>(&zx_step::<TWIST_NONE, true>(k, q)),
-        Shape::RevoluteZ(TWIST_QUARTER) => {
-            v.visit::<RevoluteZ, _>(&zx_step::<TWIST_QUARTER, true>(k, q))
+        Shape::RevoluteZ(TWIST_NONE) => {
+            v.visit::<RevoluteZ, _>(&zx_step::<TWIST_NONE, true>(k, q, sc))
         }
-        Shape::RevoluteZ(_) => v.visit::<RevoluteZ, _>(&zx_step::<TWIST_ANY, true>(k, q)),
+        Shape::RevoluteZ(TWIST_QUARTER) => {
+            v.visit::<RevoluteZ, _>(&zx_step::<TWIST_QUARTER, true>(k, q, sc))
+        }
+        Shape::RevoluteZ(_) => v.visit::<RevoluteZ, _>(&zx_step::<TWIST_ANY, true>(k, q, sc)),
         Shape::PrismaticZ(TWIST_NONE) => {
-            v.visit::<PrismaticZ, _>(&zx_step::<TWIST_NONE, false>(k, q))
+            v.visit::<PrismaticZ, _>(&zx_step::<TWIST_NONE, false>(k, q, sc))
         }
         Shape::PrismaticZ(TWIST_QUARTER) => {
-            v.visit::<PrismaticZ, _>(&zx_step::<TWIST_QUARTER, false>(k, q))
+            v.visit::<PrismaticZ, _>(&zx_step::<TWIST_QUARTER, false>(k, q, sc))
         }
-        Shape::PrismaticZ(_) => v.visit::<PrismaticZ, _>(&zx_step::<TWIST_ANY, false>(k, q)),
+        Shape::PrismaticZ(_) => v.visit::<PrismaticZ, _>(&zx_step::<TWIST_ANY, false>(k, q, sc)),
         Shape::General => v.visit::<AnyAxis, _>(&Step::of_joint(k, q)),
     }
 }
