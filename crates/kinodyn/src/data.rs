@@ -1,6 +1,7 @@
 //! `Data`: every per-state result and scratch buffer of the algorithms,
 //! allocated once by [`Data::new`] for one model.
 
+use crate::dynamics::lagrange::JointRates;
 use crate::math::{DMat, DVec, Mat3, Vec3};
 use crate::model::Model;
 use crate::spatial::Se3;
@@ -79,32 +80,11 @@ pub struct Data {
     pub(crate) lag_dm: Vec<DMat>,
     /// `ancestor[k * n + j]`: joint k is a strict ancestor of joint j.
     pub(crate) ancestor: Vec<bool>,
-    // --- branch `study`: scratch of the O(n^2) Euler-Lagrange inverse dynamics
-    // (`lagrange::inverse_dynamics`), world axes ---
-    /// `w_j = s_j z_j` of a revolute joint j, 0 for a prismatic one.
-    pub(crate) lag_omega: Vec<Vec3>,
-    /// `u_j` with `J_v,j(c) = w_j x c + u_j` at any point c moved by joint j.
-    pub(crate) lag_u: Vec<Vec3>,
-    /// `W_j = sum_{k <= j} qd_k w_k`: angular velocity of body j.
-    pub(crate) lag_wsum: Vec<Vec3>,
-    /// `U_j = sum_{k <= j} qd_k u_k`: the point velocity of body j is `W_j x c + U_j`.
-    pub(crate) lag_usum: Vec<Vec3>,
-    /// `sum_{k <= j} (qdd_k w_k + qd_k dw_k/dt)`: angular acceleration of body j.
-    pub(crate) lag_alpha: Vec<Vec3>,
-    /// `W_p(j)`, `U_p(j)` of joint j's parent (0 at a root).
-    pub(crate) lag_wparent: Vec<Vec3>,
-    pub(crate) lag_uparent: Vec<Vec3>,
-    /// `d(J_w col_j)/dt = W_p(j) x w_j`.
-    pub(crate) lag_wdot: Vec<Vec3>,
-    /// `w_j x W_j`.
-    pub(crate) lag_wxw: Vec<Vec3>,
-    /// Of the link being summed, per supporting joint j: `J_v,i col_j`,
-    /// the velocity `W_p(j) x c_i + U_p(j)` of `c_i` carried by j's parent,
-    /// and `d(J_v,i col_j)/dt`.
-    pub(crate) lag_jvcol: Vec<Vec3>,
-    pub(crate) lag_vparent: Vec<Vec3>,
-    pub(crate) lag_jvdot: Vec<Vec3>,
-    // --- end of branch `study` ---
+    // --- branch `lagrange`: scratch of the O(n^2) Euler-Lagrange inverse
+    // dynamics (`lagrange::inverse_dynamics`), world axes ---
+    /// Per joint: `w_j`, `u_j` and the prefix sums along the chain.
+    pub(crate) lag_rates: Vec<JointRates>,
+    // --- end of branch `lagrange` ---
 }
 
 impl Data {
@@ -157,19 +137,8 @@ impl Data {
             support: (0..n).map(|i| model.support(i)).collect(),
             lag_dm: vec![DMat::zeros(n, n); n],
             ancestor: ancestors(model),
-            // branch `study`
-            lag_omega: vec![Vec3::zeros(); n],
-            lag_u: vec![Vec3::zeros(); n],
-            lag_wsum: vec![Vec3::zeros(); n],
-            lag_usum: vec![Vec3::zeros(); n],
-            lag_alpha: vec![Vec3::zeros(); n],
-            lag_wparent: vec![Vec3::zeros(); n],
-            lag_uparent: vec![Vec3::zeros(); n],
-            lag_wdot: vec![Vec3::zeros(); n],
-            lag_wxw: vec![Vec3::zeros(); n],
-            lag_jvcol: vec![Vec3::zeros(); n],
-            lag_vparent: vec![Vec3::zeros(); n],
-            lag_jvdot: vec![Vec3::zeros(); n],
+            // branch `lagrange`
+            lag_rates: vec![JointRates::default(); n],
         }
     }
 }

@@ -23,7 +23,7 @@
 
 use crate::data::Data;
 use crate::kinematics::fk;
-use crate::math::{DMat, DVec, Vec3, skew};
+use crate::math::{DMat, DVec, Mat3, Vec3, skew};
 use crate::model::{JointKind, Model};
 
 /// `w_k = s_k z_k` of a revolute joint k (world), 0 for a prismatic one. Needs `fk`.
@@ -221,11 +221,93 @@ fn gravity_from_jacobians(model: &Model, data: &mut Data) {
     }
 }
 
+/// Velocity-level terms of one joint j for [`inverse_dynamics`] (world axes):
+/// `w_j`, `u_j` (`J_v col_j = w_j x c + u_j` at a point c moved by j), the
+/// prefix sums along the chain `W_j`, `U_j`, `Alpha_j`, `B_j`, those of j's
+/// parent, `d(J_w col_j)/dt = W_p(j) x w_j` and `w_j x W_j`
+/// (Spong, Hutchinson & Vidyasagar 2e sec. 6.3; see [`inverse_dynamics`]).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) struct JointRates {
+    revolute: bool,
+    w: Vec3,
+    u: Vec3,
+    wsum: Vec3,
+    usum: Vec3,
+    alpha: Vec3,
+    bsum: Vec3,
+    wparent: Vec3,
+    uparent: Vec3,
+    wdot: Vec3,
+    wxw: Vec3,
+}
+
+impl Default for JointRates {
+    fn default() -> Self {
+        let z = Vec3::zeros();
+        JointRates {
+            revolute: true,
+            w: z,
+            u: z,
+            wsum: z,
+            usum: z,
+            alpha: z,
+            bsum: z,
+            wparent: z,
+            uparent: z,
+            wdot: z,
+            wxw: z,
+        }
+    }
+}
+
+/// What link i contributes to every joint supporting it: its centre of mass
+/// `c_i`, `m_i a_i`, `m_i v_i`, `m_i g`, `h_i = I_i w_i` and
+/// `e_i = I_i alpha_i + w_i x I_i w_i` (world axes).
+struct LinkTerms {
+    c: Vec3,
+    v: Vec3,
+    ma: Vec3,
+    mv: Vec3,
+    mg: Vec3,
+    h: Vec3,
+    e: Vec3,
+}
+
+/// Link i's share of `tau_j` for a joint j supporting it:
+/// `(M qdd + Mdot qd)_j - dT/dq_j + dV/dq_j` (the terms of [`inverse_dynamics`]).
+#[inline(always)]
+fn pair_share(j: &JointRates, qd_j: f64, l: &LinkTerms) -> f64 {
+    if j.revolute {
+        // J_v,i col_j, the velocity of c_i relative to the parent body's
+        // motion, and d(J_v,i col_j)/dt
+        let jv = j.w.cross(&l.c) + j.u;
+        let rel = l.v - (j.wparent.cross(&l.c) + j.uparent);
+        let jvdot = j.wparent.cross(&jv) + j.w.cross(&rel);
+        // (M qdd + Mdot qd)_j
+        let m_terms = jv.dot(&l.ma) + jvdot.dot(&l.mv) + j.w.dot(&l.e) + j.wdot.dot(&l.h);
+        // dT/dq_j; W_j x c_i + U_j = (the parent's) + qd_j J_v,i col_j
+        let dv = j.w.cross(&(rel - jv * qd_j)) + j.wsum.cross(&jv);
+        let dt_dq = l.mv.dot(&dv) - l.h.dot(&j.wxw);
+        // dV/dq_j
+        let dv_dq = -l.mg.dot(&jv);
+        m_terms - dt_dq + dv_dq
+    } else {
+        // w_j = 0: J_v,i col_j = u_j, d(J_v,i col_j)/dt = W_p(j) x u_j,
+        // dv_i/dq_j = W_j x u_j, and no rotational terms
+        let jv = j.u;
+        let m_terms = jv.dot(&l.ma) + j.wparent.cross(&jv).dot(&l.mv);
+        let dt_dq = l.mv.dot(&j.wsum.cross(&jv));
+        let dv_dq = -l.mg.dot(&jv);
+        m_terms - dt_dq + dv_dq
+    }
+}
+
 /// Inverse dynamics the Euler–Lagrange way in O(n^2), without C(q, qd):
 /// `tau = M qdd + Mdot qd - dT/dq + dV/dq + friction(qd)`, Lagrange's
 /// equations `d/dt(dT/dqd) - dT/dq + dV/dq = tau` with `dT/dqd = M qd`
 /// (Spong, Hutchinson & Vidyasagar 2e sec. 6.3, eq 6.45; Siciliano et al.
-/// sec. 7.1). Returns `data.tau_lagrange` (and leaves `fk`'s frames in `data`).
+/// sec. 7.1). Returns `data.tau_lagrange`, and leaves `fk`'s body and link
+/// frames and joint axes in `data` (not the tool frame).
 ///
 /// With `T = 1/2 sum_i m_i |v_i|^2 + w_i . I_i w_i`, `v_i = J_v,i qd` the
 /// velocity of link i's centre of mass `c_i`, `w_i = J_w,i qd` its angular
@@ -244,13 +326,19 @@ fn gravity_from_jacobians(model: &Model, data: &mut Data) {
 /// - `M qdd + Mdot qd = sum_i m_i (J_v^T a_i + Jdot_v^T v_i) + J_w^T (I_i alpha_i +
 ///   w_i x I_i w_i) + Jdot_w^T I_i w_i`, with `a_i = J_v qdd + Jdot_v qd`,
 ///   `alpha_i = J_w qdd + Jdot_w qd` and `dI_i/dt w_i = w_i x I_i w_i`;
+///   summed over the columns (Jacobi's identity on the cross products),
+///   `alpha_i = Alpha_i` and `a_i = Alpha_i x c_i + B_i + W_i x v_i` with the
+///   prefix sums `Alpha_j = sum_{k <= j} qdd_k w_k + qd_k W_p(k) x w_k` and
+///   `B_j = sum_{k <= j} qdd_k u_k + qd_k (W_p(k) x u_k - w_k x U_p(k))`;
 /// - `dT/dq_j = sum_i m_i v_i . dv_i/dq_j + I_i w_i . dw_i/dq_j + 1/2 w_i . dI_i/dq_j w_i`
 ///   with `dv_i/dq_j = w_j x (v_i - W_j x c_i - U_j) + W_j x J_v,i col_j`,
 ///   `dw_i/dq_j = w_j x (W_i - W_j)` and `1/2 w . dI/dq_j w = -w_j . (w x I w)`
 ///   (the same column derivatives as [`mass_matrix_partials`], contracted with qd);
 /// - `dV/dq_j = -sum_i m_i g . J_v,i col_j`.
 ///
-/// Each (link, supporting joint) pair costs O(1). No allocation after `Data::new`.
+/// One pass over the joints, parents first: the joint's frames (as `fk`),
+/// its prefix sums, then its link's terms for every joint supporting it,
+/// each (link, supporting joint) pair O(1). No allocation after `Data::new`.
 ///
 /// # Panics
 /// If a slice is not of length `model.dof()`.
@@ -262,6 +350,7 @@ pub fn inverse_dynamics<'a>(
     qdd: &[f64],
 ) -> &'a DVec {
     let n = model.dof();
+    assert_eq!(q.len(), n, "lagrange::inverse_dynamics: q has the wrong length");
     assert_eq!(
         qd.len(),
         n,
@@ -272,71 +361,99 @@ pub fn inverse_dynamics<'a>(
         n,
         "lagrange::inverse_dynamics: qdd has the wrong length"
     );
-    fk::fk(model, data, q);
-    // per joint (parents first): w_j, u_j, the prefix sums W_j, U_j, alpha_j
-    // and d(J_w col_j)/dt, none of which depends on the link
-    for (j, joint) in model.joints().iter().enumerate() {
-        let z = data.axis_world[j] * joint.sign();
-        let (w, u) = match joint.kind {
-            JointKind::Revolute => (z, -z.cross(&data.t_world_body[j].translation)),
-            JointKind::Prismatic => (Vec3::zeros(), z),
-        };
-        let (wp, up, alp) = match joint.parent {
-            Some(p) => (data.lag_wsum[p], data.lag_usum[p], data.lag_alpha[p]),
-            None => (Vec3::zeros(), Vec3::zeros(), Vec3::zeros()),
-        };
-        let wsum = wp + w * qd[j];
-        let wdot = wp.cross(&w);
-        data.lag_omega[j] = w;
-        data.lag_u[j] = u;
-        data.lag_wparent[j] = wp;
-        data.lag_uparent[j] = up;
-        data.lag_wsum[j] = wsum;
-        data.lag_usum[j] = up + u * qd[j];
-        data.lag_wdot[j] = wdot;
-        data.lag_wxw[j] = w.cross(&wsum);
-        // alpha = J_w qdd + Jdot_w qd
-        data.lag_alpha[j] = alp + w * qdd[j] + wdot * qd[j];
-        // friction, and the armature's share of M qdd
-        data.tau_lagrange[j] = joint.drive.friction(qd[j]) + joint.drive.armature() * qdd[j];
-    }
     let g = model.gravity();
+    let chain = data.chain;
+    let kin = &model.kin[..n];
+    let inertials = &model.link_inertials[..n];
+    let bodies = &mut data.t_world_body[..n];
+    let links = &mut data.t_world_link[..n];
+    let axes = &mut data.axis_world[..n];
+    let rates = &mut data.lag_rates[..n];
+    let tau = &mut data.tau_lagrange.as_mut_slice()[..n];
     for i in 0..n {
-        let b = model.link_inertial(i);
-        let t = &data.t_world_link[i];
-        let c = t.transform_point(&b.com);
-        let mass = b.mass;
-        let v = data.lag_wsum[i].cross(&c) + data.lag_usum[i];
-        // a_i = J_v qdd + Jdot_v qd, the acceleration of c_i
-        let mut a = Vec3::zeros();
-        for &j in &data.support[i] {
-            let (w, wp) = (data.lag_omega[j], data.lag_wparent[j]);
-            let jv = w.cross(&c) + data.lag_u[j];
-            let vp = wp.cross(&c) + data.lag_uparent[j];
-            let jvdot = wp.cross(&jv) + w.cross(&(v - vp));
-            a += jv * qdd[j] + jvdot * qd[j];
-            data.lag_jvcol[j] = jv;
-            data.lag_vparent[j] = vp;
-            data.lag_jvdot[j] = jvdot;
+        let k = &kin[i];
+        let (qi, qdi, qddi) = (q[i], qd[i], qdd[i]);
+        // forward kinematics of body i and link i (`fk`'s step)
+        let t_world_joint = match k.parent {
+            Some(p) => k.t_pj.after(&bodies[p]),
+            None => k.t_pj.t,
+        };
+        let body = k.moved(&t_world_joint, qi);
+        let axis = k.axis.rotated(&t_world_joint.rotation) * k.axis_sign;
+        let link = match &k.t_jl {
+            Some(t) => t.after(&body),
+            None => body,
+        };
+        bodies[i] = body;
+        links[i] = link;
+        axes[i] = axis;
+        // joint i: w_i, u_i and the prefix sums, none of which depends on the link
+        let z = axis * k.user_sign;
+        let (w, u) = if k.revolute {
+            (z, -z.cross(&body.translation))
+        } else {
+            (Vec3::zeros(), z)
+        };
+        let (wp, up, alp, bp) = match k.parent {
+            Some(p) => {
+                let r = &rates[p];
+                (r.wsum, r.usum, r.alpha, r.bsum)
+            }
+            None => (Vec3::zeros(), Vec3::zeros(), Vec3::zeros(), Vec3::zeros()),
+        };
+        let wsum = wp + w * qdi;
+        let usum = up + u * qdi;
+        let wdot = wp.cross(&w);
+        // Alpha = J_w qdd + Jdot_w qd; B: a_i = Alpha_i x c_i + B_i + W_i x v_i
+        let alpha = alp + w * qddi + wdot * qdi;
+        let bsum = bp + u * qddi + (wp.cross(&u) - w.cross(&up)) * qdi;
+        rates[i] = JointRates {
+            revolute: k.revolute,
+            w,
+            u,
+            wsum,
+            usum,
+            alpha,
+            bsum,
+            wparent: wp,
+            uparent: up,
+            wdot,
+            wxw: w.cross(&wsum),
+        };
+        // friction, and the armature's share of M qdd
+        tau[i] = k.friction(qdi) + k.armature * qddi;
+        // link i
+        let b = &inertials[i];
+        if b.mass == 0.0 && b.inertia == Mat3::zeros() {
+            continue;
         }
+        let c = link.transform_point(&b.com);
+        let v = wsum.cross(&c) + usum;
+        let a = alpha.cross(&c) + bsum + wsum.cross(&v);
         // I_i x = R_i I_c,i R_i^T x: h = I_i w_i, e = I_i alpha_i + w_i x I_i w_i
-        let rt = t.rotation.transpose();
-        let wb = rt * data.lag_wsum[i];
+        let rot = &link.rotation;
+        let wb = rot.tr_mul(&wsum);
         let hb = b.inertia * wb;
-        let eb = b.inertia * (rt * data.lag_alpha[i]) + wb.cross(&hb);
-        let h = t.rotation * hb;
-        let e = t.rotation * eb;
-        let (ma, mv, mg) = (a * mass, v * mass, g * mass);
-        for &j in &data.support[i] {
-            let (w, jv, jvdot) = (data.lag_omega[j], data.lag_jvcol[j], data.lag_jvdot[j]);
-            // (M qdd + Mdot qd)_j
-            let m_terms = jv.dot(&ma) + jvdot.dot(&mv) + w.dot(&e) + data.lag_wdot[j].dot(&h);
-            // dT/dq_j; W_j x c_i + U_j = (the parent's) + qd_j J_v,i col_j
-            let dv = w.cross(&(v - data.lag_vparent[j] - jv * qd[j])) + data.lag_wsum[j].cross(&jv);
-            let dt_dq = mv.dot(&dv) - h.dot(&data.lag_wxw[j]);
-            // dV/dq_j
-            let dv_dq = -mg.dot(&jv);
-            data.tau_lagrange[j] += m_terms - dt_dq + dv_dq;
+        let eb = b.inertia * rot.tr_mul(&alpha) + wb.cross(&hb);
+        let terms = LinkTerms {
+            c,
+            v,
+            ma: a * b.mass,
+            mv: v * b.mass,
+            mg: g * b.mass,
+            h: rot * hb,
+            e: rot * eb,
+        };
+        if chain {
+            for ((j, t), &qdj) in rates[..=i].iter().zip(&mut tau[..=i]).zip(&qd[..=i]) {
+                *t += pair_share(j, qdj, &terms);
+            }
+        } else {
+            let mut j = Some(i);
+            while let Some(jj) = j {
+                tau[jj] += pair_share(&rates[jj], qd[jj], &terms);
+                j = kin[jj].parent;
+            }
         }
     }
     &data.tau_lagrange
