@@ -23,8 +23,12 @@
 
 use crate::data::Data;
 use crate::kinematics::fk;
-use crate::math::{DMat, DVec, Mat3, Vec3, skew};
+use crate::math::{DMat, DVec, Vec3, skew};
+use crate::kinematics::jacobian::zx_step;
+use crate::model::kin::{KinJoint, Shape};
 use crate::model::{JointKind, Model};
+use crate::spatial::Se3;
+use crate::spatial::elementary::{TWIST_ANY, TWIST_NONE, TWIST_QUARTER};
 
 /// `w_k = s_k z_k` of a revolute joint k (world), 0 for a prismatic one. Needs `fk`.
 fn joint_omega(model: &Model, data: &Data, k: usize) -> Vec3 {
@@ -261,44 +265,73 @@ impl Default for JointRates {
 }
 
 /// What link i contributes to every joint supporting it: its centre of mass
-/// `c_i`, `m_i a_i`, `m_i v_i`, `m_i g`, `h_i = I_i w_i` and
-/// `e_i = I_i alpha_i + w_i x I_i w_i` (world axes).
+/// `c_i`, its velocity `v_i`, `f_i = m_i (a_i - g)`, `m_i v_i`,
+/// `h_i = I_i w_i` and `e_i = I_i alpha_i + w_i x I_i w_i` (world axes).
 struct LinkTerms {
     c: Vec3,
     v: Vec3,
-    ma: Vec3,
+    f: Vec3,
     mv: Vec3,
-    mg: Vec3,
     h: Vec3,
     e: Vec3,
 }
 
 /// Link i's share of `tau_j` for a joint j supporting it:
 /// `(M qdd + Mdot qd)_j - dT/dq_j + dV/dq_j` (the terms of [`inverse_dynamics`]).
+/// The products with `m_i v_i` are triple products `x . (y x m v) = (x x y) . m v`.
 #[inline(always)]
 fn pair_share(j: &JointRates, qd_j: f64, l: &LinkTerms) -> f64 {
     if j.revolute {
-        // J_v,i col_j, the velocity of c_i relative to the parent body's
-        // motion, and d(J_v,i col_j)/dt
+        // J_v,i col_j and the velocity of c_i relative to the motion of j's
+        // parent body, v_i - (W_p(j) x c_i + U_p(j))
         let jv = j.w.cross(&l.c) + j.u;
         let rel = l.v - (j.wparent.cross(&l.c) + j.uparent);
-        let jvdot = j.wparent.cross(&jv) + j.w.cross(&rel);
-        // (M qdd + Mdot qd)_j
-        let m_terms = jv.dot(&l.ma) + jvdot.dot(&l.mv) + j.w.dot(&l.e) + j.wdot.dot(&l.h);
-        // dT/dq_j; W_j x c_i + U_j = (the parent's) + qd_j J_v,i col_j
-        let dv = j.w.cross(&(rel - jv * qd_j)) + j.wsum.cross(&jv);
-        let dt_dq = l.mv.dot(&dv) - l.h.dot(&j.wxw);
-        // dV/dq_j
-        let dv_dq = -l.mg.dot(&jv);
-        m_terms - dt_dq + dv_dq
+        let jv_mv = jv.cross(&l.mv);
+        // (w_j x rel) . m v, in both d(J_v,i col_j)/dt . m v and dv_i/dq_j . m v
+        let w_rel_mv = j.w.dot(&rel.cross(&l.mv));
+        // (M qdd + Mdot qd)_j + dV/dq_j: J_v col_j . m (a - g) + d(J_v col_j)/dt . m v
+        // + J_w col_j . e + d(J_w col_j)/dt . h, d(J_v col_j)/dt = W_p x J_v col_j + w_j x rel
+        let m_terms =
+            jv.dot(&l.f) + (j.wparent.dot(&jv_mv) + w_rel_mv) + j.w.dot(&l.e) + j.wdot.dot(&l.h);
+        // dT/dq_j = m v . dv/dq_j + h . dw/dq_j + 1/2 w . dI/dq_j w, with
+        // dv/dq_j = w_j x (rel - qd_j J_v col_j) + W_j x J_v col_j
+        let dt_dq = (w_rel_mv - qd_j * j.w.dot(&jv_mv) + j.wsum.dot(&jv_mv)) - l.h.dot(&j.wxw);
+        m_terms - dt_dq
     } else {
         // w_j = 0: J_v,i col_j = u_j, d(J_v,i col_j)/dt = W_p(j) x u_j,
         // dv_i/dq_j = W_j x u_j, and no rotational terms
-        let jv = j.u;
-        let m_terms = jv.dot(&l.ma) + j.wparent.cross(&jv).dot(&l.mv);
-        let dt_dq = l.mv.dot(&j.wsum.cross(&jv));
-        let dv_dq = -l.mg.dot(&jv);
-        m_terms - dt_dq + dv_dq
+        let u_mv = j.u.cross(&l.mv);
+        let m_terms = j.u.dot(&l.f) + j.wparent.dot(&u_mv);
+        let dt_dq = j.wsum.dot(&u_mv);
+        m_terms - dt_dq
+    }
+}
+
+/// Body i's kernel frame in the world and its joint's `s z` (`fk`'s step:
+/// the D-H shapes by `jacobian::zx_step`, any other joint by its placement and motion).
+#[inline(always)]
+fn body_step(k: &KinJoint, bodies: &[Se3], q: f64) -> (Se3, Vec3) {
+    match (k.parent, k.shape) {
+        (Some(p), Shape::RevoluteZ(TWIST_NONE)) => zx_step::<TWIST_NONE, true>(k, &bodies[p], q),
+        (Some(p), Shape::RevoluteZ(TWIST_QUARTER)) => {
+            zx_step::<TWIST_QUARTER, true>(k, &bodies[p], q)
+        }
+        (Some(p), Shape::RevoluteZ(_)) => zx_step::<TWIST_ANY, true>(k, &bodies[p], q),
+        (Some(p), Shape::PrismaticZ(TWIST_NONE)) => {
+            zx_step::<TWIST_NONE, false>(k, &bodies[p], q)
+        }
+        (Some(p), Shape::PrismaticZ(TWIST_QUARTER)) => {
+            zx_step::<TWIST_QUARTER, false>(k, &bodies[p], q)
+        }
+        (Some(p), Shape::PrismaticZ(_)) => zx_step::<TWIST_ANY, false>(k, &bodies[p], q),
+        (parent, _) => {
+            let t_world_joint = match parent {
+                Some(p) => k.t_pj.after(&bodies[p]),
+                None => k.t_pj.t,
+            };
+            let z = k.axis.rotated(&t_world_joint.rotation) * k.sign;
+            (k.moved(&t_world_joint, q), z)
+        }
     }
 }
 
@@ -306,8 +339,8 @@ fn pair_share(j: &JointRates, qd_j: f64, l: &LinkTerms) -> f64 {
 /// `tau = M qdd + Mdot qd - dT/dq + dV/dq + friction(qd)`, Lagrange's
 /// equations `d/dt(dT/dqd) - dT/dq + dV/dq = tau` with `dT/dqd = M qd`
 /// (Spong, Hutchinson & Vidyasagar 2e sec. 6.3, eq 6.45; Siciliano et al.
-/// sec. 7.1). Returns `data.tau_lagrange`, and leaves `fk`'s body and link
-/// frames and joint axes in `data` (not the tool frame).
+/// sec. 7.1). Returns `data.tau_lagrange`, and leaves `fk`'s body frames
+/// `data.t_world_body` in `data` (not the link, axis or tool results).
 ///
 /// With `T = 1/2 sum_i m_i |v_i|^2 + w_i . I_i w_i`, `v_i = J_v,i qd` the
 /// velocity of link i's centre of mass `c_i`, `w_i = J_w,i qd` its angular
@@ -366,34 +399,20 @@ pub fn inverse_dynamics<'a>(
     let kin = &model.kin[..n];
     let inertials = &model.link_inertials[..n];
     let bodies = &mut data.t_world_body[..n];
-    let links = &mut data.t_world_link[..n];
-    let axes = &mut data.axis_world[..n];
     let rates = &mut data.lag_rates[..n];
     let tau = &mut data.tau_lagrange.as_mut_slice()[..n];
     for i in 0..n {
         let k = &kin[i];
         let (qi, qdi, qddi) = (q[i], qd[i], qdd[i]);
         // forward kinematics of body i and link i (`fk`'s step)
-        let t_world_joint = match k.parent {
-            Some(p) => k.t_pj.after(&bodies[p]),
-            None => k.t_pj.t,
-        };
-        let body = k.moved(&t_world_joint, qi);
-        let axis = k.axis.rotated(&t_world_joint.rotation) * k.axis_sign;
+        let (body, z) = body_step(k, bodies, qi);
         let link = match &k.t_jl {
             Some(t) => t.after(&body),
             None => body,
         };
         bodies[i] = body;
-        links[i] = link;
-        axes[i] = axis;
-        // joint i: w_i, u_i and the prefix sums, none of which depends on the link
-        let z = axis * k.user_sign;
-        let (w, u) = if k.revolute {
-            (z, -z.cross(&body.translation))
-        } else {
-            (Vec3::zeros(), z)
-        };
+        // joint i: w_i, u_i and the prefix sums, none of which depends on the
+        // link; Alpha = J_w qdd + Jdot_w qd, B: a_i = Alpha_i x c_i + B_i + W_i x v_i
         let (wp, up, alp, bp) = match k.parent {
             Some(p) => {
                 let r = &rates[p];
@@ -401,46 +420,57 @@ pub fn inverse_dynamics<'a>(
             }
             None => (Vec3::zeros(), Vec3::zeros(), Vec3::zeros(), Vec3::zeros()),
         };
-        let wsum = wp + w * qdi;
-        let usum = up + u * qdi;
-        let wdot = wp.cross(&w);
-        // Alpha = J_w qdd + Jdot_w qd; B: a_i = Alpha_i x c_i + B_i + W_i x v_i
-        let alpha = alp + w * qddi + wdot * qdi;
-        let bsum = bp + u * qddi + (wp.cross(&u) - w.cross(&up)) * qdi;
-        rates[i] = JointRates {
-            revolute: k.revolute,
-            w,
-            u,
-            wsum,
-            usum,
-            alpha,
-            bsum,
-            wparent: wp,
-            uparent: up,
-            wdot,
-            wxw: w.cross(&wsum),
+        let rate = if k.revolute {
+            let (w, u) = (z, -z.cross(&body.translation));
+            let wsum = wp + w * qdi;
+            let wdot = wp.cross(&w);
+            JointRates {
+                revolute: true,
+                w,
+                u,
+                wsum,
+                usum: up + u * qdi,
+                alpha: alp + w * qddi + wdot * qdi,
+                bsum: bp + u * qddi + (wp.cross(&u) - w.cross(&up)) * qdi,
+                wparent: wp,
+                uparent: up,
+                wdot,
+                wxw: w.cross(&wsum),
+            }
+        } else {
+            // w = 0: no turn, and W, Alpha as the parent's
+            JointRates {
+                revolute: false,
+                w: Vec3::zeros(),
+                u: z,
+                wsum: wp,
+                usum: up + z * qdi,
+                alpha: alp,
+                bsum: bp + z * qddi + wp.cross(&z) * qdi,
+                wparent: wp,
+                uparent: up,
+                wdot: Vec3::zeros(),
+                wxw: Vec3::zeros(),
+            }
         };
+        rates[i] = rate;
         // friction, and the armature's share of M qdd
         tau[i] = k.friction(qdi) + k.armature * qddi;
         // link i
         let b = &inertials[i];
-        if b.mass == 0.0 && b.inertia == Mat3::zeros() {
-            continue;
-        }
         let c = link.transform_point(&b.com);
-        let v = wsum.cross(&c) + usum;
-        let a = alpha.cross(&c) + bsum + wsum.cross(&v);
+        let v = rate.wsum.cross(&c) + rate.usum;
+        let a = rate.alpha.cross(&c) + rate.bsum + rate.wsum.cross(&v);
         // I_i x = R_i I_c,i R_i^T x: h = I_i w_i, e = I_i alpha_i + w_i x I_i w_i
         let rot = &link.rotation;
-        let wb = rot.tr_mul(&wsum);
+        let wb = rot.tr_mul(&rate.wsum);
         let hb = b.inertia * wb;
-        let eb = b.inertia * rot.tr_mul(&alpha) + wb.cross(&hb);
+        let eb = b.inertia * rot.tr_mul(&rate.alpha) + wb.cross(&hb);
         let terms = LinkTerms {
             c,
             v,
-            ma: a * b.mass,
+            f: (a - g) * b.mass,
             mv: v * b.mass,
-            mg: g * b.mass,
             h: rot * hb,
             e: rot * eb,
         };
