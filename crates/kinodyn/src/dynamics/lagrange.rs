@@ -29,6 +29,7 @@ use crate::model::kin::{KinJoint, Shape};
 use crate::model::{JointKind, Model};
 use crate::spatial::Se3;
 use crate::spatial::elementary::{TWIST_ANY, TWIST_NONE, TWIST_QUARTER};
+use multiversion::multiversion;
 
 /// `w_k = s_k z_k` of a revolute joint k (world), 0 for a prismatic one. Needs `fk`.
 fn joint_omega(model: &Model, data: &Data, k: usize) -> Vec3 {
@@ -394,6 +395,14 @@ pub fn inverse_dynamics<'a>(
         n,
         "lagrange::inverse_dynamics: qdd has the wrong length"
     );
+    inverse_dynamics_kernel(model, data, q, qd, qdd);
+    &data.tau_lagrange
+}
+
+/// The pass of [`inverse_dynamics`] (lengths checked), with an AVX2 clone.
+#[multiversion(targets("x86_64+avx2"))]
+fn inverse_dynamics_kernel(model: &Model, data: &mut Data, q: &[f64], qd: &[f64], qdd: &[f64]) {
+    let n = model.dof();
     let g = model.gravity();
     let chain = data.chain;
     let kin = &model.kin[..n];
@@ -486,7 +495,6 @@ pub fn inverse_dynamics<'a>(
             }
         }
     }
-    &data.tau_lagrange
 }
 
 /// Inverse dynamics the Euler–Lagrange way through the Christoffel symbols,
