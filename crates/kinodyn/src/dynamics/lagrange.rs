@@ -410,6 +410,7 @@ fn inverse_dynamics_kernel(model: &Model, data: &mut Data, q: &[f64], qd: &[f64]
     let bodies = &mut data.t_world_body[..n];
     let rates = &mut data.lag_rates[..n];
     let tau = &mut data.tau_lagrange.as_mut_slice()[..n];
+    let (q, qd, qdd) = (&q[..n], &qd[..n], &qdd[..n]);
     for i in 0..n {
         let k = &kin[i];
         let (qi, qdi, qddi) = (q[i], qd[i], qdd[i]);
@@ -429,40 +430,34 @@ fn inverse_dynamics_kernel(model: &Model, data: &mut Data, q: &[f64], qd: &[f64]
             }
             None => (Vec3::zeros(), Vec3::zeros(), Vec3::zeros(), Vec3::zeros()),
         };
-        let rate = if k.revolute {
+        let rate = &mut rates[i];
+        rate.revolute = k.revolute;
+        rate.wparent = wp;
+        rate.uparent = up;
+        if k.revolute {
             let (w, u) = (z, -z.cross(&body.translation));
             let wsum = wp + w * qdi;
             let wdot = wp.cross(&w);
-            JointRates {
-                revolute: true,
-                w,
-                u,
-                wsum,
-                usum: up + u * qdi,
-                alpha: alp + w * qddi + wdot * qdi,
-                bsum: bp + u * qddi + (wp.cross(&u) - w.cross(&up)) * qdi,
-                wparent: wp,
-                uparent: up,
-                wdot,
-                wxw: w.cross(&wsum),
-            }
+            rate.w = w;
+            rate.u = u;
+            rate.wsum = wsum;
+            rate.usum = up + u * qdi;
+            rate.alpha = alp + w * qddi + wdot * qdi;
+            rate.bsum = bp + u * qddi + (wp.cross(&u) - w.cross(&up)) * qdi;
+            rate.wdot = wdot;
+            rate.wxw = w.cross(&wsum);
         } else {
             // w = 0: no turn, and W, Alpha as the parent's
-            JointRates {
-                revolute: false,
-                w: Vec3::zeros(),
-                u: z,
-                wsum: wp,
-                usum: up + z * qdi,
-                alpha: alp,
-                bsum: bp + z * qddi + wp.cross(&z) * qdi,
-                wparent: wp,
-                uparent: up,
-                wdot: Vec3::zeros(),
-                wxw: Vec3::zeros(),
-            }
-        };
-        rates[i] = rate;
+            rate.w = Vec3::zeros();
+            rate.u = z;
+            rate.wsum = wp;
+            rate.usum = up + z * qdi;
+            rate.alpha = alp;
+            rate.bsum = bp + z * qddi + wp.cross(&z) * qdi;
+            rate.wdot = Vec3::zeros();
+            rate.wxw = Vec3::zeros();
+        }
+        let rate = &rates[i];
         // friction, and the armature's share of M qdd
         tau[i] = k.friction(qdi) + k.armature * qddi;
         // link i
