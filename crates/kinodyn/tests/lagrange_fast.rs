@@ -2,7 +2,8 @@
 //! `Mdot qd - dT/dq` from velocity-level quantities) against the O(n^4) route
 //! through the Christoffel symbols (`inverse_dynamics_christoffel`) and
 //! against RNEA, on random D-H robots (both conventions, 1-7 joints,
-//! prismatic joints, friction, armature, payloads) and random trees.
+//! prismatic joints, friction, armature, payloads) and random trees; and
+//! the body frames its own forward-kinematics pass leaves against `fk`.
 
 use crate::support::{
     random_dh_robot, random_drive, random_inertial, random_payload, random_q, random_tree_robot,
@@ -131,71 +132,26 @@ fn fast_lagrange_at_rest_is_m_qdd_plus_g() {
     }
 }
 
-/// TEMPORARY: dumps / compares results across an implementation change.
+/// The pass's own forward kinematics (D-H shaped steps, general placements)
+/// leaves exactly `fk`'s body frames, on D-H robots of both conventions and trees.
 #[test]
-fn tmp_dump_compare() {
-    let path_dump = std::env::var("LAG_DUMP").ok();
-    let path_cmp = std::env::var("LAG_CMP").ok();
-    if path_dump.is_none() && path_cmp.is_none() {
-        return;
-    }
-    let mut r = rng(777);
-    let mut out: Vec<f64> = Vec::new();
-    let mut models: Vec<Model> = Vec::new();
-    for n in 1..=7 {
-        for convention in [DhConvention::Standard, DhConvention::Modified] {
-            for _ in 0..6 {
-                let m = random_dh_robot(&mut r, n, convention);
-                models.push(with_drives(&mut r, m));
-            }
-        }
-        for _ in 0..10 {
-            let m = random_tree_robot(&mut r, n);
-            models.push(with_drives(&mut r, m));
-        }
-    }
-    models.push(scara());
-    for name in ["ur5", "panda", "puma560", "stanford"] {
-        models.push(kinodyn::model::library::builtin(name).unwrap());
-    }
-    for m in &models {
-        let n = m.dof();
-        let mut d = Data::new(m);
-        for s in 0..5 {
-            let q = random_q(&mut r, m);
-            let mut qd = random_vec(&mut r, n, 3.0);
-            let qdd = random_vec(&mut r, n, 5.0);
-            if s == 0 {
-                qd[0] = 0.0;
-            }
-            let t = lagrange::inverse_dynamics(m, &mut d, &q, &qd, &qdd).clone();
-            out.extend(t.iter());
-            out.push(f64::NAN);
-        }
-    }
-    if let Some(p) = path_dump {
-        let s: Vec<String> = out.iter().map(|x| format!("{x:e}")).collect();
-        std::fs::write(p, s.join("\n")).unwrap();
-    }
-    if let Some(p) = path_cmp {
-        let want: Vec<f64> = std::fs::read_to_string(p)
-            .unwrap()
-            .lines()
-            .map(|l| l.parse().unwrap())
-            .collect();
-        assert_eq!(want.len(), out.len());
-        let mut worst = 0.0f64;
-        let mut start = 0;
-        for k in 0..=out.len() {
-            if k == out.len() || out[k].is_nan() {
-                let scale = want[start..k].iter().fold(1.0f64, |a, x| a.max(x.abs()));
-                for j in start..k {
-                    worst = worst.max((out[j] - want[j]).abs() / scale);
-                }
-                start = k + 1;
-            }
-        }
-        println!("worst relative difference {worst:e}");
-        assert!(worst <= 1e-12, "{worst:e}");
+fn fast_lagrange_leaves_the_body_frames_of_fk() {
+    let mut r = rng(6105);
+    for case in 0..60 {
+        let n = 1 + case % 7;
+        let m = match case % 3 {
+            0 => random_dh_robot(&mut r, n, DhConvention::Standard),
+            1 => random_dh_robot(&mut r, n, DhConvention::Modified),
+            _ => random_tree_robot(&mut r, n),
+        };
+        let m = with_drives(&mut r, m);
+        let mut d = Data::new(&m);
+        let mut e = Data::new(&m);
+        let q = random_q(&mut r, &m);
+        let qd = random_vec(&mut r, n, 3.0);
+        let qdd = random_vec(&mut r, n, 5.0);
+        lagrange::inverse_dynamics(&m, &mut d, &q, &qd, &qdd);
+        kinodyn::kinematics::fk(&m, &mut e, &q);
+        assert_eq!(d.t_world_body, e.t_world_body, "case {case}: body frames");
     }
 }
