@@ -23,8 +23,8 @@
 
 use crate::data::Data;
 use crate::kinematics::fk;
-use crate::math::{DMat, DVec, Vec3, skew};
 use crate::kinematics::jacobian::zx_step;
+use crate::math::{DMat, DVec, Vec3, skew};
 use crate::model::kin::{KinJoint, Shape};
 use crate::model::{JointKind, Model};
 use crate::spatial::Se3;
@@ -318,9 +318,7 @@ fn body_step(k: &KinJoint, bodies: &[Se3], q: f64) -> (Se3, Vec3) {
             zx_step::<TWIST_QUARTER, true>(k, &bodies[p], q)
         }
         (Some(p), Shape::RevoluteZ(_)) => zx_step::<TWIST_ANY, true>(k, &bodies[p], q),
-        (Some(p), Shape::PrismaticZ(TWIST_NONE)) => {
-            zx_step::<TWIST_NONE, false>(k, &bodies[p], q)
-        }
+        (Some(p), Shape::PrismaticZ(TWIST_NONE)) => zx_step::<TWIST_NONE, false>(k, &bodies[p], q),
         (Some(p), Shape::PrismaticZ(TWIST_QUARTER)) => {
             zx_step::<TWIST_QUARTER, false>(k, &bodies[p], q)
         }
@@ -384,7 +382,11 @@ pub fn inverse_dynamics<'a>(
     qdd: &[f64],
 ) -> &'a DVec {
     let n = model.dof();
-    assert_eq!(q.len(), n, "lagrange::inverse_dynamics: q has the wrong length");
+    assert_eq!(
+        q.len(),
+        n,
+        "lagrange::inverse_dynamics: q has the wrong length"
+    );
     assert_eq!(
         qd.len(),
         n,

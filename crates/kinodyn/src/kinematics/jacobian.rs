@@ -101,7 +101,11 @@ fn chain_jacobian(
 /// `Rx(alpha)` and a translation, the motion `Rz(theta)` or `theta` along z:
 /// `Fixed::after` and `KinJoint::moved` without their matches.
 #[inline(always)]
-pub(crate) fn zx_step<const TWIST: u8, const TURN: bool>(k: &KinJoint, body: &Se3, q: f64) -> (Se3, Vec3) {
+pub(crate) fn zx_step<const TWIST: u8, const TURN: bool>(
+    k: &KinJoint,
+    body: &Se3,
+    q: f64,
+) -> (Se3, Vec3) {
     let r = &body.rotation;
     let (c0, c1, c2) = (r.column(0), r.column(1), r.column(2));
     let (ca, sa) = match k.t_pj.kind {
