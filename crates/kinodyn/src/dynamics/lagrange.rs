@@ -279,14 +279,13 @@ struct LinkTerms {
 
 /// Link i's share of `tau_j` for a joint j supporting it:
 /// `(M qdd + Mdot qd)_j - dT/dq_j + dV/dq_j` (the terms of [`inverse_dynamics`]).
+/// `rel` is the velocity of `c_i` relative to the motion of j's parent body,
+/// `v_i - (W_p(j) x c_i + U_p(j))`; returns the share and `J_v,i col_j`.
 /// The products with `m_i v_i` are triple products `x . (y x m v) = (x x y) . m v`.
 #[inline(always)]
-fn pair_share(j: &JointRates, qd_j: f64, l: &LinkTerms) -> f64 {
+fn pair_share(j: &JointRates, qd_j: f64, l: &LinkTerms, rel: &Vec3) -> (f64, Vec3) {
     if j.revolute {
-        // J_v,i col_j and the velocity of c_i relative to the motion of j's
-        // parent body, v_i - (W_p(j) x c_i + U_p(j))
         let jv = j.w.cross(&l.c) + j.u;
-        let rel = l.v - (j.wparent.cross(&l.c) + j.uparent);
         let jv_mv = jv.cross(&l.mv);
         // (w_j x rel) . m v, in both d(J_v,i col_j)/dt . m v and dv_i/dq_j . m v
         let w_rel_mv = j.w.dot(&rel.cross(&l.mv));
@@ -297,14 +296,14 @@ fn pair_share(j: &JointRates, qd_j: f64, l: &LinkTerms) -> f64 {
         // dT/dq_j = m v . dv/dq_j + h . dw/dq_j + 1/2 w . dI/dq_j w, with
         // dv/dq_j = w_j x (rel - qd_j J_v col_j) + W_j x J_v col_j
         let dt_dq = (w_rel_mv - qd_j * j.w.dot(&jv_mv) + j.wsum.dot(&jv_mv)) - l.h.dot(&j.wxw);
-        m_terms - dt_dq
+        (m_terms - dt_dq, jv)
     } else {
         // w_j = 0: J_v,i col_j = u_j, d(J_v,i col_j)/dt = W_p(j) x u_j,
         // dv_i/dq_j = W_j x u_j, and no rotational terms
         let u_mv = j.u.cross(&l.mv);
         let m_terms = j.u.dot(&l.f) + j.wparent.dot(&u_mv);
         let dt_dq = j.wsum.dot(&u_mv);
-        m_terms - dt_dq
+        (m_terms - dt_dq, j.u)
     }
 }
 
@@ -370,7 +369,9 @@ fn body_step(k: &KinJoint, bodies: &[Se3], q: f64) -> (Se3, Vec3) {
 ///
 /// One pass over the joints, parents first: the joint's frames (as `fk`),
 /// its prefix sums, then its link's terms for every joint supporting it,
-/// each (link, supporting joint) pair O(1). No allocation after `Data::new`.
+/// each (link, supporting joint) pair O(1); down a chain the parent's point
+/// velocity `W_p(j) x c_i + U_p(j)` is carried from joint to joint (it grows
+/// by `qd_j J_v,i col_j`). No allocation after `Data::new`.
 ///
 /// # Panics
 /// If a slice is not of length `model.dof()`.
@@ -481,13 +482,20 @@ fn inverse_dynamics_kernel(model: &Model, data: &mut Data, q: &[f64], qd: &[f64]
             e: rot * eb,
         };
         if chain {
+            // down the chain, the parent body of the next joint is this
+            // joint's: its point velocity at c_i grows by qd_j J_v,i col_j
+            let mut rel = terms.v;
             for ((j, t), &qdj) in rates[..=i].iter().zip(&mut tau[..=i]).zip(&qd[..=i]) {
-                *t += pair_share(j, qdj, &terms);
+                let (share, jv) = pair_share(j, qdj, &terms, &rel);
+                *t += share;
+                rel -= jv * qdj;
             }
         } else {
             let mut j = Some(i);
             while let Some(jj) = j {
-                tau[jj] += pair_share(&rates[jj], qd[jj], &terms);
+                let r = &rates[jj];
+                let rel = terms.v - (r.wparent.cross(&terms.c) + r.uparent);
+                tau[jj] += pair_share(r, qd[jj], &terms, &rel).0;
                 j = kin[jj].parent;
             }
         }
