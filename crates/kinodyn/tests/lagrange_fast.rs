@@ -2,7 +2,8 @@
 //! `Mdot qd - dT/dq` from velocity-level quantities) against the O(n^4) route
 //! through the Christoffel symbols (`inverse_dynamics_christoffel`) and
 //! against RNEA, on random D-H robots (both conventions, 1-7 joints,
-//! prismatic joints, friction, armature, payloads) and random trees.
+//! prismatic joints, friction, armature, payloads) and random trees; and
+//! the body frames its own forward-kinematics pass leaves against `fk`.
 
 use crate::support::{
     random_dh_robot, random_drive, random_inertial, random_payload, random_q, random_tree_robot,
@@ -128,5 +129,29 @@ fn fast_lagrange_at_rest_is_m_qdd_plus_g() {
             1e-10,
             &format!("case {case}: at rest"),
         );
+    }
+}
+
+/// The pass's own forward kinematics (D-H shaped steps, general placements)
+/// leaves exactly `fk`'s body frames, on D-H robots of both conventions and trees.
+#[test]
+fn fast_lagrange_leaves_the_body_frames_of_fk() {
+    let mut r = rng(6105);
+    for case in 0..60 {
+        let n = 1 + case % 7;
+        let m = match case % 3 {
+            0 => random_dh_robot(&mut r, n, DhConvention::Standard),
+            1 => random_dh_robot(&mut r, n, DhConvention::Modified),
+            _ => random_tree_robot(&mut r, n),
+        };
+        let m = with_drives(&mut r, m);
+        let mut d = Data::new(&m);
+        let mut e = Data::new(&m);
+        let q = random_q(&mut r, &m);
+        let qd = random_vec(&mut r, n, 3.0);
+        let qdd = random_vec(&mut r, n, 5.0);
+        lagrange::inverse_dynamics(&m, &mut d, &q, &qd, &qdd);
+        kinodyn::kinematics::fk(&m, &mut e, &q);
+        assert_eq!(d.t_world_body, e.t_world_body, "case {case}: body frames");
     }
 }

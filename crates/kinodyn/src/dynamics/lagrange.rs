@@ -23,8 +23,13 @@
 
 use crate::data::Data;
 use crate::kinematics::fk;
+use crate::kinematics::jacobian::zx_step;
 use crate::math::{DMat, DVec, Vec3, skew};
+use crate::model::kin::{KinJoint, Shape};
 use crate::model::{JointKind, Model};
+use crate::spatial::Se3;
+use crate::spatial::elementary::{TWIST_ANY, TWIST_NONE, TWIST_QUARTER};
+use multiversion::multiversion;
 
 /// `w_k = s_k z_k` of a revolute joint k (world), 0 for a prismatic one. Needs `fk`.
 fn joint_omega(model: &Model, data: &Data, k: usize) -> Vec3 {
@@ -221,11 +226,119 @@ fn gravity_from_jacobians(model: &Model, data: &mut Data) {
     }
 }
 
+/// Velocity-level terms of one joint j for [`inverse_dynamics`] (world axes):
+/// `w_j`, `u_j` (`J_v col_j = w_j x c + u_j` at a point c moved by j), the
+/// prefix sums along the chain `W_j`, `U_j`, `Alpha_j`, `B_j`, those of j's
+/// parent, `d(J_w col_j)/dt = W_p(j) x w_j` and `w_j x W_j`
+/// (Spong, Hutchinson & Vidyasagar 2e sec. 6.3; see [`inverse_dynamics`]).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) struct JointRates {
+    revolute: bool,
+    w: Vec3,
+    u: Vec3,
+    wsum: Vec3,
+    usum: Vec3,
+    alpha: Vec3,
+    bsum: Vec3,
+    wparent: Vec3,
+    uparent: Vec3,
+    wdot: Vec3,
+    wxw: Vec3,
+}
+
+impl Default for JointRates {
+    fn default() -> Self {
+        let z = Vec3::zeros();
+        JointRates {
+            revolute: true,
+            w: z,
+            u: z,
+            wsum: z,
+            usum: z,
+            alpha: z,
+            bsum: z,
+            wparent: z,
+            uparent: z,
+            wdot: z,
+            wxw: z,
+        }
+    }
+}
+
+/// What link i contributes to every joint supporting it: its centre of mass
+/// `c_i`, its velocity `v_i`, `f_i = m_i (a_i - g)`, `m_i v_i`,
+/// `h_i = I_i w_i` and `e_i = I_i alpha_i + w_i x I_i w_i` (world axes).
+struct LinkTerms {
+    c: Vec3,
+    v: Vec3,
+    f: Vec3,
+    mv: Vec3,
+    h: Vec3,
+    e: Vec3,
+}
+
+/// Link i's share of `tau_j` for a joint j supporting it:
+/// `(M qdd + Mdot qd)_j - dT/dq_j + dV/dq_j` (the terms of [`inverse_dynamics`]).
+/// `rel` is the velocity of `c_i` relative to the motion of j's parent body,
+/// `v_i - (W_p(j) x c_i + U_p(j))`; returns the share and `J_v,i col_j`.
+/// The products with `m_i v_i` are triple products `x . (y x m v) = (x x y) . m v`.
+#[inline(always)]
+fn pair_share(j: &JointRates, qd_j: f64, l: &LinkTerms, rel: &Vec3) -> (f64, Vec3) {
+    if j.revolute {
+        let jv = j.w.cross(&l.c) + j.u;
+        let jv_mv = jv.cross(&l.mv);
+        // (w_j x rel) . m v, in both d(J_v,i col_j)/dt . m v and dv_i/dq_j . m v
+        let w_rel_mv = j.w.dot(&rel.cross(&l.mv));
+        // (M qdd + Mdot qd)_j + dV/dq_j: J_v col_j . m (a - g) + d(J_v col_j)/dt . m v
+        // + J_w col_j . e + d(J_w col_j)/dt . h, d(J_v col_j)/dt = W_p x J_v col_j + w_j x rel
+        let m_terms =
+            jv.dot(&l.f) + (j.wparent.dot(&jv_mv) + w_rel_mv) + j.w.dot(&l.e) + j.wdot.dot(&l.h);
+        // dT/dq_j = m v . dv/dq_j + h . dw/dq_j + 1/2 w . dI/dq_j w, with
+        // dv/dq_j = w_j x (rel - qd_j J_v col_j) + W_j x J_v col_j
+        let dt_dq = (w_rel_mv - qd_j * j.w.dot(&jv_mv) + j.wsum.dot(&jv_mv)) - l.h.dot(&j.wxw);
+        (m_terms - dt_dq, jv)
+    } else {
+        // w_j = 0: J_v,i col_j = u_j, d(J_v,i col_j)/dt = W_p(j) x u_j,
+        // dv_i/dq_j = W_j x u_j, and no rotational terms
+        let u_mv = j.u.cross(&l.mv);
+        let m_terms = j.u.dot(&l.f) + j.wparent.dot(&u_mv);
+        let dt_dq = j.wsum.dot(&u_mv);
+        (m_terms - dt_dq, j.u)
+    }
+}
+
+/// Body i's kernel frame in the world and its joint's `s z` (`fk`'s step:
+/// the D-H shapes by `jacobian::zx_step`, any other joint by its placement and motion).
+#[inline(always)]
+fn body_step(k: &KinJoint, bodies: &[Se3], q: f64) -> (Se3, Vec3) {
+    match (k.parent, k.shape) {
+        (Some(p), Shape::RevoluteZ(TWIST_NONE)) => zx_step::<TWIST_NONE, true>(k, &bodies[p], q),
+        (Some(p), Shape::RevoluteZ(TWIST_QUARTER)) => {
+            zx_step::<TWIST_QUARTER, true>(k, &bodies[p], q)
+        }
+        (Some(p), Shape::RevoluteZ(_)) => zx_step::<TWIST_ANY, true>(k, &bodies[p], q),
+        (Some(p), Shape::PrismaticZ(TWIST_NONE)) => zx_step::<TWIST_NONE, false>(k, &bodies[p], q),
+        (Some(p), Shape::PrismaticZ(TWIST_QUARTER)) => {
+            zx_step::<TWIST_QUARTER, false>(k, &bodies[p], q)
+        }
+        (Some(p), Shape::PrismaticZ(_)) => zx_step::<TWIST_ANY, false>(k, &bodies[p], q),
+        (parent, _) => {
+            let t_world_joint = match parent {
+                Some(p) => k.t_pj.after(&bodies[p]),
+                None => k.t_pj.t,
+            };
+            let z = k.axis.rotated(&t_world_joint.rotation) * k.sign;
+            (k.moved(&t_world_joint, q), z)
+        }
+    }
+}
+
 /// Inverse dynamics the Euler–Lagrange way in O(n^2), without C(q, qd):
 /// `tau = M qdd + Mdot qd - dT/dq + dV/dq + friction(qd)`, Lagrange's
 /// equations `d/dt(dT/dqd) - dT/dq + dV/dq = tau` with `dT/dqd = M qd`
 /// (Spong, Hutchinson & Vidyasagar 2e sec. 6.3, eq 6.45; Siciliano et al.
-/// sec. 7.1). Returns `data.tau_lagrange` (and leaves `fk`'s frames in `data`).
+/// sec. 7.1). Returns `data.tau_lagrange`, and leaves `fk`'s body frames
+/// `data.t_world_body` in `data` (not the link, axis or tool results).
 ///
 /// With `T = 1/2 sum_i m_i |v_i|^2 + w_i . I_i w_i`, `v_i = J_v,i qd` the
 /// velocity of link i's centre of mass `c_i`, `w_i = J_w,i qd` its angular
@@ -244,13 +357,21 @@ fn gravity_from_jacobians(model: &Model, data: &mut Data) {
 /// - `M qdd + Mdot qd = sum_i m_i (J_v^T a_i + Jdot_v^T v_i) + J_w^T (I_i alpha_i +
 ///   w_i x I_i w_i) + Jdot_w^T I_i w_i`, with `a_i = J_v qdd + Jdot_v qd`,
 ///   `alpha_i = J_w qdd + Jdot_w qd` and `dI_i/dt w_i = w_i x I_i w_i`;
+///   summed over the columns (Jacobi's identity on the cross products),
+///   `alpha_i = Alpha_i` and `a_i = Alpha_i x c_i + B_i + W_i x v_i` with the
+///   prefix sums `Alpha_j = sum_{k <= j} qdd_k w_k + qd_k W_p(k) x w_k` and
+///   `B_j = sum_{k <= j} qdd_k u_k + qd_k (W_p(k) x u_k - w_k x U_p(k))`;
 /// - `dT/dq_j = sum_i m_i v_i . dv_i/dq_j + I_i w_i . dw_i/dq_j + 1/2 w_i . dI_i/dq_j w_i`
 ///   with `dv_i/dq_j = w_j x (v_i - W_j x c_i - U_j) + W_j x J_v,i col_j`,
 ///   `dw_i/dq_j = w_j x (W_i - W_j)` and `1/2 w . dI/dq_j w = -w_j . (w x I w)`
 ///   (the same column derivatives as [`mass_matrix_partials`], contracted with qd);
 /// - `dV/dq_j = -sum_i m_i g . J_v,i col_j`.
 ///
-/// Each (link, supporting joint) pair costs O(1). No allocation after `Data::new`.
+/// One pass over the joints, parents first: the joint's frames (as `fk`),
+/// its prefix sums, then its link's terms for every joint supporting it,
+/// each (link, supporting joint) pair O(1); down a chain the parent's point
+/// velocity `W_p(j) x c_i + U_p(j)` is carried from joint to joint (it grows
+/// by `qd_j J_v,i col_j`). No allocation after `Data::new`.
 ///
 /// # Panics
 /// If a slice is not of length `model.dof()`.
@@ -263,6 +384,11 @@ pub fn inverse_dynamics<'a>(
 ) -> &'a DVec {
     let n = model.dof();
     assert_eq!(
+        q.len(),
+        n,
+        "lagrange::inverse_dynamics: q has the wrong length"
+    );
+    assert_eq!(
         qd.len(),
         n,
         "lagrange::inverse_dynamics: qd has the wrong length"
@@ -272,74 +398,108 @@ pub fn inverse_dynamics<'a>(
         n,
         "lagrange::inverse_dynamics: qdd has the wrong length"
     );
-    fk::fk(model, data, q);
-    // per joint (parents first): w_j, u_j, the prefix sums W_j, U_j, alpha_j
-    // and d(J_w col_j)/dt, none of which depends on the link
-    for (j, joint) in model.joints().iter().enumerate() {
-        let z = data.axis_world[j] * joint.sign();
-        let (w, u) = match joint.kind {
-            JointKind::Revolute => (z, -z.cross(&data.t_world_body[j].translation)),
-            JointKind::Prismatic => (Vec3::zeros(), z),
-        };
-        let (wp, up, alp) = match joint.parent {
-            Some(p) => (data.lag_wsum[p], data.lag_usum[p], data.lag_alpha[p]),
-            None => (Vec3::zeros(), Vec3::zeros(), Vec3::zeros()),
-        };
-        let wsum = wp + w * qd[j];
-        let wdot = wp.cross(&w);
-        data.lag_omega[j] = w;
-        data.lag_u[j] = u;
-        data.lag_wparent[j] = wp;
-        data.lag_uparent[j] = up;
-        data.lag_wsum[j] = wsum;
-        data.lag_usum[j] = up + u * qd[j];
-        data.lag_wdot[j] = wdot;
-        data.lag_wxw[j] = w.cross(&wsum);
-        // alpha = J_w qdd + Jdot_w qd
-        data.lag_alpha[j] = alp + w * qdd[j] + wdot * qd[j];
-        // friction, and the armature's share of M qdd
-        data.tau_lagrange[j] = joint.drive.friction(qd[j]) + joint.drive.armature() * qdd[j];
-    }
-    let g = model.gravity();
-    for i in 0..n {
-        let b = model.link_inertial(i);
-        let t = &data.t_world_link[i];
-        let c = t.transform_point(&b.com);
-        let mass = b.mass;
-        let v = data.lag_wsum[i].cross(&c) + data.lag_usum[i];
-        // a_i = J_v qdd + Jdot_v qd, the acceleration of c_i
-        let mut a = Vec3::zeros();
-        for &j in &data.support[i] {
-            let (w, wp) = (data.lag_omega[j], data.lag_wparent[j]);
-            let jv = w.cross(&c) + data.lag_u[j];
-            let vp = wp.cross(&c) + data.lag_uparent[j];
-            let jvdot = wp.cross(&jv) + w.cross(&(v - vp));
-            a += jv * qdd[j] + jvdot * qd[j];
-            data.lag_jvcol[j] = jv;
-            data.lag_vparent[j] = vp;
-            data.lag_jvdot[j] = jvdot;
-        }
-        // I_i x = R_i I_c,i R_i^T x: h = I_i w_i, e = I_i alpha_i + w_i x I_i w_i
-        let rt = t.rotation.transpose();
-        let wb = rt * data.lag_wsum[i];
-        let hb = b.inertia * wb;
-        let eb = b.inertia * (rt * data.lag_alpha[i]) + wb.cross(&hb);
-        let h = t.rotation * hb;
-        let e = t.rotation * eb;
-        let (ma, mv, mg) = (a * mass, v * mass, g * mass);
-        for &j in &data.support[i] {
-            let (w, jv, jvdot) = (data.lag_omega[j], data.lag_jvcol[j], data.lag_jvdot[j]);
-            // (M qdd + Mdot qd)_j
-            let m_terms = jv.dot(&ma) + jvdot.dot(&mv) + w.dot(&e) + data.lag_wdot[j].dot(&h);
-            // dT/dq_j; W_j x c_i + U_j = (the parent's) + qd_j J_v,i col_j
-            let dv = w.cross(&(v - data.lag_vparent[j] - jv * qd[j])) + data.lag_wsum[j].cross(&jv);
-            let dt_dq = mv.dot(&dv) - h.dot(&data.lag_wxw[j]);
-            // dV/dq_j
-            let dv_dq = -mg.dot(&jv);
-            data.tau_lagrange[j] += m_terms - dt_dq + dv_dq;
-        }
-    }
+    inverse_dynamics_kernel(model, data, q, qd, qdd);
     &data.tau_lagrange
+}
+
+/// The pass of [`inverse_dynamics`] (lengths checked), with an AVX2 clone.
+#[multiversion(targets("x86_64+avx2"))]
+fn inverse_dynamics_kernel(model: &Model, data: &mut Data, q: &[f64], qd: &[f64], qdd: &[f64]) {
+    let n = model.dof();
+    let g = model.gravity();
+    let chain = data.chain;
+    let kin = &model.kin[..n];
+    let inertials = &model.link_inertials[..n];
+    let bodies = &mut data.t_world_body[..n];
+    let rates = &mut data.lag_rates[..n];
+    let tau = &mut data.tau_lagrange.as_mut_slice()[..n];
+    let (q, qd, qdd) = (&q[..n], &qd[..n], &qdd[..n]);
+    for i in 0..n {
+        let k = &kin[i];
+        let (qi, qdi, qddi) = (q[i], qd[i], qdd[i]);
+        // forward kinematics of body i and link i (`fk`'s step)
+        let (body, z) = body_step(k, bodies, qi);
+        let link = match &k.t_jl {
+            Some(t) => t.after(&body),
+            None => body,
+        };
+        bodies[i] = body;
+        // joint i: w_i, u_i and the prefix sums, none of which depends on the
+        // link; Alpha = J_w qdd + Jdot_w qd, B: a_i = Alpha_i x c_i + B_i + W_i x v_i
+        let (wp, up, alp, bp) = match k.parent {
+            Some(p) => {
+                let r = &rates[p];
+                (r.wsum, r.usum, r.alpha, r.bsum)
+            }
+            None => (Vec3::zeros(), Vec3::zeros(), Vec3::zeros(), Vec3::zeros()),
+        };
+        let rate = &mut rates[i];
+        rate.revolute = k.revolute;
+        rate.wparent = wp;
+        rate.uparent = up;
+        if k.revolute {
+            let (w, u) = (z, -z.cross(&body.translation));
+            let wsum = wp + w * qdi;
+            let wdot = wp.cross(&w);
+            rate.w = w;
+            rate.u = u;
+            rate.wsum = wsum;
+            rate.usum = up + u * qdi;
+            rate.alpha = alp + w * qddi + wdot * qdi;
+            rate.bsum = bp + u * qddi + (wp.cross(&u) - w.cross(&up)) * qdi;
+            rate.wdot = wdot;
+            rate.wxw = w.cross(&wsum);
+        } else {
+            // w = 0: no turn, and W, Alpha as the parent's
+            rate.w = Vec3::zeros();
+            rate.u = z;
+            rate.wsum = wp;
+            rate.usum = up + z * qdi;
+            rate.alpha = alp;
+            rate.bsum = bp + z * qddi + wp.cross(&z) * qdi;
+            rate.wdot = Vec3::zeros();
+            rate.wxw = Vec3::zeros();
+        }
+        let rate = &rates[i];
+        // friction, and the armature's share of M qdd
+        tau[i] = k.friction(qdi) + k.armature * qddi;
+        // link i
+        let b = &inertials[i];
+        let c = link.transform_point(&b.com);
+        let v = rate.wsum.cross(&c) + rate.usum;
+        let a = rate.alpha.cross(&c) + rate.bsum + rate.wsum.cross(&v);
+        // I_i x = R_i I_c,i R_i^T x: h = I_i w_i, e = I_i alpha_i + w_i x I_i w_i
+        let rot = &link.rotation;
+        let wb = rot.tr_mul(&rate.wsum);
+        let hb = b.inertia * wb;
+        let eb = b.inertia * rot.tr_mul(&rate.alpha) + wb.cross(&hb);
+        let terms = LinkTerms {
+            c,
+            v,
+            f: (a - g) * b.mass,
+            mv: v * b.mass,
+            h: rot * hb,
+            e: rot * eb,
+        };
+        if chain {
+            // down the chain, the parent body of the next joint is this
+            // joint's: its point velocity at c_i grows by qd_j J_v,i col_j
+            let mut rel = terms.v;
+            for ((j, t), &qdj) in rates[..=i].iter().zip(&mut tau[..=i]).zip(&qd[..=i]) {
+                let (share, jv) = pair_share(j, qdj, &terms, &rel);
+                *t += share;
+                rel -= jv * qdj;
+            }
+        } else {
+            let mut j = Some(i);
+            while let Some(jj) = j {
+                let r = &rates[jj];
+                let rel = terms.v - (r.wparent.cross(&terms.c) + r.uparent);
+                tau[jj] += pair_share(r, qd[jj], &terms, &rel).0;
+                j = kin[jj].parent;
+            }
+        }
+    }
 }
 
 /// Inverse dynamics the Euler–Lagrange way through the Christoffel symbols,
