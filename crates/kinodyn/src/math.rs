@@ -47,6 +47,30 @@ pub fn sin_cos(x: f64) -> (f64, f64) {
     sin_cos_placed(x, k, sr, cr)
 }
 
+/// [`sin_cos`] without a branch on the quadrant, bit for bit the same values:
+/// the reduced pair is picked by index and its signs set by multiplying with
+/// `+-1` (exact). For a loop of independent angles (CRBA's first pass), where
+/// a branch per angle on random states would mispredict about three times
+/// in four; in the recursions the branch is cheaper.
+#[inline(always)]
+pub(crate) fn sin_cos_unbranched(x: f64) -> (f64, f64) {
+    if !sin_cos_reduces(x) {
+        return x.sin_cos();
+    }
+    let k = quadrant_of(x);
+    let (sr, cr) = sin_cos_reduced(x, k);
+    let quadrant = (k as i64) & 3;
+    if k.abs() <= 4.0 && x == k * std::f64::consts::FRAC_PI_2 {
+        return sin_cos_placed(x, k, sr, cr);
+    }
+    // (sr, cr), (cr, -sr), (-sr, -cr), (-cr, sr) by quadrant
+    const SIGNS: [(f64, f64); 4] = [(1.0, 1.0), (1.0, -1.0), (-1.0, -1.0), (-1.0, 1.0)];
+    let swap = (quadrant & 1) as usize;
+    let pair = [sr, cr];
+    let (ss, sc) = SIGNS[quadrant as usize];
+    (pair[swap] * ss, pair[swap ^ 1] * sc)
+}
+
 /// [`sin_cos`] of `L` arguments at once, bit for bit the same values: the
 /// reduction and the polynomials run as one loop over the lanes (packed
 /// instructions), the rest lane by lane. For the batch kernels.
@@ -197,6 +221,28 @@ mod tests {
                     (s0.to_bits(), c0.to_bits())
                 );
             }
+        }
+    }
+
+    #[test]
+    fn unbranched_sin_cos_equals_sin_cos_bit_for_bit() {
+        let mut x = -40.0;
+        let specials = [-0.0, 0.0, FRAC_PI_2, -PI, 2.0 * PI, 1e6, 3e6, f64::NAN];
+        let mut check = |x: f64| {
+            let (s, c) = sin_cos_unbranched(x);
+            let (s0, c0) = sin_cos(x);
+            assert_eq!(
+                (s.to_bits(), c.to_bits()),
+                (s0.to_bits(), c0.to_bits()),
+                "{x}"
+            );
+        };
+        for v in specials {
+            check(v);
+        }
+        while x < 40.0 {
+            check(x);
+            x += 0.000_731;
         }
     }
 

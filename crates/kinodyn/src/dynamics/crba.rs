@@ -11,7 +11,7 @@
 
 use super::joint_step::subspace_dot;
 use crate::data::Data;
-use crate::math::{DMat, Vec3, sin_cos};
+use crate::math::{DMat, Vec3, sin_cos_unbranched};
 use crate::model::Model;
 use crate::model::kin::{Axis, KinJoint, Shape};
 use crate::spatial::elementary::{
@@ -178,11 +178,12 @@ fn crba_kernel(model: &Model, data: &mut Data, q: &[f64]) {
         composite.fill(CompactInertia::default());
     }
     // every revolute joint's turn first: independent of each other, off the
-    // path the composite inertia takes from the tip to the base
+    // path the composite inertia takes from the tip to the base, and with no
+    // branch to mispredict on random states
     let sc = &mut data.crba_sc[..n];
     for ((k, q), sc) in kin.iter().zip(q).zip(sc.iter_mut()) {
         if k.revolute {
-            *sc = sin_cos(k.sign * q + k.offset);
+            *sc = sin_cos_unbranched(k.sign * q + k.offset);
         }
     }
     let sc = &*sc;
