@@ -228,7 +228,7 @@ mod tests {
     fn unbranched_sin_cos_equals_sin_cos_bit_for_bit() {
         let mut x = -40.0;
         let specials = [-0.0, 0.0, FRAC_PI_2, -PI, 2.0 * PI, 1e6, 3e6, f64::NAN];
-        let mut check = |x: f64| {
+        let check = |x: f64| {
             let (s, c) = sin_cos_unbranched(x);
             let (s0, c0) = sin_cos(x);
             assert_eq!(
