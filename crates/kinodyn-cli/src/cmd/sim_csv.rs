@@ -1,6 +1,6 @@
 //! Column names and the simulation CSV shared by `kinodyn study` and `kinodyn simulate`.
 
-use kinodyn::io::columns::write_columns_csv;
+use kinodyn::io::columns::{SharedColumns, write_columns_csv_shared};
 use kinodyn::simulation::SimResult;
 use kinodyn::{JointKind, Model};
 use std::path::Path;
@@ -24,13 +24,15 @@ pub fn tau_name(j: usize, kind: JointKind) -> String {
 /// Writes a simulation as CSV (SI): `t [s]`, `q<i> <name> [unit]`,
 /// `qd<i> <name> [unit/s]`, `tau<i>|f<i> <name> applied [N m|N]` and, with
 /// `errors` (one column per joint), `error<i> <name> [unit]`. Refuses to
-/// replace `path` unless `overwrite`; written atomically.
+/// replace `path` unless `overwrite`; written atomically. With `shared`, the
+/// time and applied-force columns' text comes from (or goes into) it.
 pub fn write_simulation_csv(
     model: &Model,
     sim: &SimResult,
     errors: Option<&[&[f64]]>,
     path: &Path,
     overwrite: bool,
+    shared: Option<&SharedColumns>,
 ) -> anyhow::Result<()> {
     let n = model.dof();
     let q: Vec<Vec<f64>> = (0..n).map(|j| sim.joint_column(&sim.q, j)).collect();
@@ -82,6 +84,9 @@ pub fn write_simulation_csv(
             cols.push(errors[j]);
         }
     }
-    write_columns_csv(path, &header.join(","), &cols, overwrite)?;
+    // the time and the applied forces: 0 and 1 + 2n .. 1 + 3n
+    let which: Vec<usize> = std::iter::once(0).chain(1 + 2 * n..1 + 3 * n).collect();
+    let shared = shared.map(|s| (s, which.as_slice()));
+    write_columns_csv_shared(path, &header.join(","), &cols, shared, overwrite)?;
     Ok(())
 }

@@ -338,7 +338,7 @@ pub fn run(args: &SimulateArgs) -> anyhow::Result<()> {
         let refs: Option<Vec<&[f64]>> = errors
             .as_ref()
             .map(|c| c.iter().map(Vec::as_slice).collect());
-        write_simulation_csv(&model, &sim, refs.as_deref(), path, args.force)?;
+        write_simulation_csv(&model, &sim, refs.as_deref(), path, args.force, None)?;
     }
     let report = Report {
         model: &model,

@@ -14,7 +14,7 @@ use crate::output::{Table, num, print, print_json, sci};
 use anyhow::Context;
 use kinodyn::Model;
 use kinodyn::batch::{lagrange_batch, rnea_batch};
-use kinodyn::io::columns::write_columns_csv;
+use kinodyn::io::columns::{SharedColumns, write_columns_csv_shared};
 use kinodyn::io::parse_joint_vector;
 use kinodyn::io::trajectory_csv::write_trajectory_csv;
 use kinodyn::simulation::SimResult;
@@ -244,6 +244,8 @@ fn pipeline(
     let tracking = std::sync::OnceLock::new();
     // the figures' bitmaps, reused when one figure ends before another starts
     let pool = &BitmapPool::new();
+    // the text of the columns two CSV files share
+    let shared = &SharedColumns::new();
     let (files_ref, figures_ref) = (&files, &figures);
     // `work` timed into the span of its kind, and counted on the bar
     let timed = move |part: usize, of: usize, work: &dyn Fn() -> anyhow::Result<()>| {
@@ -326,7 +328,11 @@ fn pipeline(
         };
         tasks.push((
             "torques.csv",
-            s.spawn(move || timed(FILES, n_files, &|| write_torques_csv(model, &forces, dir))),
+            s.spawn(move || {
+                timed(FILES, n_files, &|| {
+                    write_torques_csv(model, &forces, dir, shared)
+                })
+            }),
         ));
         if let Some(stills) = stills {
             tasks.push((
@@ -374,6 +380,7 @@ fn pipeline(
                         Some(&errors),
                         &dir.join("simulation.csv"),
                         false,
+                        Some(shared),
                     )
                 })
             }),
@@ -457,8 +464,15 @@ fn partial_dir(out: &Path) -> PathBuf {
     out.with_file_name(format!(".{name}.partial-{}", std::process::id()))
 }
 
-/// `torques.csv`: time, then both methods' forces and their difference per joint.
-fn write_torques_csv(model: &Model, r: &Forces<'_>, dir: &Path) -> anyhow::Result<()> {
+/// `torques.csv`: time, then both methods' forces and their difference per
+/// joint; the time and Newton–Euler columns' text shared with
+/// `simulation.csv` (its applied forces are the same numbers).
+fn write_torques_csv(
+    model: &Model,
+    r: &Forces<'_>,
+    dir: &Path,
+    shared: &SharedColumns,
+) -> anyhow::Result<()> {
     let n = model.dof();
     let diffs: Vec<Vec<f64>> = (0..n)
         .map(|j| {
@@ -486,7 +500,14 @@ fn write_torques_csv(model: &Model, r: &Forces<'_>, dir: &Path) -> anyhow::Resul
             });
         }
     }
-    write_columns_csv(&dir.join("torques.csv"), &header.join(","), &cols, false)?;
+    let which: Vec<usize> = (0..=n).collect();
+    write_columns_csv_shared(
+        &dir.join("torques.csv"),
+        &header.join(","),
+        &cols,
+        Some((shared, &which)),
+        false,
+    )?;
     Ok(())
 }
 

@@ -1,6 +1,6 @@
 //! Column-oriented CSV writing: a header line and equal-length f64 columns,
 //! shortest round-trip numbers (`zmij`, in `ryu`'s format), formatted in blocks
-//! on several threads.
+//! on rayon's threads.
 
 use crate::error::{Error, Result};
 use std::io::Write;
@@ -13,6 +13,80 @@ pub fn write_columns_to(
     out: &mut dyn Write,
     header: &str,
     cols: &[&[f64]],
+    file: &str,
+) -> Result<()> {
+    write_columns_shared_to(out, header, cols, None, file)
+}
+
+/// The text of columns that several files write (the study's time column,
+/// and its Newton–Euler forces, which are the simulation's applied forces):
+/// each distinct column (bit for bit) is formatted once, by the first file
+/// that asks, and copied by the others.
+#[derive(Default)]
+pub struct SharedColumns {
+    entries: std::sync::Mutex<Vec<SharedEntry>>,
+}
+
+/// A column's values (as bits, for the lookup) and its text, formed once.
+type SharedEntry = (Vec<u64>, std::sync::Arc<std::sync::OnceLock<ColumnText>>);
+
+/// Columns of more rows are formatted per file (their text could pass 4 GB).
+const MAX_SHARED_ROWS: usize = u32::MAX as usize / (ROOM + 1);
+
+/// A column as text: `bytes[ends[k - 1]..ends[k]]` is row k's number.
+struct ColumnText {
+    bytes: Vec<u8>,
+    ends: Vec<u32>,
+}
+
+impl SharedColumns {
+    /// An empty set.
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    /// The text of `values`, formatted now unless an equal column was.
+    fn text_of(&self, values: &[f64]) -> std::sync::Arc<std::sync::OnceLock<ColumnText>> {
+        let slot = {
+            let mut entries = self.entries.lock().unwrap_or_else(|e| e.into_inner());
+            let same = |bits: &Vec<u64>| {
+                bits.len() == values.len()
+                    && bits.iter().zip(values).all(|(b, v)| *b == v.to_bits())
+            };
+            match entries.iter().find(|(bits, _)| same(bits)) {
+                Some((_, slot)) => slot.clone(),
+                None => {
+                    let slot = std::sync::Arc::new(std::sync::OnceLock::new());
+                    entries.push((values.iter().map(|v| v.to_bits()).collect(), slot.clone()));
+                    slot
+                }
+            }
+        };
+        // a second file asking meanwhile waits for this text
+        slot.get_or_init(|| {
+            let mut num = zmij::Buffer::new();
+            let mut bytes = vec![0u8; values.len() * ROOM + ROOM];
+            let mut ends = Vec::with_capacity(values.len());
+            let mut pos = 0;
+            for &v in values {
+                pos += put_number(&mut bytes[pos..], &mut num, v);
+                // fits: shared columns are shorter than MAX_SHARED_ROWS
+                ends.push(pos as u32);
+            }
+            bytes.truncate(pos);
+            ColumnText { bytes, ends }
+        });
+        slot
+    }
+}
+
+/// [`write_columns_to`] taking the text of the columns numbered in `shared`
+/// from a [`SharedColumns`] (the same bytes).
+pub fn write_columns_shared_to(
+    out: &mut dyn Write,
+    header: &str,
+    cols: &[&[f64]],
+    shared: Option<(&SharedColumns, &[usize])>,
     file: &str,
 ) -> Result<()> {
     let rows = cols.first().map_or(0, |c| c.len());
@@ -35,14 +109,29 @@ pub fn write_columns_to(
         path: file.to_string(),
         cause,
     };
+    let slots: Vec<_> = match shared {
+        Some((set, which)) => (0..cols.len())
+            .map(|c| {
+                // the text's row ends are u32
+                let fits = cols[c].len() < MAX_SHARED_ROWS;
+                (fits && which.contains(&c)).then(|| set.text_of(cols[c]))
+            })
+            .collect(),
+        None => vec![None; cols.len()],
+    };
+    let texts: Vec<Option<&ColumnText>> = slots
+        .iter()
+        .map(|s| s.as_ref().and_then(|s| s.get()))
+        .collect();
+    let texts = &texts[..];
     out.write_all(header.as_bytes()).map_err(io)?;
     out.write_all(b"\n").map_err(io)?;
     // Rounds of `threads` blocks of rows: each block is formatted into its
-    // own reused buffer (in parallel when the machine has several cores),
-    // then the buffers are written in order.
-    const BLOCK: usize = 8192;
-    let threads = std::thread::available_parallelism()
-        .map_or(1, |t| t.get())
+    // own reused buffer (on rayon's threads when the machine has several
+    // cores: no thread is started per round), then the buffers are written
+    // in order. Small blocks keep the buffers small (fewer fresh pages).
+    const BLOCK: usize = 2048;
+    let threads = rayon::current_num_threads()
         .clamp(1, 8)
         .min(rows.div_ceil(BLOCK))
         .max(1);
@@ -51,17 +140,16 @@ pub fn write_columns_to(
     let mut bufs: Vec<(Vec<u8>, usize)> = (0..threads).map(|_| (Vec::new(), 0)).collect();
     let mut k0 = 0;
     while k0 < rows {
+        let format = |(j, (buf, len)): (usize, &mut (Vec<u8>, usize))| {
+            let a = (k0 + j * BLOCK).min(rows);
+            let b = (a + BLOCK).min(rows);
+            *len = format_rows(cols, texts, a, b, buf, block_bytes);
+        };
         if threads == 1 {
-            let (buf, len) = &mut bufs[0];
-            *len = format_rows(cols, k0, (k0 + BLOCK).min(rows), buf, block_bytes);
+            format((0, &mut bufs[0]));
         } else {
-            std::thread::scope(|scope| {
-                for (j, (buf, len)) in bufs.iter_mut().enumerate() {
-                    let a = (k0 + j * BLOCK).min(rows);
-                    let b = (a + BLOCK).min(rows);
-                    scope.spawn(move || *len = format_rows(cols, a, b, buf, block_bytes));
-                }
-            });
+            use rayon::prelude::*;
+            bufs.par_iter_mut().enumerate().for_each(format);
         }
         for (buf, len) in &bufs {
             out.write_all(&buf[..*len]).map_err(io)?;
@@ -78,15 +166,30 @@ const ROOM: usize = 24;
 /// kept at that length, so it is zero-filled only the first time); returns
 /// the length written. Numbers are copied in fixed-size pieces, not by a
 /// `memcpy` call per number.
-fn format_rows(cols: &[&[f64]], a: usize, b: usize, buf: &mut Vec<u8>, bytes: usize) -> usize {
+fn format_rows(
+    cols: &[&[f64]],
+    texts: &[Option<&ColumnText>],
+    a: usize,
+    b: usize,
+    buf: &mut Vec<u8>,
+    bytes: usize,
+) -> usize {
     if buf.len() < bytes {
         buf.resize(bytes, 0);
     }
     let mut num = zmij::Buffer::new();
     let mut pos = 0;
     for k in a..b {
-        for col in cols {
-            pos += put_number(&mut buf[pos..], &mut num, col[k]);
+        for (col, text) in cols.iter().zip(texts) {
+            pos += match text {
+                Some(t) => {
+                    let start = if k == 0 { 0 } else { t.ends[k - 1] as usize };
+                    let s = &t.bytes[start..t.ends[k] as usize];
+                    put(&mut buf[pos..], s);
+                    s.len()
+                }
+                None => put_number(&mut buf[pos..], &mut num, col[k]),
+            };
             buf[pos] = b',';
             pos += 1;
         }
@@ -150,8 +253,20 @@ pub fn write_columns_csv(
     cols: &[&[f64]],
     overwrite: bool,
 ) -> Result<()> {
+    write_columns_csv_shared(path, header, cols, None, overwrite)
+}
+
+/// [`write_columns_csv`] with the text of the columns numbered in `shared`
+/// taken from a [`SharedColumns`] ([`write_columns_shared_to`]).
+pub fn write_columns_csv_shared(
+    path: &Path,
+    header: &str,
+    cols: &[&[f64]],
+    shared: Option<(&SharedColumns, &[usize])>,
+    overwrite: bool,
+) -> Result<()> {
     super::write_atomically(path, overwrite, |w, name| {
-        write_columns_to(w, header, cols, name)
+        write_columns_shared_to(w, header, cols, shared, name)
     })
 }
 

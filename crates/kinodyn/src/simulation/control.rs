@@ -268,17 +268,23 @@ impl Controller for FeedForward<'_> {
         _qd: &[f64],
         tau: &mut [f64],
     ) -> Result<()> {
+        // in blocks, so the reference states take little memory
+        const BLOCK: usize = 4096;
         let n = self.reference.dof();
-        let mut refs = [(); 3].map(|_| vec![0.0; n * times.len()]);
-        for (k, &t) in times.iter().enumerate() {
-            self.reference.eval(t, &mut self.point);
-            let p = &self.point;
-            for (r, v) in refs.iter_mut().zip([&p.q, &p.qd, &p.qdd]) {
-                r[k * n..(k + 1) * n].copy_from_slice(v.as_slice());
+        let mut refs = [(); 3].map(|_| vec![0.0; n * BLOCK.min(times.len())]);
+        for (block, tau) in times.chunks(BLOCK).zip(tau.chunks_mut(n * BLOCK)) {
+            for (k, &t) in block.iter().enumerate() {
+                self.reference.eval(t, &mut self.point);
+                let p = &self.point;
+                for (r, v) in refs.iter_mut().zip([&p.q, &p.qd, &p.qdd]) {
+                    r[k * n..(k + 1) * n].copy_from_slice(v.as_slice());
+                }
             }
+            let len = n * block.len();
+            let [q_r, qd_r, qdd_r] = &refs;
+            system.inverse_dynamics_many(&q_r[..len], &qd_r[..len], &qdd_r[..len], tau)?;
         }
-        let [q_r, qd_r, qdd_r] = &refs;
-        system.inverse_dynamics_many(q_r, qd_r, qdd_r, tau)
+        Ok(())
     }
 }
 
