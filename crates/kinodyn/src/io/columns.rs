@@ -274,6 +274,29 @@ pub fn write_columns_csv_shared(
 mod tests {
     use super::{ROOM, put_number};
 
+    /// Shared columns give the same bytes as formatting each file alone, and
+    /// columns equal as numbers but not bit for bit (0.0, -0.0) stay apart.
+    #[test]
+    fn shared_columns_write_the_same_bytes() {
+        use super::{SharedColumns, write_columns_shared_to, write_columns_to};
+        let a: Vec<f64> = (0..5000).map(|k| k as f64 * 1e-5).collect();
+        let b: Vec<f64> = (0..5000).map(|k| (k as f64).sin() * 1e-20).collect();
+        let zeros = vec![0.0; 5000];
+        let negative_zeros = vec![-0.0; 5000];
+        let set = SharedColumns::new();
+        for cols in [
+            vec![&a[..], &b[..], &zeros[..]],
+            vec![&b[..], &a[..], &negative_zeros[..]],
+            vec![&zeros[..], &negative_zeros[..], &a[..]],
+        ] {
+            let (mut alone, mut shared) = (Vec::new(), Vec::new());
+            write_columns_to(&mut alone, "x,y,z", &cols, "f").unwrap();
+            write_columns_shared_to(&mut shared, "x,y,z", &cols, Some((&set, &[0, 1, 2])), "f")
+                .unwrap();
+            assert_eq!(alone, shared);
+        }
+    }
+
     /// Every number is written exactly as ryu writes it.
     #[test]
     fn numbers_are_written_as_ryu_writes_them() {
