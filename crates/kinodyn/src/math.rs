@@ -81,13 +81,25 @@ pub(crate) fn sin_cos_lanes<const L: usize>(x: [f64; L]) -> ([f64; L], [f64; L])
     for l in 0..L {
         (sr[l], cr[l]) = sin_cos_reduced(x[l], k[l]);
     }
+    // placed by quadrant without a branch: the low bits of the shifted
+    // `x 2/pi` are k mod 4; (sr, cr), (cr, -sr), (-sr, -cr), (-cr, sr)
     let (mut s, mut c) = ([0.0; L], [0.0; L]);
     for l in 0..L {
-        (s[l], c[l]) = if sin_cos_reduces(x[l]) {
-            sin_cos_placed(x[l], k[l], sr[l], cr[l])
-        } else {
-            x[l].sin_cos()
-        };
+        const SHIFT: f64 = 6_755_399_441_055_744.0;
+        let quadrant = (x[l] * std::f64::consts::FRAC_2_PI + SHIFT).to_bits() & 3;
+        let swap = quadrant & 1 == 1;
+        let (a, b) = if swap { (cr[l], sr[l]) } else { (sr[l], cr[l]) };
+        let sign_s = if quadrant & 2 != 0 { -1.0 } else { 1.0 };
+        let sign_c = if (quadrant + 1) & 2 != 0 { -1.0 } else { 1.0 };
+        s[l] = a * sign_s;
+        c[l] = b * sign_c;
+    }
+    // the rare lanes: exact multiples of 90 degrees, and beyond the reduction
+    for l in 0..L {
+        let exact = k[l].abs() <= 4.0 && x[l] == k[l] * std::f64::consts::FRAC_PI_2;
+        if exact || !sin_cos_reduces(x[l]) {
+            (s[l], c[l]) = sin_cos(x[l]);
+        }
     }
     (s, c)
 }
@@ -211,7 +223,8 @@ mod tests {
             f64::INFINITY,
             2.0 * PI,
         ];
-        for w in xs.chunks(4) {
+        let sweep: Vec<f64> = (0..40_000).map(|i| -60.0 + i as f64 * 0.003_001).collect();
+        for w in xs.chunks(4).chain(sweep.chunks(4)) {
             let x = [w[0], w[1], w[2], w[3]];
             let (s, c) = sin_cos_lanes(x);
             for l in 0..4 {
