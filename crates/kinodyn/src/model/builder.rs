@@ -165,6 +165,7 @@ fn check_task(task: &TaskSpace) -> Result<()> {
                 format!("coordinate {} has an empty name", k + 1),
             ));
         }
+        check_name(&format!("task coordinate {}", k + 1), &e.name, true)?;
         if task.coords[..k].iter().any(|o| o.name == e.name) {
             return Err(Error::model(loc, "name is used twice"));
         }
@@ -185,10 +186,34 @@ fn check_task(task: &TaskSpace) -> Result<()> {
     Ok(())
 }
 
+/// A name that the outputs carry: no control characters (a line break would
+/// split a table row, a message or a CSV header), and for a name that heads
+/// CSV columns (`csv`: joints, task coordinates) no comma or double quote.
+/// `what` is e.g. `joint 2`; the name is shown escaped.
+fn check_name(what: &str, name: &str, csv: bool) -> Result<()> {
+    let bad = name
+        .chars()
+        .find(|&c| c.is_control() || (csv && (c == ',' || c == '"')));
+    match bad {
+        None => Ok(()),
+        Some(c) => Err(Error::model(
+            format!("{what} ({name:?})"),
+            if csv {
+                format!(
+                    "name contains {c:?}; it heads CSV columns, so it may not contain commas, double quotes or control characters"
+                )
+            } else {
+                format!("name contains the control character {c:?}")
+            },
+        )),
+    }
+}
+
 pub(crate) fn validate(p: &ModelParts) -> Result<()> {
     if p.name.trim().is_empty() {
         return Err(Error::model("model", "name is empty"));
     }
+    check_name("model", &p.name, false)?;
     if p.joints.is_empty() {
         return Err(Error::model("model", "has no joints"));
     }
@@ -207,6 +232,7 @@ pub(crate) fn validate(p: &ModelParts) -> Result<()> {
         if j.name.trim().is_empty() {
             return Err(Error::model(format!("joint {}", i + 1), "name is empty"));
         }
+        check_name(&format!("joint {}", i + 1), &j.name, true)?;
         if p.joints[..i].iter().any(|o| o.name == j.name) {
             return Err(Error::model(jl, "name is used by an earlier joint"));
         }
@@ -279,6 +305,7 @@ pub(crate) fn validate(p: &ModelParts) -> Result<()> {
         if l.name.trim().is_empty() {
             return Err(Error::model(format!("link {}", i + 1), "name is empty"));
         }
+        check_name(&format!("link {}", i + 1), &l.name, false)?;
         if p.links[..i].iter().any(|o| o.name == l.name) {
             return Err(Error::model(ll, "name is used by an earlier link"));
         }
@@ -294,6 +321,7 @@ pub(crate) fn validate(p: &ModelParts) -> Result<()> {
         if f.name.trim().is_empty() {
             return Err(Error::model(format!("frame {}", k + 1), "name is empty"));
         }
+        check_name(&format!("frame {}", k + 1), &f.name, false)?;
         if p.frames[..k].iter().any(|o| o.name == f.name) {
             return Err(Error::model(fl, "name is used by an earlier frame"));
         }
