@@ -7,6 +7,7 @@ mod support;
 mod batch;
 mod batch_lanes;
 mod dynamics;
+mod edge_cases;
 mod fk;
 mod frames;
 mod geometry;
