@@ -381,6 +381,16 @@ pub fn parse(input: &str, dim: Dimension) -> Result<f64> {
         ));
     };
     let unit = text[used..].trim();
+    if malformed_number_tail(unit) {
+        return Err(qerr(
+            input,
+            format!(
+                "\"{text}\" is not a number (expected {} such as \"{}\")",
+                dim.name(),
+                example(dim)
+            ),
+        ));
+    }
     let value = if unit.is_empty() {
         dec.to_f64_shifted(0)
     } else {
@@ -410,7 +420,28 @@ pub fn parse(input: &str, dim: Dimension) -> Result<f64> {
     Ok(value)
 }
 
-fn example(dim: Dimension) -> &'static str {
+/// Whether the text after the longest number is the rest of a mistyped
+/// number rather than a unit: `1.2.3` leaves `.3`, `1 2` leaves `2`, `1e`
+/// or `1e+` leave an exponent without digits, `0x10` a radix prefix.
+fn malformed_number_tail(unit: &str) -> bool {
+    let mut chars = unit.chars();
+    match chars.next() {
+        None => false,
+        Some(c) if c.is_ascii_digit() || matches!(c, '.' | '+' | '-' | '_' | 'e' | 'E') => {
+            // no unit starts with a digit, a sign or a point; `e`/`E` start
+            // none either (an exponent without its digits)
+            !(matches!(c, 'e' | 'E') && chars.as_str().chars().any(char::is_alphabetic))
+        }
+        Some('x' | 'X' | 'o' | 'b') => {
+            let rest = chars.as_str();
+            !rest.is_empty() && rest.chars().all(|c| c.is_ascii_hexdigit() || c == '_')
+        }
+        Some(_) => false,
+    }
+}
+
+/// An example quantity of `dim` for messages (`"800 mm"`, `"4 kg"`).
+pub(crate) fn example(dim: Dimension) -> &'static str {
     match dim {
         Dimension::Length => "800 mm",
         Dimension::Angle => "90 deg",
@@ -452,18 +483,26 @@ fn unknown_unit_msg(unit: &str, dim: Dimension) -> String {
     )
 }
 
-/// Levenshtein distance between two strings, by characters.
+/// Edit distance between two strings, by characters: insertions, deletions,
+/// substitutions and swaps of two neighbours (`"nmae"` is one edit from
+/// `"name"`), each counting 1 (the optimal-string-alignment distance).
 fn edit_distance(a: &str, b: &str) -> usize {
     let a: Vec<char> = a.chars().collect();
     let b: Vec<char> = b.chars().collect();
+    // three rows of the dynamic-programming table: i - 2, i - 1 and i
+    let mut before: Vec<usize> = (0..=b.len()).collect();
     let mut prev: Vec<usize> = (0..=b.len()).collect();
     for (i, ca) in a.iter().enumerate() {
         let mut cur = vec![i + 1; b.len() + 1];
         for (j, cb) in b.iter().enumerate() {
             let sub = prev[j] + usize::from(ca != cb);
-            cur[j + 1] = sub.min(prev[j + 1] + 1).min(cur[j] + 1);
+            let mut d = sub.min(prev[j + 1] + 1).min(cur[j] + 1);
+            if i > 0 && j > 0 && *ca == b[j - 1] && a[i - 1] == *cb {
+                d = d.min(before[j - 1] + 1);
+            }
+            cur[j + 1] = d;
         }
-        prev = cur;
+        before = std::mem::replace(&mut prev, cur);
     }
     prev[b.len()]
 }

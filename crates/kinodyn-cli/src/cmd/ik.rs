@@ -1,7 +1,7 @@
 //! `kinodyn ik`: inverse kinematics.
 
 use super::fk::{header, joint_list};
-use super::{load_robot, parse_q};
+use super::load_robot;
 use crate::cli::{IkArgs, SolverArg};
 use crate::output::{Display, Table, num, print, print_json, sci};
 use anyhow::Context;
@@ -50,12 +50,12 @@ pub fn run(args: &IkArgs) -> anyhow::Result<()> {
         options.mask = parse_mask(m)?;
     }
     if let Some(init) = &args.initial {
-        let q0 = parse_q(&model, init).context("--initial")?;
-        model.check_q(q0.as_slice())?;
+        let q0 = kinodyn::io::parse_joint_vector(init, &model).context("--initial")?;
+        model.check_q(q0.as_slice()).context("--initial")?;
         options.initial = Some(q0);
     }
     if let Some(rest) = &args.rest {
-        let r = parse_q(&model, rest).context("--rest")?;
+        let r = kinodyn::io::parse_joint_vector(rest, &model).context("--rest")?;
         model.check_q(r.as_slice()).context("--rest")?;
         options.rest = Some(r);
     }

@@ -69,8 +69,26 @@ const DRIVE_KEYS: &[&str] = &["rotor_inertia", "gear_ratio", "viscous", "coulomb
 const LIMIT_KEYS: &[&str] = &["position", "velocity", "effort"];
 const INERTIAL_KEYS: &[&str] = &["mass", "com", "inertia", "frame", "density"];
 const INERTIA_KEYS: &[&str] = &["xx", "yy", "zz", "xy", "xz", "yz", "yx", "zx", "zy"];
+/// How far from orthonormal a `rotation` matrix may be (as model validation).
+const ROTATION_TOL: f64 = 1e-9;
 const ANGLE_COORD_KEYS: &[&str] = &["type", "axis", "reference", "tool_axis"];
 const POSITION_COORD_KEYS: &[&str] = &["type", "axis"];
+
+/// The valid key nearest to a mistyped one: within a small edit distance
+/// ([`units::nearest`]), or else the only key that the typed one (3 letters
+/// or more) begins (`gear` for `gear_ratio`).
+fn nearest_key<'k>(key: &str, allowed: &[&'k str]) -> Option<&'k str> {
+    units::nearest(key, allowed.iter().copied()).or_else(|| {
+        if key.chars().count() < 3 {
+            return None;
+        }
+        let mut longer = allowed.iter().filter(|a| a.starts_with(key));
+        match (longer.next(), longer.next()) {
+            (Some(a), None) => Some(*a),
+            _ => None,
+        }
+    })
+}
 
 /// The text being read, for error positions.
 struct Ctx<'a> {
@@ -88,6 +106,10 @@ impl Ctx<'_> {
             .filter(|&&b| b == b'\n')
             .count()
             + 1
+    }
+    /// A value as written in the file (`"170 deg"` with its quotes, `0.5`), for messages.
+    fn source(&self, v: &Val) -> &str {
+        self.text.get(v.span()).map_or("", str::trim)
     }
     fn err(&self, span: Option<&Range<usize>>, msg: impl Into<String>) -> Error {
         Error::Parse {
@@ -137,11 +159,17 @@ impl<'a, 'i> Tab<'a, 'i> {
             if allowed.contains(&key) {
                 continue;
             }
+            // the nearest valid key when it is a plausible typo, and always
+            // the accepted keys (the near one may not be the one meant)
+            let accepted = format!(" (accepted: {})", allowed.join(", "));
             let extra = match hint(key) {
                 Some(h) => format!("; {h}"),
-                None => match units::nearest(key, allowed.iter().copied()) {
-                    Some(s) => format!("; did you mean \"{s}\"?"),
-                    None => format!(" (accepted: {})", allowed.join(", ")),
+                None if !self.path.is_empty() && ROOT_KEYS.contains(&key) => format!(
+                    "; \"{key}\" is a top-level key, and top-level keys must come before the first [table] header{accepted}"
+                ),
+                None => match nearest_key(key, allowed) {
+                    Some(s) => format!("; did you mean \"{s}\"?{accepted}"),
+                    None => accepted,
                 },
             };
             return Err(self.ctx.err(
@@ -294,6 +322,16 @@ impl<'a, 'i> Tab<'a, 'i> {
                         m[(i, j)] = r[j];
                     }
                 }
+                let off = (m.transpose() * m - Mat3::identity()).abs().max();
+                let det = m.determinant();
+                if off > ROTATION_TOL || det <= 0.0 {
+                    return Err(self.ctx.err(
+                        Some(&v.span()),
+                        format!(
+                            "{rows_path}: not a proper rotation (|R^T R - I| = {off:.2e}, det = {det:.6}); the rows must be orthonormal to 1e-9 with determinant +1"
+                        ),
+                    ));
+                }
                 m
             }
             (None, None) => Mat3::identity(),
@@ -312,16 +350,19 @@ fn quantity(ctx: &Ctx, path: &str, v: &Val, dim: Dimension) -> Result<f64> {
             Ok(n) => format_int(n),
             Err(_) => return Err(ctx.err(Some(&v.span()), format!("{path}: integer out of range"))),
         },
+        other if dim == Dimension::Dimensionless => {
+            return Err(ctx.err(
+                Some(&v.span()),
+                format!("{path}: expected a number, found {}", other.type_str()),
+            ));
+        }
         other => {
             return Err(ctx.err(
                 Some(&v.span()),
                 format!(
                     "{path}: expected {} (a number, or a string with a unit such as \"{}\"), found {}",
                     dim.name(),
-                    match dim {
-                        Dimension::Angle => "90 deg",
-                        _ => "800 mm",
-                    },
+                    units::example(dim),
                     other.type_str()
                 ),
             ));
@@ -340,7 +381,7 @@ fn vec3(ctx: &Ctx, path: &str, v: &Val, dim: Dimension) -> Result<Vec3> {
         return Err(ctx.err(
             Some(&v.span()),
             format!(
-                "{path}: expected an array of 3 values ({}), found {}",
+                "{path}: expected an array of 3 values, each {}, found {}",
                 dim.name(),
                 v.get_ref().type_str()
             ),
@@ -424,14 +465,38 @@ fn limits(t: &Tab, kind: JointKind) -> Result<Limits> {
             }
             let lo = quantity(t.ctx, &format!("{path}[1]"), &a[0], joint_dim(kind))?;
             let hi = quantity(t.ctx, &format!("{path}[2]"), &a[1], joint_dim(kind))?;
+            if lo > hi {
+                return Err(t.ctx.err(
+                    Some(&a[0].span()),
+                    format!(
+                        "{path}: min {} is above max {} (give [min, max])",
+                        t.ctx.source(&a[0]),
+                        t.ctx.source(&a[1])
+                    ),
+                ));
+            }
             Some((lo, hi))
         }
     };
     let (vel, eff) = rate_dims(kind);
+    let positive = |key: &str, dim: Dimension| -> Result<Option<f64>> {
+        let v = l.quantity(key, dim)?;
+        match (v, l.get(key)) {
+            (Some(x), Some(val)) if x <= 0.0 => Err(t.ctx.err(
+                Some(&val.span()),
+                format!(
+                    "{}: must be > 0, got {} (leave it out for no limit)",
+                    l.key_path(key),
+                    t.ctx.source(val)
+                ),
+            )),
+            _ => Ok(v),
+        }
+    };
     Ok(Limits {
         position,
-        velocity: l.quantity("velocity", vel)?,
-        effort: l.quantity("effort", eff)?,
+        velocity: positive("velocity", vel)?,
+        effort: positive("effort", eff)?,
     })
 }
 
@@ -958,10 +1023,17 @@ pub fn parse_model_str(text: &str, file_name: &str) -> Result<Model> {
     };
     let doc = DeTable::parse(text).map_err(|e| {
         let line = e.span().map(|s| ctx.line(&s));
+        let mut msg = e.message().trim().to_string();
+        // the parser's "duplicate key" does not say which
+        if msg == "duplicate key" {
+            if let Some(key) = e.span().and_then(|s| text.get(s)) {
+                msg = format!("duplicate key `{}`", key.trim());
+            }
+        }
         Error::Parse {
             file: file_name.to_string(),
             line,
-            msg: e.message().trim().to_string(),
+            msg,
         }
     })?;
     let root = Tab {
@@ -1013,6 +1085,12 @@ pub fn parse_model_str(text: &str, file_name: &str) -> Result<Model> {
     let DeValue::Array(joint_vals) = joints_val.get_ref() else {
         return Err(root.wrong_type("joints", joints_val, "[[joints]] entries"));
     };
+    if joint_vals.is_empty() {
+        return Err(ctx.err(
+            Some(&joints_val.span()),
+            "joints: the model has no joints (give one [[joints]] entry per joint)",
+        ));
+    }
     let mut tabs = Vec::with_capacity(joint_vals.len());
     for (i, v) in joint_vals.iter().enumerate() {
         let path = format!("joints[{}]", i + 1);
@@ -1115,11 +1193,23 @@ pub fn parse_model_str(text: &str, file_name: &str) -> Result<Model> {
 
 /// Reads and parses a model file (see [`parse_model_str`]); I/O failures are [`Error::Io`].
 pub fn read_model_file(path: &Path) -> Result<Model> {
-    let text = std::fs::read_to_string(path).map_err(|cause| Error::Io {
-        path: path.display().to_string(),
+    let file = path.display().to_string();
+    let bytes = std::fs::read(path).map_err(|cause| Error::Io {
+        path: file.clone(),
         cause,
     })?;
-    parse_model_str(&text, &path.display().to_string())
+    let text = String::from_utf8(bytes).map_err(|e| {
+        let good = &e.as_bytes()[..e.utf8_error().valid_up_to()];
+        Error::Parse {
+            file: file.clone(),
+            line: Some(good.iter().filter(|&&b| b == b'\n').count() + 1),
+            msg: format!(
+                "not UTF-8 text (byte {} is not valid UTF-8); a model file is TOML text",
+                good.len() + 1
+            ),
+        }
+    })?;
+    parse_model_str(&text, &file)
 }
 
 // ---------------------------------------------------------------- writing

@@ -180,6 +180,12 @@ pub fn parse_task_target(input: &str, model: &Model) -> Result<DVec> {
             )));
         };
         let name = name.trim();
+        if name.is_empty() {
+            return Err(Error::InvalidArgument(format!(
+                "task target item \"{item}\" has no name before `=` (coordinates: {})",
+                names.join(", ")
+            )));
+        }
         let Some(k) = task.index_of(name) else {
             let hint = units::nearest(name, names.iter().copied())
                 .map(|s| format!("; did you mean \"{s}\"?"))
