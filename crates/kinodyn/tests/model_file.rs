@@ -246,7 +246,7 @@ fn syntax_errors_have_file_and_line() {
     let e = parse_model_str("name = \"x\"\nname = \"y\"\n", "f.toml")
         .unwrap_err()
         .to_string();
-    assert_eq!(e, "f.toml:2: duplicate key");
+    assert_eq!(e, "f.toml:2: duplicate key `name`");
 }
 
 #[test]
@@ -255,7 +255,7 @@ fn unknown_keys_are_rejected_with_a_suggestion_and_line() {
     let (line, msg) = parse_err(&text);
     assert_eq!(
         msg,
-        "unknown key \"maas\" in joints[2].inertial; did you mean \"mass\"?"
+        "unknown key \"maas\" in joints[2].inertial; did you mean \"mass\"? (accepted: mass, com, inertia, frame, density)"
     );
     assert_eq!(
         line,
@@ -264,7 +264,7 @@ fn unknown_keys_are_rejected_with_a_suggestion_and_line() {
     let (line, msg) = parse_err(&format!("nmae = 1\n{MINIMAL_DH}"));
     assert_eq!(
         msg,
-        "unknown key \"nmae\" at the top level; did you mean \"name\"?"
+        "unknown key \"nmae\" at the top level; did you mean \"name\"? (accepted: name, description, source, gravity, base, tool, tool_link, dh, joints, task_space, payload, frames, base_visual)"
     );
     assert_eq!(line, Some(1));
     let (_, msg) = parse_err(&MINIMAL_DH.replace("a = \"300 mm\"", "zzzzzz = 1"));
@@ -287,17 +287,17 @@ fn unknown_keys_are_rejected_with_a_suggestion_and_line() {
     let (_, msg) = parse_err(&MINIMAL_DH.replace("xx = 0.1,", "xx = 0.1, xq = 0,"));
     assert_eq!(
         msg,
-        "unknown key \"xq\" in joints[2].inertial.inertia; did you mean \"xx\"?"
+        "unknown key \"xq\" in joints[2].inertial.inertia; did you mean \"xx\"? (accepted: xx, yy, zz, xy, xz, yz, yx, zx, zy)"
     );
     let (_, msg) = parse_err(&format!(
         "base = {{ xyz = [0, 0, 0], rp = [0, 0, 0] }}\n{MINIMAL_DH}"
     ));
-    assert_eq!(msg, "unknown key \"rp\" in base; did you mean \"rpy\"?");
+    assert_eq!(msg, "unknown key \"rp\" in base; did you mean \"rpy\"? (accepted: xyz, rpy, rotation)");
     let (_, msg) =
         parse_err(&MINIMAL_DH.replace("a = \"300 mm\"", "limits = { positon = [0, 1] }"));
     assert_eq!(
         msg,
-        "unknown key \"positon\" in joints[1].limits; did you mean \"position\"?"
+        "unknown key \"positon\" in joints[1].limits; did you mean \"position\"? (accepted: position, velocity, effort)"
     );
     let (_, msg) = parse_err(&MINIMAL_DH.replace(
         "convention = \"standard\"",
@@ -305,7 +305,7 @@ fn unknown_keys_are_rejected_with_a_suggestion_and_line() {
     ));
     assert_eq!(
         msg,
-        "unknown key \"convension\" in dh; did you mean \"convention\"?"
+        "unknown key \"convension\" in dh; did you mean \"convention\"? (accepted: convention)"
     );
 }
 
@@ -493,7 +493,7 @@ fn task_space_errors() {
     ));
     assert_eq!(
         msg,
-        "unknown key \"ph\" in task_space; did you mean \"phi\"?"
+        "unknown key \"ph\" in task_space; did you mean \"phi\"? (accepted: coords, x, phi)"
     );
     let (_, msg) = parse_err(&with(
         "[task_space]\ncoords = [\"phi\"]\n[task_space.phi]\ntype = \"angle\"\naxis = [0, 0, 1]\n",
@@ -633,4 +633,84 @@ fn documented_example_parses() {
             .len(),
         4
     );
+}
+
+#[test]
+fn unknown_keys_suggest_prefixes_and_misplaced_top_level_keys() {
+    let tree = |extra: &str| {
+        format!("name = \"t\"\n[[joints]]\nname = \"j\"\ntype = \"revolute\"\naxis = [0, 0, 1]\n{extra}\n")
+    };
+    let (line, msg) = parse_err(&tree("drive = { gear = 2 }"));
+    assert_eq!(
+        msg,
+        "unknown key \"gear\" in joints[1].drive; did you mean \"gear_ratio\"? (accepted: rotor_inertia, gear_ratio, viscous, coulomb)"
+    );
+    assert_eq!(line, Some(6));
+    // "com" and "co" are too short for a prefix guess
+    let (_, msg) = parse_err(&tree("limits = { v = 1 }"));
+    assert_eq!(
+        msg,
+        "unknown key \"v\" in joints[1].limits (accepted: position, velocity, effort)"
+    );
+    let (line, msg) = parse_err(&tree("gravity = [0, 0, -9.81]"));
+    assert_eq!(
+        msg,
+        "unknown key \"gravity\" in joints[1]; \"gravity\" is a top-level key, and top-level keys must come before the first [table] header (accepted: name, link, type, parent, origin, axis, link_frame, offset, flip, limits, inertial, drive, visual)"
+    );
+    assert_eq!(line, Some(6));
+}
+
+#[test]
+fn limits_rotations_and_empty_models_are_reported_with_their_line() {
+    let tree = |extra: &str| {
+        format!("name = \"t\"\n[[joints]]\nname = \"j\"\ntype = \"revolute\"\naxis = [0, 0, 1]\n{extra}\n")
+    };
+    let (line, msg) = parse_err(&tree("limits = { position = [\"10 deg\", \"-10 deg\"] }"));
+    assert_eq!(
+        msg,
+        "joints[1].limits.position: min \"10 deg\" is above max \"-10 deg\" (give [min, max])"
+    );
+    assert_eq!(line, Some(6));
+    let (_, msg) = parse_err(&tree("limits = { velocity = 0 }"));
+    assert_eq!(
+        msg,
+        "joints[1].limits.velocity: must be > 0, got 0 (leave it out for no limit)"
+    );
+    let (line, msg) = parse_err(&tree(
+        "origin = { rotation = [[1, 0, 0], [0, 1, 0], [0, 0, -1]] }",
+    ));
+    assert!(
+        msg.starts_with("joints[1].origin.rotation: not a proper rotation ("),
+        "{msg}"
+    );
+    assert_eq!(line, Some(6));
+    let (line, msg) = parse_err("name = \"t\"\njoints = []\n");
+    assert_eq!(
+        msg,
+        "joints: the model has no joints (give one [[joints]] entry per joint)"
+    );
+    assert_eq!(line, Some(2));
+    let (line, msg) = parse_err("name = \"t\"\nname = \"u\"\n");
+    assert_eq!(msg, "duplicate key `name`");
+    assert_eq!(line, Some(2));
+}
+
+#[test]
+fn a_file_that_is_not_utf8_is_a_parse_error() {
+    let dir = std::env::temp_dir().join(format!("kinodyn-utf8-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("bad.toml");
+    std::fs::write(&path, b"name = \"x\"\n\xff\n").unwrap();
+    let e = read_model_file(&path).unwrap_err();
+    let _ = std::fs::remove_dir_all(&dir);
+    match e {
+        Error::Parse { line, msg, .. } => {
+            assert_eq!(line, Some(2));
+            assert_eq!(
+                msg,
+                "not UTF-8 text (byte 12 is not valid UTF-8); a model file is TOML text"
+            );
+        }
+        other => panic!("expected a parse error, got {other}"),
+    }
 }
