@@ -292,7 +292,10 @@ fn unknown_keys_are_rejected_with_a_suggestion_and_line() {
     let (_, msg) = parse_err(&format!(
         "base = {{ xyz = [0, 0, 0], rp = [0, 0, 0] }}\n{MINIMAL_DH}"
     ));
-    assert_eq!(msg, "unknown key \"rp\" in base; did you mean \"rpy\"? (accepted: xyz, rpy, rotation)");
+    assert_eq!(
+        msg,
+        "unknown key \"rp\" in base; did you mean \"rpy\"? (accepted: xyz, rpy, rotation)"
+    );
     let (_, msg) =
         parse_err(&MINIMAL_DH.replace("a = \"300 mm\"", "limits = { positon = [0, 1] }"));
     assert_eq!(
@@ -638,7 +641,9 @@ fn documented_example_parses() {
 #[test]
 fn unknown_keys_suggest_prefixes_and_misplaced_top_level_keys() {
     let tree = |extra: &str| {
-        format!("name = \"t\"\n[[joints]]\nname = \"j\"\ntype = \"revolute\"\naxis = [0, 0, 1]\n{extra}\n")
+        format!(
+            "name = \"t\"\n[[joints]]\nname = \"j\"\ntype = \"revolute\"\naxis = [0, 0, 1]\n{extra}\n"
+        )
     };
     let (line, msg) = parse_err(&tree("drive = { gear = 2 }"));
     assert_eq!(
@@ -663,7 +668,9 @@ fn unknown_keys_suggest_prefixes_and_misplaced_top_level_keys() {
 #[test]
 fn limits_rotations_and_empty_models_are_reported_with_their_line() {
     let tree = |extra: &str| {
-        format!("name = \"t\"\n[[joints]]\nname = \"j\"\ntype = \"revolute\"\naxis = [0, 0, 1]\n{extra}\n")
+        format!(
+            "name = \"t\"\n[[joints]]\nname = \"j\"\ntype = \"revolute\"\naxis = [0, 0, 1]\n{extra}\n"
+        )
     };
     let (line, msg) = parse_err(&tree("limits = { position = [\"10 deg\", \"-10 deg\"] }"));
     assert_eq!(
