@@ -727,6 +727,14 @@ mod tests {
         assert_eq!(nearest("scar", ["scara"]), Some("scara"));
         assert_eq!(nearest("zzzzzz", ["mass", "com"]), None);
         assert_eq!(nearest("x", ["y"]), Some("y"));
+        // a swap of neighbours is one edit
+        assert_eq!(edit_distance("nmae", "name"), 1);
+        assert_eq!(edit_distance("ab", "ba"), 1);
+        assert_eq!(edit_distance("kitten", "sitting"), 3);
+        assert_eq!(
+            nearest("veolcity", ["velocity", "effort"]),
+            Some("velocity")
+        );
     }
 
     #[test]
