@@ -153,5 +153,9 @@ fn every_bad_input_gives_its_error() {
         cases.len(),
         failures.join("\n")
     );
-    // TODO(merge): assert at least 40 cases once the catalogue is filled
+    assert!(
+        cases.len() >= 40,
+        "the catalogue has {} cases, at least 40 wanted",
+        cases.len()
+    );
 }
