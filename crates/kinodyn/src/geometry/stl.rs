@@ -1,5 +1,10 @@
-//! STL files (binary and ASCII, through `stl_io`): reading into an indexed
-//! [`TriMesh`] with duplicate vertices merged, and writing binary STL.
+//! STL files (binary and ASCII): reading into an indexed [`TriMesh`] with
+//! duplicate vertices merged, and writing binary STL.
+//!
+//! The reader is our own, so that every malformed file gets a message that
+//! says what is wrong and where: a binary file whose length disagrees with its
+//! triangle count (truncated, or with bytes after the last triangle), an ASCII
+//! file with the line of the first unexpected word, a non-finite coordinate.
 
 use super::TriMesh;
 use crate::error::{Error, Result};
@@ -14,14 +19,192 @@ fn io_err(path: &Path, cause: std::io::Error) -> Error {
     }
 }
 
+/// A malformed STL file: `FILE[:LINE]: MSG`.
+fn bad(path: &Path, line: Option<usize>, msg: impl Into<String>) -> Error {
+    Error::Parse {
+        file: path.display().to_string(),
+        line,
+        msg: msg.into(),
+    }
+}
+
+/// Bytes of a binary STL's header: 80 free bytes and the triangle count.
+const BINARY_HEADER: usize = 84;
+/// Bytes of one binary triangle: normal, three corners (f32) and 2 spare bytes.
+const BINARY_TRIANGLE: usize = 50;
+
+/// One triangle's corners as read, with where it came from for messages.
+struct RawTriangle {
+    corners: [[f32; 3]; 3],
+    /// 1-based triangle number.
+    number: usize,
+    /// The line of each corner's `vertex` in an ASCII file.
+    lines: Option<[usize; 3]>,
+}
+
+/// The triangles of a binary STL file, whose length must be exactly
+/// 84 + 50 x the count in its header.
+fn binary_triangles(path: &Path, bytes: &[u8]) -> Result<Vec<RawTriangle>> {
+    let mut count = [0u8; 4];
+    count.copy_from_slice(&bytes[80..BINARY_HEADER]);
+    let count = u32::from_le_bytes(count) as usize;
+    let want = BINARY_HEADER as u128 + BINARY_TRIANGLE as u128 * count as u128;
+    let have = bytes.len() as u128;
+    if have != want {
+        let whole = (bytes.len() - BINARY_HEADER) / BINARY_TRIANGLE;
+        let how = if have < want {
+            format!("the file is truncated: {} bytes, which hold {whole} whole triangles", bytes.len())
+        } else {
+            format!("the file has {} bytes: {} extra after the last triangle", bytes.len(), have - want)
+        };
+        return Err(bad(
+            path,
+            None,
+            format!(
+                "binary STL: the header says {count} triangles ({want} bytes), but {how}"
+            ),
+        ));
+    }
+    let f = |at: usize| {
+        let mut b = [0u8; 4];
+        b.copy_from_slice(&bytes[at..at + 4]);
+        f32::from_le_bytes(b)
+    };
+    Ok((0..count)
+        .map(|k| {
+            let at = BINARY_HEADER + BINARY_TRIANGLE * k + 12;
+            let corner = |c: usize| [f(at + 12 * c), f(at + 12 * c + 4), f(at + 12 * c + 8)];
+            RawTriangle {
+                corners: [corner(0), corner(1), corner(2)],
+                number: k + 1,
+                lines: None,
+            }
+        })
+        .collect())
+}
+
+/// The words of an ASCII STL file with their lines, read one at a time.
+struct Words<'a> {
+    path: &'a Path,
+    words: Vec<(usize, &'a str)>,
+    at: usize,
+    last_line: usize,
+}
+
+impl<'a> Words<'a> {
+    /// The next word; `want` says what should come, for the message at the end of the file.
+    fn next(&mut self, want: &str) -> Result<(usize, &'a str)> {
+        let Some(&w) = self.words.get(self.at) else {
+            return Err(bad(
+                self.path,
+                Some(self.last_line),
+                format!("ASCII STL: the file ends where {want} should come (no `endsolid`)"),
+            ));
+        };
+        self.at += 1;
+        Ok(w)
+    }
+
+    /// The next word, which must be `want`.
+    fn expect(&mut self, want: &str) -> Result<()> {
+        let (line, got) = self.next(&format!("`{want}`"))?;
+        if got == want {
+            return Ok(());
+        }
+        Err(bad(
+            self.path,
+            Some(line),
+            format!("ASCII STL: expected `{want}`, found `{got}`"),
+        ))
+    }
+
+    /// The next word as a number (`what` names it in the message).
+    fn number(&mut self, what: &str) -> Result<f32> {
+        let (line, w) = self.next(what)?;
+        w.parse::<f32>().map_err(|_| {
+            bad(
+                self.path,
+                Some(line),
+                format!("ASCII STL: `{w}` is not a number (expected {what})"),
+            )
+        })
+    }
+}
+
+/// The triangles of an ASCII STL file: `solid [NAME]`, then `facet normal
+/// NX NY NZ`, `outer loop`, three `vertex X Y Z`, `endloop`, `endfacet` per
+/// triangle, then `endsolid [NAME]` (words separated by any white space).
+/// `text` starts with `solid`.
+fn ascii_triangles(path: &Path, text: &str) -> Result<Vec<RawTriangle>> {
+    let words: Vec<(usize, &str)> = text
+        .lines()
+        .enumerate()
+        .flat_map(|(i, l)| l.split_whitespace().map(move |w| (i + 1, w)))
+        .collect();
+    let solid_line = words.first().map_or(1, |w| w.0);
+    // the name is the rest of the `solid` line
+    let at = words.iter().take_while(|w| w.0 == solid_line).count();
+    let mut words = Words {
+        path,
+        words,
+        at,
+        last_line: text.lines().count().max(1),
+    };
+    let mut out = Vec::new();
+    loop {
+        let (line, w) = words.next("`facet` or `endsolid`")?;
+        match w {
+            "endsolid" => break,
+            "facet" => {}
+            other => {
+                return Err(bad(
+                    path,
+                    Some(line),
+                    format!("ASCII STL: expected `facet` or `endsolid`, found `{other}`"),
+                ));
+            }
+        }
+        words.expect("normal")?;
+        for _ in 0..3 {
+            words.number("a normal component")?;
+        }
+        words.expect("outer")?;
+        words.expect("loop")?;
+        let mut corners = [[0f32; 3]; 3];
+        let mut lines = [line; 3];
+        for (c, l) in corners.iter_mut().zip(&mut lines) {
+            *l = words.words.get(words.at).map_or(words.last_line, |w| w.0);
+            words.expect("vertex")?;
+            for x in c.iter_mut() {
+                *x = words.number("a vertex coordinate")?;
+            }
+        }
+        words.expect("endloop")?;
+        words.expect("endfacet")?;
+        out.push(RawTriangle {
+            corners,
+            number: out.len() + 1,
+            lines: Some(lines),
+        });
+    }
+    Ok(out)
+}
+
 /// Reads an STL file (binary or ASCII) and multiplies its coordinates by
 /// `scale` (0.001 for a file in mm). Vertices with the same coordinates are
 /// merged (`-0` equals `0`), so that [`super::check_closed`] can see shared
 /// edges; degenerate triangles (two corners equal) are dropped.
 ///
-/// Errors: [`Error::Io`] naming the file when it cannot be opened or is not
-/// valid STL (truncated, malformed); [`Error::InvalidArgument`] for a scale
-/// that is not finite and positive or a non-finite coordinate.
+/// A file is binary when its length is 84 + 50 x the triangle count in
+/// bytes 80..84 (so a binary header that starts with `solid` is read
+/// right), else ASCII when it starts with `solid`.
+///
+/// Errors: [`Error::Io`] naming the file when it cannot be read;
+/// [`Error::Parse`] naming the file (and the line, for ASCII) when it is
+/// not valid STL: shorter than a binary header and not ASCII, a binary
+/// length that disagrees with its triangle count, an unexpected word or a
+/// bad number in an ASCII file, a coordinate that is NaN or infinite;
+/// [`Error::InvalidArgument`] for a scale that is not finite and positive.
 pub fn read_stl(path: &Path, scale: f64) -> Result<TriMesh> {
     if !scale.is_finite() || scale <= 0.0 {
         return Err(Error::InvalidArgument(format!(
@@ -29,22 +212,66 @@ pub fn read_stl(path: &Path, scale: f64) -> Result<TriMesh> {
             path.display()
         )));
     }
-    let file = std::fs::File::open(path).map_err(|e| io_err(path, e))?;
-    let mut reader = std::io::BufReader::new(file);
-    let triangles = stl_io::create_stl_reader(&mut reader).map_err(|e| io_err(path, e))?;
+    let bytes = std::fs::read(path).map_err(|e| io_err(path, e))?;
+    let binary_fits = bytes.len() >= BINARY_HEADER && {
+        let mut c = [0u8; 4];
+        c.copy_from_slice(&bytes[80..BINARY_HEADER]);
+        bytes.len() as u128
+            == BINARY_HEADER as u128 + BINARY_TRIANGLE as u128 * u128::from(u32::from_le_bytes(c))
+    };
+    let starts_solid = {
+        let head = &bytes[..bytes.len().min(512)];
+        let lead = head.iter().take_while(|b| b.is_ascii_whitespace()).count();
+        head[lead..].starts_with(b"solid")
+            && head
+                .get(lead + 5)
+                .is_none_or(|b| b.is_ascii_whitespace())
+    };
+    let triangles = if binary_fits || (!starts_solid && bytes.len() >= BINARY_HEADER) {
+        binary_triangles(path, &bytes)?
+    } else if starts_solid {
+        let text = std::str::from_utf8(&bytes).map_err(|e| {
+            bad(
+                path,
+                None,
+                format!(
+                    "starts like ASCII STL (`solid`) but is not text (byte {}), and its length does not fit a binary STL's triangle count",
+                    e.valid_up_to() + 1
+                ),
+            )
+        })?;
+        ascii_triangles(path, text.trim_start())?
+    } else if bytes.is_empty() {
+        return Err(bad(path, None, "the file is empty (not an STL file)"));
+    } else {
+        return Err(bad(
+            path,
+            None,
+            format!(
+                "not an STL file: {} bytes, shorter than a binary STL's 84-byte header, and not ASCII STL (which starts with `solid`)",
+                bytes.len()
+            ),
+        ));
+    };
     let mut mesh = TriMesh::default();
     let mut index: HashMap<[u32; 3], u32> = HashMap::new();
     for t in triangles {
-        let t = t.map_err(|e| io_err(path, e))?;
         let mut tri = [0u32; 3];
-        for (k, v) in t.vertices.iter().enumerate() {
-            let p = v.0.map(|c| c + 0.0);
+        for (k, v) in t.corners.iter().enumerate() {
+            let p = v.map(|c| c + 0.0);
             if p.iter().any(|c| !c.is_finite()) {
-                return Err(Error::InvalidArgument(format!(
-                    "{}: a vertex is not finite ({:?})",
-                    path.display(),
-                    p
-                )));
+                return Err(bad(
+                    path,
+                    t.lines.map(|l| l[k]),
+                    format!(
+                        "triangle {}, corner {}: a coordinate is not finite ({}, {}, {})",
+                        t.number,
+                        k + 1,
+                        p[0],
+                        p[1],
+                        p[2]
+                    ),
+                ));
             }
             let next = mesh.vertices.len() as u32;
             let i = *index.entry(p.map(f32::to_bits)).or_insert(next);

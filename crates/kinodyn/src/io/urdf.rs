@@ -80,7 +80,8 @@ pub fn read_urdf(path: &Path, opts: &UrdfOptions) -> Result<UrdfImport> {
 /// cycles or more than one root link; an unknown joint type (listing the valid
 /// ones); malformed numbers (wrong count, not a number, NaN or infinite); a
 /// zero axis; position limits with lower > upper; a negative mass, or zero
-/// mass with a non-zero inertia. Physically impossible inertias are
+/// mass with a non-zero inertia; with a `base_dir`, an STL mesh whose file
+/// does not exist (the path looked for, as resolved). Physically impossible inertias are
 /// [`Error::InvalidModel`] located at `FILE: link "NAME" (line N)`.
 /// [`Error::Unsupported`]: a floating, planar or mimic joint that would be a
 /// degree of freedom of the model. [`Error::InvalidArgument`]: unknown base or
@@ -289,6 +290,26 @@ impl Ctx<'_, '_> {
                 _ => p.to_path_buf(),
             }
         };
+        // a file read from disk must have its meshes (text parsed from a
+        // string has no folder to look in); say where it was looked for, as
+        // the user would type it
+        if self.base_dir.is_some() && !path.is_file() {
+            let shown = path.strip_prefix(".").unwrap_or(&path);
+            let why = if filename.starts_with("package://") {
+                "package paths resolve through --package-path NAME=DIR"
+            } else if filename.starts_with("file://") || Path::new(filename).is_absolute() {
+                "the path is absolute"
+            } else {
+                "relative mesh paths start at the URDF file's folder"
+            };
+            return Err(self.err(
+                n,
+                format!(
+                    "{owner}mesh \"{filename}\": no such file: {} ({why})",
+                    shown.display()
+                ),
+            ));
+        }
         let path = if path.is_relative() && self.base_dir.is_none() {
             path
         } else {
@@ -534,7 +555,7 @@ fn parse(
                 let j = &joints[k];
                 if let Some(m) = &j.mimic {
                     return Err(Error::Unsupported(format!(
-                        "{file}:{}: joint \"{}\" mimics joint \"{m}\"; kinodyn has no coupled joints: select a chain that excludes it with a tip link (--tip)",
+                        "{file}:{}: joint \"{}\" mimics joint \"{m}\"; kinodyn has no coupled joints: select a chain that excludes it with a tip link (--tip-link)",
                         j.line, j.name
                     )));
                 }
