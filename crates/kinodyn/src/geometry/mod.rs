@@ -146,8 +146,14 @@ impl Shape {
                 let r2 = radius * radius;
                 (4.0 / 3.0 * PI * r2 * radius, Vec3::repeat(0.4 * r2))
             }
-            Shape::Mesh { .. } => {
-                return mass_properties(&self.tessellate_in(32, base_dir)?, density);
+            Shape::Mesh { path, .. } => {
+                // name the file: a link can have several meshes
+                return mass_properties(&self.tessellate_in(32, base_dir)?, density).map_err(
+                    |e| match e {
+                        Error::InvalidMesh(msg) => Error::InvalidMesh(format!("{path}: {msg}")),
+                        e => e,
+                    },
+                );
             }
         };
         let mass = volume * density;
