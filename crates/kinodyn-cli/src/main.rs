@@ -9,10 +9,14 @@ mod output;
 mod scene;
 
 use clap::Parser;
+use clap::error::ErrorKind;
 use std::process::ExitCode;
 
 fn main() -> ExitCode {
-    let cli = cli::Cli::parse();
+    let cli = match cli::Cli::try_parse() {
+        Ok(cli) => cli,
+        Err(e) => return usage_error(&e),
+    };
     match cmd::run(cli) {
         Ok(()) => ExitCode::SUCCESS,
         Err(err) => {
@@ -41,4 +45,47 @@ fn exit_code(err: &anyhow::Error) -> u8 {
         ) => 1,
         _ => 2,
     }
+}
+
+/// A command-line usage error in the `error:` / `hint:` form of every other
+/// error: clap's message on one line (with its list of possible values),
+/// its suggestion (or where to look) as the hint; exit 2. Help and version
+/// requests print as clap prints them.
+fn usage_error(e: &clap::Error) -> ExitCode {
+    if matches!(
+        e.kind(),
+        ErrorKind::DisplayHelp
+            | ErrorKind::DisplayVersion
+            | ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand
+    ) {
+        e.exit();
+    }
+    let text = e.render().to_string();
+    let mut error = String::new();
+    let mut tips = Vec::new();
+    for line in text.lines().map(str::trim) {
+        if line.is_empty() || line.starts_with("Usage:") || line.starts_with("For more information") {
+            continue;
+        }
+        if let Some(tip) = line.strip_prefix("tip:") {
+            tips.push(tip.trim().to_string());
+        } else if error.is_empty() {
+            error = line.strip_prefix("error:").unwrap_or(line).trim().to_string();
+        } else {
+            // the list of possible values, or the missing arguments
+            let sep = if error.ends_with(':') || line.starts_with('[') { " " } else { ", " };
+            error = format!("{error}{sep}{line}");
+        }
+    }
+    let hint = if tips.is_empty() {
+        "`kinodyn help` lists the commands, `kinodyn COMMAND --help` their options".to_string()
+    } else {
+        tips.join("; ")
+    };
+    #[allow(clippy::print_stderr)]
+    {
+        eprintln!("error: {error}");
+        eprintln!("hint: {hint}");
+    }
+    ExitCode::from(2)
 }

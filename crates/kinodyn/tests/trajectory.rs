@@ -654,7 +654,7 @@ fn csv_errors_say_what_and_where() {
     );
     assert_eq!(
         csv_err(&lines[..2].join("\n")),
-        "traj.csv: 1 data rows; a trajectory or time series needs at least 2"
+        "traj.csv: only 1 data row (line 2); a trajectory or time series needs at least 2"
     );
     assert!(csv_err("").contains("the file is empty"));
     let header = |h: &str| csv_err(&with(0, h));

@@ -162,14 +162,15 @@ fn parse_table<'a>(text: &'a str, file: &'a str) -> Result<Table<'a>> {
             }
             let cell = cell.trim();
             let v: f64 = cell.parse().map_err(|_| {
+                let what = if cell.is_empty() {
+                    "the cell is empty (every cell needs a number)".to_string()
+                } else {
+                    format!("`{cell}` is not a number")
+                };
                 parse_err(
                     file,
                     line,
-                    format!(
-                        "column {} (`{}`): `{cell}` is not a number",
-                        c + 1,
-                        header[c]
-                    ),
+                    format!("column {} (`{}`): {what}", c + 1, header[c]),
                 )
             })?;
             if !v.is_finite() {
@@ -213,10 +214,14 @@ fn parse_table<'a>(text: &'a str, file: &'a str) -> Result<Table<'a>> {
     }
     let rows = columns[0].len();
     if rows < 2 {
+        let found = match prev {
+            None => format!("only a header line (line {header_line}), no data rows"),
+            Some((l, _)) => format!("only 1 data row (line {l})"),
+        };
         return Err(Error::Parse {
             file: file.to_string(),
             line: None,
-            msg: format!("{rows} data rows; a trajectory or time series needs at least 2"),
+            msg: format!("{found}; a trajectory or time series needs at least 2"),
         });
     }
     Ok(Table {
