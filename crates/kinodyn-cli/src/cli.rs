@@ -383,7 +383,7 @@ pub struct StudyArgs {
     #[arg(long, value_enum, default_value = "4567")]
     pub profile: ProfileArg,
     /// Duration of the motion, a time with units (default 1s).
-    #[arg(long, value_name = "T")]
+    #[arg(long, value_name = "T", allow_hyphen_values = true)]
     pub duration: Option<String>,
     /// Number of samples over the motion, both ends included.
     #[arg(long, default_value_t = 100_001, allow_hyphen_values = true)]

@@ -66,7 +66,7 @@ fn positive_time(flag: &str, text: &str) -> anyhow::Result<f64> {
 fn positive_tolerance(flag: &str, v: Option<f64>, default: f64) -> anyhow::Result<f64> {
     let v = v.unwrap_or(default);
     if !(v.is_finite() && v > 0.0) {
-        bail!("{flag} must be finite and > 0, got {v}");
+        bail!("{flag} must be finite and > 0, got {v:e}");
     }
     Ok(v)
 }

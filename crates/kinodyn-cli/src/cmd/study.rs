@@ -59,12 +59,15 @@ fn spec_from_args(model: &Model, args: &StudyArgs) -> anyhow::Result<StudySpec> 
     };
     if let Some(d) = &args.duration {
         spec.duration = parse(d, Dimension::Time).context("--duration")?;
-        if spec.duration <= 0.0 {
+        if !(spec.duration.is_finite() && spec.duration > 0.0) {
             anyhow::bail!("--duration must be > 0 s, got {d}");
         }
     }
     if args.samples < 2 {
-        anyhow::bail!("--samples must be at least 2, got {}", args.samples);
+        anyhow::bail!(
+            "--samples must be at least 2 (the start and the end), got {}",
+            args.samples
+        );
     }
     spec.samples = args.samples as usize;
     Ok(spec)
@@ -87,6 +90,12 @@ pub fn run(args: &StudyArgs) -> anyhow::Result<()> {
     let model = load_robot(&args.robot)?;
     let spec = spec_from_args(&model, args)?;
     let out = args.out.clone();
+    if out.exists() && !out.is_dir() {
+        anyhow::bail!(
+            "--out {}: a file of that name exists; --out names the folder the study writes",
+            out.display()
+        );
+    }
     if out.exists() {
         let non_empty = std::fs::read_dir(&out)
             .map(|mut d| d.next().is_some())

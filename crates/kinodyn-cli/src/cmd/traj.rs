@@ -79,8 +79,8 @@ pub fn run(args: &TrajArgs) -> anyhow::Result<()> {
         Some("auto") => DurationSpec::Shortest,
         Some(text) => {
             let t = parse_quantity(text, Dimension::Time).context("--duration")?;
-            if t.is_nan() || t <= 0.0 {
-                bail!("--duration must be > 0, got {text}");
+            if !(t.is_finite() && t > 0.0) {
+                bail!("--duration must be > 0 s, got {text}");
             }
             DurationSpec::Fixed(t)
         }

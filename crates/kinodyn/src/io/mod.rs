@@ -122,9 +122,16 @@ pub(crate) fn write_atomically(
         .unwrap_or_else(|| Path::new("."));
     let tmp = dir.join(format!(".{file_name}.{}.tmp", std::process::id()));
     let result = (|| {
-        let file = std::fs::File::create(&tmp).map_err(|cause| Error::Io {
-            path: tmp.display().to_string(),
-            cause,
+        // the temporary file is an implementation detail: name the target
+        let file = std::fs::File::create(&tmp).map_err(|cause| {
+            if cause.kind() == std::io::ErrorKind::NotFound && !dir.is_dir() {
+                io_err(std::io::Error::new(
+                    std::io::ErrorKind::NotFound,
+                    format!("the folder {} does not exist", dir.display()),
+                ))
+            } else {
+                io_err(cause)
+            }
         })?;
         let mut w = std::io::BufWriter::with_capacity(1 << 16, file);
         write(&mut w, &shown)?;
