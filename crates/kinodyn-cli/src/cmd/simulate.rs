@@ -66,7 +66,13 @@ fn positive_time(flag: &str, text: &str) -> anyhow::Result<f64> {
 fn positive_tolerance(flag: &str, v: Option<f64>, default: f64) -> anyhow::Result<f64> {
     let v = v.unwrap_or(default);
     if !(v.is_finite() && v > 0.0) {
-        bail!("{flag} must be finite and > 0, got {v:e}");
+        // as short as typed: 0, -1e-9, NaN
+        let shown = if v == 0.0 || !v.is_finite() {
+            format!("{v}")
+        } else {
+            format!("{v:e}")
+        };
+        bail!("{flag} must be finite and > 0, got {shown}");
     }
     Ok(v)
 }
