@@ -64,16 +64,25 @@ fn usage_error(e: &clap::Error) -> ExitCode {
     let mut error = String::new();
     let mut tips = Vec::new();
     for line in text.lines().map(str::trim) {
-        if line.is_empty() || line.starts_with("Usage:") || line.starts_with("For more information") {
+        if line.is_empty() || line.starts_with("Usage:") || line.starts_with("For more information")
+        {
             continue;
         }
         if let Some(tip) = line.strip_prefix("tip:") {
             tips.push(tip.trim().to_string());
         } else if error.is_empty() {
-            error = line.strip_prefix("error:").unwrap_or(line).trim().to_string();
+            error = line
+                .strip_prefix("error:")
+                .unwrap_or(line)
+                .trim()
+                .to_string();
         } else {
             // the list of possible values, or the missing arguments
-            let sep = if error.ends_with(':') || line.starts_with('[') { " " } else { ", " };
+            let sep = if error.ends_with(':') || line.starts_with('[') {
+                " "
+            } else {
+                ", "
+            };
             error = format!("{error}{sep}{line}");
         }
     }

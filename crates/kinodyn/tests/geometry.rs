@@ -376,3 +376,95 @@ color = [0.5, 0.25, 1.0]
         .to_string();
     assert!(e.contains("density"), "{e}");
 }
+
+/// The STL reader's messages: binary length against the triangle count,
+/// ASCII line numbers, non-finite corners, a `solid` header in a binary file.
+#[test]
+fn stl_reader_errors_say_what_and_where() {
+    let dir = std::env::temp_dir().join(format!("kinodyn-stl-errors-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let cube = tessellate(
+        &Shape::Box {
+            size: Vec3::repeat(1.0),
+        },
+        3,
+    )
+    .unwrap();
+    let bytes = stl_binary_bytes(&cube);
+    let n = cube.triangles.len();
+    let err = |name: &str, data: &[u8]| {
+        let p = dir.join(name);
+        std::fs::write(&p, data).unwrap();
+        let e = read_stl(&p, 1.0).unwrap_err().to_string();
+        e.strip_prefix(&format!("{}", dir.display()))
+            .map(|s| s.trim_start_matches('/').to_string())
+            .unwrap_or(e)
+    };
+    assert_eq!(
+        err("cut.stl", &bytes[..bytes.len() - 20]),
+        format!(
+            "cut.stl: binary STL: the header says {n} triangles ({} bytes), but the file is truncated: {} bytes, which hold {} whole triangles",
+            bytes.len(),
+            bytes.len() - 20,
+            n - 1
+        )
+    );
+    let mut extra = bytes.clone();
+    extra.extend_from_slice(&[0; 7]);
+    assert!(err("extra.stl", &extra).ends_with("7 extra after the last triangle"));
+    assert_eq!(
+        err("empty.stl", b""),
+        "empty.stl: the file is empty (not an STL file)"
+    );
+    // a binary file whose header starts with `solid` is still binary
+    let mut solid = bytes.clone();
+    solid[..6].copy_from_slice(b"solid ");
+    let p = dir.join("solid_binary.stl");
+    std::fs::write(&p, &solid).unwrap();
+    assert_eq!(read_stl(&p, 1.0).unwrap().triangles.len(), n);
+    // a NaN corner: triangle and corner named
+    let mut nan = bytes.clone();
+    nan[84 + 12 + 12 + 4..84 + 12 + 12 + 8].copy_from_slice(&f32::NAN.to_le_bytes());
+    let v = cube.vertices[cube.triangles[0][1] as usize];
+    assert_eq!(
+        err("nan.stl", &nan),
+        format!(
+            "nan.stl: triangle 1, corner 2: a coordinate is not finite ({}, NaN, {})",
+            v.x as f32, v.z as f32
+        )
+    );
+    let facet = "facet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\nvertex 0 1 0\nendloop\nendfacet\n";
+    assert_eq!(
+        err(
+            "word.stl",
+            format!("solid x\n{}", facet.replace("outer", "inner")).as_bytes()
+        ),
+        "word.stl:3: ASCII STL: expected `outer`, found `inner`"
+    );
+    assert_eq!(
+        err(
+            "num.stl",
+            format!("solid x\n{}", facet.replace("vertex 1 0 0", "vertex 1 0 z")).as_bytes()
+        ),
+        "num.stl:5: ASCII STL: `z` is not a number (expected a vertex coordinate)"
+    );
+    assert_eq!(
+        err(
+            "inf.stl",
+            format!(
+                "solid x\n{}endsolid x\n",
+                facet.replace("vertex 0 1 0", "vertex 0 inf 0")
+            )
+            .as_bytes()
+        ),
+        "inf.stl:6: triangle 1, corner 3: a coordinate is not finite (0, inf, 0)"
+    );
+    assert!(
+        err("open.stl", format!("solid x\n{facet}").as_bytes())
+            .starts_with("open.stl:8: ASCII STL: the file ends where")
+    );
+    let ok = dir.join("ok.stl");
+    std::fs::write(&ok, format!("solid x\n{facet}endsolid x\n")).unwrap();
+    assert_eq!(read_stl(&ok, 1.0).unwrap().triangles.len(), 1);
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -756,3 +756,19 @@ fn joint_rates_parse_with_their_units() {
     assert!(e.contains("joint 1 (b1)"), "{e}");
     assert!(kinodyn::io::parse_joint_rates("1,1,1", &m, 1).is_err());
 }
+
+#[test]
+fn csv_empty_cells_and_header_only_files_are_named() {
+    let m = scara();
+    let header = kinodyn::io::trajectory_csv::trajectory_csv_header(&m);
+    assert_eq!(
+        csv_err(&format!("{header}\n")),
+        "traj.csv: only a header line (line 1), no data rows; a trajectory or time series needs at least 2"
+    );
+    let row = vec!["0"; 17].join(",");
+    let empty: Vec<&str> = (0..17).map(|c| if c == 2 { "" } else { "1" }).collect();
+    assert_eq!(
+        csv_err(&format!("{header}\n{row}\n{}\n", empty.join(","))),
+        "traj.csv:3: column 3 (`q2 theta2 [rad]`): the cell is empty (every cell needs a number)"
+    );
+}

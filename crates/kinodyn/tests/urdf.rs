@@ -677,3 +677,41 @@ fn models_scara_urdf_is_the_export_of_the_builtin() {
     assert!(back.warnings.is_empty(), "{:?}", back.warnings);
     assert_eq!(back.model.dof(), 4);
 }
+
+/// A URDF read from a file must have its STL meshes: the error names the
+/// element's line, the file name as written and the path looked for.
+#[test]
+fn missing_mesh_file_is_an_error() {
+    let dir = std::env::temp_dir().join(format!("kinodyn-urdf-mesh-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let text = r#"<robot name="r">
+  <link name="base"/>
+  <link name="l1">
+    <visual>
+      <geometry><mesh filename="meshes/l1.stl"/></geometry>
+    </visual>
+  </link>
+  <joint name="j1" type="continuous">
+    <parent link="base"/>
+    <child link="l1"/>
+  </joint>
+</robot>
+"#;
+    let path = dir.join("r.urdf");
+    std::fs::write(&path, text).unwrap();
+    let e = read_urdf(&path, &UrdfOptions::default())
+        .unwrap_err()
+        .to_string();
+    assert_eq!(
+        e,
+        format!(
+            "{}:5: link \"l1\": mesh \"meshes/l1.stl\": no such file: {} (relative mesh paths start at the URDF file's folder)",
+            path.display(),
+            dir.join("meshes/l1.stl").display()
+        )
+    );
+    // parsed from a string there is no folder to look in: kept as written
+    let imp = parse_urdf_str(text, None, &UrdfOptions::default()).unwrap();
+    assert_eq!(imp.model.links()[0].visuals.len(), 1);
+    let _ = std::fs::remove_dir_all(&dir);
+}

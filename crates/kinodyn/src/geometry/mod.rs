@@ -148,12 +148,12 @@ impl Shape {
             }
             Shape::Mesh { path, .. } => {
                 // name the file: a link can have several meshes
-                return mass_properties(&self.tessellate_in(32, base_dir)?, density).map_err(
-                    |e| match e {
+                return mass_properties(&self.tessellate_in(32, base_dir)?, density).map_err(|e| {
+                    match e {
                         Error::InvalidMesh(msg) => Error::InvalidMesh(format!("{path}: {msg}")),
                         e => e,
-                    },
-                );
+                    }
+                });
             }
         };
         let mass = volume * density;

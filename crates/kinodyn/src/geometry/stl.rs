@@ -53,16 +53,21 @@ fn binary_triangles(path: &Path, bytes: &[u8]) -> Result<Vec<RawTriangle>> {
     if have != want {
         let whole = (bytes.len() - BINARY_HEADER) / BINARY_TRIANGLE;
         let how = if have < want {
-            format!("the file is truncated: {} bytes, which hold {whole} whole triangles", bytes.len())
+            format!(
+                "the file is truncated: {} bytes, which hold {whole} whole triangles",
+                bytes.len()
+            )
         } else {
-            format!("the file has {} bytes: {} extra after the last triangle", bytes.len(), have - want)
+            format!(
+                "the file has {} bytes: {} extra after the last triangle",
+                bytes.len(),
+                have - want
+            )
         };
         return Err(bad(
             path,
             None,
-            format!(
-                "binary STL: the header says {count} triangles ({want} bytes), but {how}"
-            ),
+            format!("binary STL: the header says {count} triangles ({want} bytes), but {how}"),
         ));
     }
     let f = |at: usize| {
@@ -223,9 +228,7 @@ pub fn read_stl(path: &Path, scale: f64) -> Result<TriMesh> {
         let head = &bytes[..bytes.len().min(512)];
         let lead = head.iter().take_while(|b| b.is_ascii_whitespace()).count();
         head[lead..].starts_with(b"solid")
-            && head
-                .get(lead + 5)
-                .is_none_or(|b| b.is_ascii_whitespace())
+            && head.get(lead + 5).is_none_or(|b| b.is_ascii_whitespace())
     };
     let triangles = if binary_fits || (!starts_solid && bytes.len() >= BINARY_HEADER) {
         binary_triangles(path, &bytes)?
