@@ -139,7 +139,7 @@ impl<'a> Words<'a> {
 /// The triangles of an ASCII STL file: `solid [NAME]`, then `facet normal
 /// NX NY NZ`, `outer loop`, three `vertex X Y Z`, `endloop`, `endfacet` per
 /// triangle, then `endsolid [NAME]` (words separated by any white space).
-/// `text` starts with `solid`.
+/// The first word of `text` is `solid`.
 fn ascii_triangles(path: &Path, text: &str) -> Result<Vec<RawTriangle>> {
     let words: Vec<(usize, &str)> = text
         .lines()
@@ -243,7 +243,7 @@ pub fn read_stl(path: &Path, scale: f64) -> Result<TriMesh> {
                 ),
             )
         })?;
-        ascii_triangles(path, text.trim_start())?
+        ascii_triangles(path, text)?
     } else if bytes.is_empty() {
         return Err(bad(path, None, "the file is empty (not an STL file)"));
     } else {
