@@ -14,7 +14,7 @@ pub use defaults::{
     base_meshes, base_meshes_in, default_base_visuals, default_visuals, link_meshes, palette_color,
 };
 pub use mass::{MassProperties, check_closed, mass_properties};
-pub use stl::{read_stl, stl_binary_bytes, write_stl_binary};
+pub use stl::{read_stl, read_stl_bytes, stl_binary_bytes, write_stl_binary};
 
 use crate::error::{Error, Result};
 use crate::math::{Mat3, Vec3};

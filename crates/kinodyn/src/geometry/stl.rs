@@ -31,7 +31,30 @@ pub fn read_stl(path: &Path, scale: f64) -> Result<TriMesh> {
     }
     let file = std::fs::File::open(path).map_err(|e| io_err(path, e))?;
     let mut reader = std::io::BufReader::new(file);
-    let triangles = stl_io::create_stl_reader(&mut reader).map_err(|e| io_err(path, e))?;
+    stl_from_reader(&mut reader, path, scale)
+}
+
+/// [`read_stl`] on the bytes of an STL file (binary or ASCII) already in
+/// memory; `name` names it in errors. Errors as [`read_stl`].
+pub fn read_stl_bytes(bytes: &[u8], name: &str, scale: f64) -> Result<TriMesh> {
+    let path = Path::new(name);
+    if !scale.is_finite() || scale <= 0.0 {
+        return Err(Error::InvalidArgument(format!(
+            "{}: scale must be positive and finite, got {scale}",
+            path.display()
+        )));
+    }
+    stl_from_reader(&mut std::io::Cursor::new(bytes), path, scale)
+}
+
+/// The triangles of `reader`, merged and scaled as [`read_stl`] describes;
+/// `path` names the file in errors.
+fn stl_from_reader<R: std::io::Read + std::io::Seek>(
+    reader: &mut R,
+    path: &Path,
+    scale: f64,
+) -> Result<TriMesh> {
+    let triangles = stl_io::create_stl_reader(reader).map_err(|e| io_err(path, e))?;
     let mut mesh = TriMesh::default();
     let mut index: HashMap<[u32; 3], u32> = HashMap::new();
     for t in triangles {
@@ -95,4 +118,35 @@ pub fn stl_binary_bytes(mesh: &TriMesh) -> Vec<u8> {
 /// Writes `mesh` to `path` as binary STL ([`stl_binary_bytes`]).
 pub fn write_stl_binary(mesh: &TriMesh, path: &Path) -> Result<()> {
     std::fs::write(path, stl_binary_bytes(mesh)).map_err(|e| io_err(path, e))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn tetrahedron() -> TriMesh {
+        TriMesh {
+            vertices: vec![
+                Vec3::new(0.0, 0.0, 0.0),
+                Vec3::new(1.0, 0.0, 0.0),
+                Vec3::new(0.0, 1.0, 0.0),
+                Vec3::new(0.0, 0.0, 1.0),
+            ],
+            triangles: vec![[0, 2, 1], [0, 1, 3], [1, 2, 3], [0, 3, 2]],
+        }
+    }
+
+    #[test]
+    fn read_stl_bytes_reads_binary_and_ascii_and_refuses_garbage() {
+        let m = read_stl_bytes(&stl_binary_bytes(&tetrahedron()), "t.stl", 2.0).unwrap();
+        assert_eq!((m.vertices.len(), m.triangles.len()), (4, 4));
+        assert!(m.vertices.iter().any(|v| v.x == 2.0));
+        let ascii = "solid t\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\nvertex 0 1 0\nendloop\nendfacet\nendsolid t\n";
+        let m = read_stl_bytes(ascii.as_bytes(), "t.stl", 1.0).unwrap();
+        assert_eq!((m.vertices.len(), m.triangles.len()), (3, 1));
+        let e = read_stl_bytes(b"solid t\nfacet normal", "t.stl", 1.0).unwrap_err();
+        assert!(e.to_string().starts_with("t.stl: "), "{e}");
+        let e = read_stl_bytes(&[0u8; 90], "t.stl", 0.0).unwrap_err();
+        assert!(e.to_string().contains("scale must be positive"), "{e}");
+    }
 }

@@ -269,7 +269,7 @@ pub fn parse_trajectory_csv(text: &str, file: &str, model: &Model) -> Result<Sam
             .find_map(|(k, (key, _))| {
                 let num = h.key.strip_prefix(key)?;
                 let i: usize = num.parse().ok()?;
-                (i >= 1 && i <= n).then_some((k, i - 1))
+                (i >= 1 && i <= n).then(|| (k, i - 1))
             });
         let Some((k, i)) = parsed else {
             return Err(table.err(format!(
@@ -458,4 +458,18 @@ pub fn read_time_series_csv(path: &Path, expected_columns: usize) -> Result<Time
         cause,
     })?;
     parse_time_series_csv(&text, &name, expected_columns)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn joint_number_zero_is_an_unknown_column_not_an_overflow() {
+        // found by the trajectory_csv fuzz target: `qdd0` subtracted 1 from 0
+        let m = crate::model::library::scara();
+        let text = "t [s],q1 b1 [m],qdd0 b1 [m/s^2]\n0,0,0\n1,0,0\n";
+        let e = parse_trajectory_csv(text, "t.csv", &m).unwrap_err().to_string();
+        assert!(e.contains("column 3 (`qdd0 b1 [m/s^2]`) is not a trajectory column"), "{e}");
+    }
 }
