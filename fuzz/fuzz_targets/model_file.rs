@@ -13,7 +13,10 @@ fuzz_target!(|data: &[u8]| {
         assert_eq!(model.dof(), model.joints().len());
         let written = kinodyn::io::model_to_toml(&model);
         let back = kinodyn::io::parse_model_str(&written, "fuzz.toml");
-        assert!(back.is_ok(), "the written model is refused: {back:?}\n{written}");
+        assert!(
+            back.is_ok(),
+            "the written model is refused: {back:?}\n{written}"
+        );
         if let Ok(back) = back {
             assert_eq!(back.dof(), model.dof());
         }

@@ -469,7 +469,12 @@ mod tests {
         // found by the trajectory_csv fuzz target: `qdd0` subtracted 1 from 0
         let m = crate::model::library::scara();
         let text = "t [s],q1 b1 [m],qdd0 b1 [m/s^2]\n0,0,0\n1,0,0\n";
-        let e = parse_trajectory_csv(text, "t.csv", &m).unwrap_err().to_string();
-        assert!(e.contains("column 3 (`qdd0 b1 [m/s^2]`) is not a trajectory column"), "{e}");
+        let e = parse_trajectory_csv(text, "t.csv", &m)
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("column 3 (`qdd0 b1 [m/s^2]`) is not a trajectory column"),
+            "{e}"
+        );
     }
 }
