@@ -108,11 +108,7 @@ fn zx_step<const TWIST: u8, const TURN: bool>(
     q: f64,
     (s, c): (f64, f64),
 ) -> ZxStep<TWIST, TURN> {
-    use crate::model::kin::FixedRotation;
-    let (ca, sa) = match k.t_pj.kind {
-        FixedRotation::X { c, s } => (c, s),
-        _ => (1.0, 0.0),
-    };
+    let (ca, sa) = k.twist();
     let theta = k.sign * q + k.offset;
     let t = &k.t_pj.t.translation;
     if TURN {

@@ -17,7 +17,7 @@ use super::fk::task_value;
 use crate::data::Data;
 use crate::error::{Error, Result};
 use crate::math::{DMat, Mat3, Vec3, sin_cos};
-use crate::model::kin::{Fixed, FixedRotation, KinJoint, Shape};
+use crate::model::kin::{Fixed, KinJoint, Shape};
 use crate::model::{Model, TaskCoord};
 use crate::spatial::Se3;
 use crate::spatial::elementary::{TWIST_ANY, TWIST_NONE, TWIST_QUARTER};
@@ -108,10 +108,7 @@ pub(crate) fn zx_step<const TWIST: u8, const TURN: bool>(
 ) -> (Se3, Vec3) {
     let r = &body.rotation;
     let (c0, c1, c2) = (r.column(0), r.column(1), r.column(2));
-    let (ca, sa) = match k.t_pj.kind {
-        FixedRotation::X { c, s } => (c, s),
-        _ => (1.0, 0.0),
-    };
+    let (ca, sa) = k.twist();
     // the joint frame's y and z columns: Rx(alpha) turns y towards z
     let (y, z) = match TWIST {
         TWIST_NONE => (c1.into_owned(), c2.into_owned()),

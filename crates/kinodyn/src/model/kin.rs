@@ -107,6 +107,17 @@ pub(crate) struct KinJoint {
 }
 
 impl KinJoint {
+    /// `(cos alpha, sin alpha)` of the placement's turn about x, `(1, 0)`
+    /// when there is none: the twist of a joint of [`Shape`] `RevoluteZ` or
+    /// `PrismaticZ`.
+    #[inline(always)]
+    pub(crate) fn twist(&self) -> (f64, f64) {
+        match self.t_pj.kind {
+            FixedRotation::X { c, s } => (c, s),
+            _ => (1.0, 0.0),
+        }
+    }
+
     /// Friction force at rate `qd` (zero for an ideal drive).
     #[inline]
     pub(crate) fn friction(&self, qd: f64) -> f64 {
