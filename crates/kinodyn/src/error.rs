@@ -139,6 +139,10 @@ pub enum Error {
         /// Steps taken.
         steps: usize,
     },
+    /// A long computation was stopped before it ended (by its caller: a
+    /// sink that stopped taking results, an interrupt).
+    #[error("interrupted before the end")]
+    Interrupted,
     /// The integrated state stopped being finite (the motion diverged).
     #[error("the state became non-finite at t = {t} s: {what} = {value}")]
     NonFiniteState {

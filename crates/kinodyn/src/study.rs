@@ -17,6 +17,9 @@ use crate::trajectory::{
 };
 use std::time::Instant;
 
+mod stream;
+pub use stream::{DEFAULT_BLOCK, StudyBlock, StudySummary, run_study_streaming};
+
 /// What to study. [`StudySpec::report`] is `shared/case-study/SCARA.md`'s case.
 #[derive(Clone, Debug, PartialEq)]
 pub struct StudySpec {
@@ -244,25 +247,90 @@ pub fn study_statistics(
     tau_lagrange: &[f64],
     sim_error: &[f64],
 ) -> StudyStats {
-    let len = tau_rnea.len() / n.max(1);
-    // joint j's samples in a joint-major buffer
-    let c = |j: usize| j * len..(j + 1) * len;
-    let peak = |v: &[f64]| v.iter().fold(0.0f64, |m, x| m.max(x.abs()));
-    let rms = |v: &[f64]| (v.iter().map(|x| x * x).sum::<f64>() / v.len() as f64).sqrt();
-    StudyStats {
-        peak_abs_tau_rnea: (0..n).map(|j| peak(&tau_rnea[c(j)])).collect(),
-        peak_abs_tau_lagrange: (0..n).map(|j| peak(&tau_lagrange[c(j)])).collect(),
-        rms_tau_rnea: (0..n).map(|j| rms(&tau_rnea[c(j)])).collect(),
-        rms_tau_lagrange: (0..n).map(|j| rms(&tau_lagrange[c(j)])).collect(),
-        max_abs_difference: (0..n)
-            .map(|j| {
-                tau_rnea[c(j)]
-                    .iter()
-                    .zip(&tau_lagrange[c(j)])
-                    .fold(0.0f64, |m, (a, b)| m.max((a - b).abs()))
-            })
-            .collect(),
-        max_tracking_error: (0..n).map(|j| peak(&sim_error[c(j)])).collect(),
+    let mut acc = StudyStatsAccumulator::new(n);
+    acc.add(tau_rnea, tau_lagrange, sim_error);
+    acc.finish()
+}
+
+/// [`StudyStats`] gathered a block of samples at a time: the same numbers,
+/// bit for bit, however the samples are split (sums run in sample order).
+#[derive(Clone, Debug)]
+pub struct StudyStatsAccumulator {
+    n: usize,
+    samples: usize,
+    peak_rnea: Vec<f64>,
+    peak_lagrange: Vec<f64>,
+    squares_rnea: Vec<f64>,
+    squares_lagrange: Vec<f64>,
+    difference: Vec<f64>,
+    tracking: Vec<f64>,
+}
+
+impl StudyStatsAccumulator {
+    /// No samples yet, for `n` joints.
+    pub fn new(n: usize) -> Self {
+        StudyStatsAccumulator {
+            n,
+            samples: 0,
+            peak_rnea: vec![0.0; n],
+            peak_lagrange: vec![0.0; n],
+            squares_rnea: vec![0.0; n],
+            squares_lagrange: vec![0.0; n],
+            difference: vec![0.0; n],
+            tracking: vec![0.0; n],
+        }
+    }
+
+    /// The next samples, as joint-major columns of one length.
+    ///
+    /// # Panics
+    /// If the three buffers are not the same length, a multiple of `n`.
+    pub fn add(&mut self, tau_rnea: &[f64], tau_lagrange: &[f64], sim_error: &[f64]) {
+        let n = self.n;
+        if n == 0 {
+            return;
+        }
+        assert!(
+            tau_rnea.len() == tau_lagrange.len()
+                && tau_rnea.len() == sim_error.len()
+                && tau_rnea.len() % n == 0,
+            "StudyStatsAccumulator::add: buffers of different lengths"
+        );
+        let len = tau_rnea.len() / n;
+        for j in 0..n {
+            let c = j * len..(j + 1) * len;
+            let (r, l, e) = (
+                &tau_rnea[c.clone()],
+                &tau_lagrange[c.clone()],
+                &sim_error[c],
+            );
+            for k in 0..len {
+                self.peak_rnea[j] = self.peak_rnea[j].max(r[k].abs());
+                self.peak_lagrange[j] = self.peak_lagrange[j].max(l[k].abs());
+                self.squares_rnea[j] += r[k] * r[k];
+                self.squares_lagrange[j] += l[k] * l[k];
+                self.difference[j] = self.difference[j].max((r[k] - l[k]).abs());
+                self.tracking[j] = self.tracking[j].max(e[k].abs());
+            }
+        }
+        self.samples += len;
+    }
+
+    /// The statistics of every sample added.
+    pub fn finish(&self) -> StudyStats {
+        let rms = |s: &[f64]| -> Vec<f64> {
+            s.iter()
+                .map(|v| (v / self.samples.max(1) as f64).sqrt())
+                .collect()
+        };
+        StudyStats {
+            peak_abs_tau_rnea: self.peak_rnea.clone(),
+            peak_abs_tau_lagrange: self.peak_lagrange.clone(),
+            rms_tau_rnea: rms(&self.squares_rnea),
+            rms_tau_lagrange: rms(&self.squares_lagrange),
+            max_abs_difference: self.difference.clone(),
+            max_tracking_error: self.tracking.clone(),
+        }
     }
 }
 

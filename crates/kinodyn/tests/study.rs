@@ -156,3 +156,107 @@ fn the_stages_by_hand_give_run_studys_report() {
     };
     assert!(check_study(&m, &bad).is_err());
 }
+
+/// The study in blocks gives `run_study`'s numbers bit for bit, whatever
+/// the block size (one sample, not dividing the samples, all of them), on
+/// the SCARA and on random arms; every sample is handed over once, in order.
+#[test]
+fn the_streamed_study_gives_run_studys_numbers_bit_for_bit() {
+    use kinodyn::study::{StudyBlock, run_study_streaming};
+    use kinodyn::trajectory::PolynomialProfile;
+    let mut rng = crate::support::rng(71);
+    let mut cases = vec![(
+        scara(),
+        StudySpec {
+            samples: 1001,
+            ..StudySpec::report()
+        },
+    )];
+    for n in [2, 5] {
+        let m = crate::support::random_dh_robot(&mut rng, n, kinodyn::DhConvention::Standard);
+        let q_end = crate::support::random_q(&mut rng, &m);
+        cases.push((
+            m.clone(),
+            StudySpec {
+                q_start: kinodyn::math::DVec::zeros(n),
+                q_end: kinodyn::math::DVec::from_column_slice(&q_end),
+                profile: PolynomialProfile::Quintic345,
+                duration: 0.7,
+                samples: 301,
+                rtol: 1e-9,
+                atol: 1e-11,
+            },
+        ));
+    }
+    for (m, spec) in &cases {
+        let n = m.dof();
+        let whole = run_study(m, spec, &mut |_, _| {}).expect("study runs");
+        for block in [1, 64, 97, spec.samples, spec.samples + 5] {
+            let mut seen = 0;
+            let mut check = |b: &StudyBlock<'_>| -> kinodyn::Result<()> {
+                assert_eq!(b.first, seen, "blocks in order");
+                let range = b.first..b.first + b.len();
+                assert_eq!(
+                    b.trajectory.times(),
+                    &whole.trajectory.times()[range.clone()]
+                );
+                for j in 0..n {
+                    assert_eq!(b.trajectory.q(j), &whole.trajectory.q(j)[range.clone()]);
+                    assert_eq!(
+                        b.trajectory.jerk(j),
+                        &whole.trajectory.jerk(j)[range.clone()]
+                    );
+                    assert_eq!(b.joint(b.tau_rnea, j), &whole.tau_rnea(j)[range.clone()]);
+                    assert_eq!(
+                        b.joint(b.tau_lagrange, j),
+                        &whole.tau_lagrange(j)[range.clone()]
+                    );
+                    assert_eq!(
+                        b.joint(b.tracking_error, j),
+                        &whole.tracking_error(j)[range.clone()]
+                    );
+                }
+                let flat = range.start * n..range.end * n;
+                assert_eq!(b.simulation.times, &whole.simulation.times[range.clone()]);
+                assert_eq!(b.simulation.q, &whole.simulation.q[flat.clone()]);
+                assert_eq!(b.simulation.qd, &whole.simulation.qd[flat.clone()]);
+                assert_eq!(b.simulation.tau, &whole.simulation.tau[flat]);
+                seen += b.len();
+                Ok(())
+            };
+            let summary = run_study_streaming(m, spec, block, &|_, _| {}, &mut check)
+                .expect("streamed study runs");
+            assert_eq!(seen, spec.samples, "block {block}");
+            assert_eq!(summary.samples, spec.samples);
+            assert_eq!(summary.stats, whole.stats, "block {block}");
+            assert_eq!(summary.simulation.stats, whole.simulation.stats);
+            assert_eq!(summary.simulation.events, whole.simulation.events);
+        }
+    }
+}
+
+/// A sink's error stops the streamed study, and the simulation thread with
+/// it; a block size of 0 is refused.
+#[test]
+fn a_sink_error_stops_the_streamed_study() {
+    use kinodyn::study::run_study_streaming;
+    let m = scara();
+    let spec = StudySpec {
+        samples: 100_001,
+        ..StudySpec::report()
+    };
+    let mut blocks = 0;
+    let e = run_study_streaming(&m, &spec, 1000, &|_, _| {}, &mut |_| {
+        blocks += 1;
+        if blocks == 3 {
+            Err(kinodyn::Error::Interrupted)
+        } else {
+            Ok(())
+        }
+    })
+    .unwrap_err();
+    assert!(matches!(e, kinodyn::Error::Interrupted), "{e}");
+    assert_eq!(blocks, 3);
+    let e = run_study_streaming(&m, &spec, 0, &|_, _| {}, &mut |_| Ok(())).unwrap_err();
+    assert_eq!(e.to_string(), "the study's block size must be > 0");
+}

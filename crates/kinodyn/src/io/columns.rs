@@ -89,22 +89,7 @@ pub fn write_columns_shared_to(
     shared: Option<(&SharedColumns, &[usize])>,
     file: &str,
 ) -> Result<()> {
-    let rows = cols.first().map_or(0, |c| c.len());
-    if let Some(c) = cols.iter().position(|c| c.len() != rows) {
-        return Err(Error::InvalidArgument(format!(
-            "column {} has {} rows, column 1 has {rows}",
-            c + 1,
-            cols[c].len()
-        )));
-    }
-    for (c, col) in cols.iter().enumerate() {
-        if let Some(k) = col.iter().position(|v| !v.is_finite()) {
-            return Err(Error::NotFinite {
-                what: format!("column {} of row {}", c + 1, k + 1),
-                value: col[k],
-            });
-        }
-    }
+    check_columns(cols, 0)?;
     let io = |cause| Error::Io {
         path: file.to_string(),
         cause,
@@ -123,21 +108,56 @@ pub fn write_columns_shared_to(
         .iter()
         .map(|s| s.as_ref().and_then(|s| s.get()))
         .collect();
-    let texts = &texts[..];
     out.write_all(header.as_bytes()).map_err(io)?;
     out.write_all(b"\n").map_err(io)?;
-    // Rounds of `threads` blocks of rows: each block is formatted into its
-    // own reused buffer (on rayon's threads when the machine has several
-    // cores: no thread is started per round), then the buffers are written
-    // in order. Small blocks keep the buffers small (fewer fresh pages).
+    write_rows(out, cols, &texts, &mut Vec::new()).map_err(io)
+}
+
+/// Errors on columns of different lengths or a non-finite value (naming
+/// the column and the row, counted from `first_row`).
+fn check_columns(cols: &[&[f64]], first_row: usize) -> Result<()> {
+    let rows = cols.first().map_or(0, |c| c.len());
+    if let Some(c) = cols.iter().position(|c| c.len() != rows) {
+        return Err(Error::InvalidArgument(format!(
+            "column {} has {} rows, column 1 has {rows}",
+            c + 1,
+            cols[c].len()
+        )));
+    }
+    for (c, col) in cols.iter().enumerate() {
+        if let Some(k) = col.iter().position(|v| !v.is_finite()) {
+            return Err(Error::NotFinite {
+                what: format!("column {} of row {}", c + 1, first_row + k + 1),
+                value: col[k],
+            });
+        }
+    }
+    Ok(())
+}
+
+/// The rows of `cols` (checked) as CSV lines to `out`, in rounds of
+/// `threads` blocks of rows: each block is formatted into its own reused
+/// buffer of `bufs` (on rayon's threads when the machine has several cores:
+/// no thread is started per round), then the buffers are written in order.
+/// Small blocks keep the buffers small (fewer fresh pages).
+fn write_rows(
+    out: &mut dyn Write,
+    cols: &[&[f64]],
+    texts: &[Option<&ColumnText>],
+    bufs: &mut Vec<(Vec<u8>, usize)>,
+) -> std::io::Result<()> {
     const BLOCK: usize = 2048;
+    let rows = cols.first().map_or(0, |c| c.len());
     let threads = rayon::current_num_threads()
         .clamp(1, 8)
         .min(rows.div_ceil(BLOCK))
         .max(1);
     // each block's bytes at most: per number ROOM, plus a comma or newline
     let block_bytes = BLOCK * cols.len().max(1) * (ROOM + 1);
-    let mut bufs: Vec<(Vec<u8>, usize)> = (0..threads).map(|_| (Vec::new(), 0)).collect();
+    if bufs.len() < threads {
+        bufs.resize_with(threads, || (Vec::new(), 0));
+    }
+    let bufs = &mut bufs[..threads];
     let mut k0 = 0;
     while k0 < rows {
         let format = |(j, (buf, len)): (usize, &mut (Vec<u8>, usize))| {
@@ -151,12 +171,75 @@ pub fn write_columns_shared_to(
             use rayon::prelude::*;
             bufs.par_iter_mut().enumerate().for_each(format);
         }
-        for (buf, len) in &bufs {
-            out.write_all(&buf[..*len]).map_err(io)?;
+        for (buf, len) in bufs.iter() {
+            out.write_all(&buf[..*len])?;
         }
         k0 += threads * BLOCK;
     }
     Ok(())
+}
+
+/// A column CSV file written a block of rows at a time, in bounded memory:
+/// the bytes are those [`write_columns_csv`] writes for all the rows at
+/// once. It goes to a temporary file moved into place by
+/// [`ColumnsWriter::finish`]; dropped unfinished, it leaves nothing behind.
+pub struct ColumnsWriter {
+    file: super::AtomicFile,
+    columns: usize,
+    rows: usize,
+    bufs: Vec<(Vec<u8>, usize)>,
+}
+
+impl ColumnsWriter {
+    /// Starts `path` with its `header` line, for rows of `columns` numbers.
+    /// Refuses an existing `path` unless `overwrite`.
+    pub fn create(path: &Path, header: &str, columns: usize, overwrite: bool) -> Result<Self> {
+        let mut file = super::AtomicFile::create(path, overwrite)?;
+        let line = [header.as_bytes(), b"\n"].concat();
+        file.writer().write_all(&line).map_err(|cause| Error::Io {
+            path: file.shown.clone(),
+            cause,
+        })?;
+        Ok(ColumnsWriter {
+            file,
+            columns,
+            rows: 0,
+            bufs: Vec::new(),
+        })
+    }
+
+    /// Appends one row per index of `cols` (`columns` columns of one
+    /// length). Errors as [`write_columns_to`] does, rows counted from the
+    /// file's first.
+    pub fn write_rows(&mut self, cols: &[&[f64]]) -> Result<()> {
+        if cols.len() != self.columns {
+            return Err(Error::InvalidArgument(format!(
+                "{} columns given to a file of {}",
+                cols.len(),
+                self.columns
+            )));
+        }
+        check_columns(cols, self.rows)?;
+        let texts = vec![None; cols.len()];
+        write_rows(self.file.writer(), cols, &texts, &mut self.bufs).map_err(|cause| {
+            Error::Io {
+                path: self.file.shown.clone(),
+                cause,
+            }
+        })?;
+        self.rows += cols.first().map_or(0, |c| c.len());
+        Ok(())
+    }
+
+    /// Rows written so far.
+    pub fn rows(&self) -> usize {
+        self.rows
+    }
+
+    /// Moves the finished file into place.
+    pub fn finish(self) -> Result<()> {
+        self.file.commit()
+    }
 }
 
 /// The most bytes a number takes (`-2.2250738585072014e-308` is 24).
@@ -295,6 +378,48 @@ mod tests {
                 .unwrap();
             assert_eq!(alone, shared);
         }
+    }
+
+    /// A file written a block of rows at a time has the bytes of one
+    /// written at once, and counts the rows of its errors from the start.
+    #[test]
+    fn columns_writer_writes_the_bytes_of_the_whole_file() {
+        use super::{ColumnsWriter, write_columns_csv};
+        let dir = std::env::temp_dir().join(format!("kinodyn-colw-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let a: Vec<f64> = (0..10_000).map(|k| k as f64 * 1e-4).collect();
+        let b: Vec<f64> = (0..10_000).map(|k| (k as f64).sin() * 3e7).collect();
+        write_columns_csv(&dir.join("whole.csv"), "a,b", &[&a, &b], true).unwrap();
+        let whole = std::fs::read(dir.join("whole.csv")).unwrap();
+        for block in [1, 7, 2048, 4097, 10_000] {
+            let path = dir.join(format!("blocks-{block}.csv"));
+            let mut w = ColumnsWriter::create(&path, "a,b", 2, false).unwrap();
+            for k0 in (0..a.len()).step_by(block) {
+                let k1 = (k0 + block).min(a.len());
+                w.write_rows(&[&a[k0..k1], &b[k0..k1]]).unwrap();
+            }
+            assert_eq!(w.rows(), a.len());
+            assert!(!path.exists(), "the file appears only when finished");
+            w.finish().unwrap();
+            assert_eq!(std::fs::read(&path).unwrap(), whole, "blocks of {block}");
+        }
+        let path = dir.join("bad.csv");
+        let mut w = ColumnsWriter::create(&path, "a", 1, false).unwrap();
+        w.write_rows(&[&[1.0, 2.0]]).unwrap();
+        let e = w.write_rows(&[&[3.0, f64::NAN]]).unwrap_err();
+        assert_eq!(e.to_string(), "column 1 of row 4 is not finite (NaN)");
+        drop(w);
+        let left: Vec<_> = std::fs::read_dir(&dir)
+            .unwrap()
+            .filter_map(|e| e.ok())
+            .filter(|e| e.file_name().to_string_lossy().starts_with(".bad.csv"))
+            .collect();
+        assert!(
+            left.is_empty() && !path.exists(),
+            "an unfinished file leaves nothing"
+        );
+        assert!(ColumnsWriter::create(&dir.join("whole.csv"), "a", 1, false).is_err());
+        std::fs::remove_dir_all(&dir).unwrap();
     }
 
     /// Every number is written exactly as ryu writes it.

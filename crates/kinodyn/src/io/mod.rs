@@ -100,28 +100,48 @@ pub(crate) fn write_atomically(
     overwrite: bool,
     write: impl FnOnce(&mut dyn std::io::Write, &str) -> Result<()>,
 ) -> Result<()> {
-    use std::io::Write as _;
-    let shown = path.display().to_string();
-    let io_err = |cause| Error::Io {
-        path: shown.clone(),
-        cause,
-    };
-    if !overwrite && path.exists() {
-        return Err(io_err(std::io::Error::new(
-            std::io::ErrorKind::AlreadyExists,
-            "the file exists and was left unchanged",
-        )));
-    }
-    let file_name = path
-        .file_name()
-        .map(|n| n.to_string_lossy().into_owned())
-        .unwrap_or_else(|| "output".into());
-    let dir = path
-        .parent()
-        .filter(|d| !d.as_os_str().is_empty())
-        .unwrap_or_else(|| Path::new("."));
-    let tmp = dir.join(format!(".{file_name}.{}.tmp", std::process::id()));
-    let result = (|| {
+    let mut file = AtomicFile::create(path, overwrite)?;
+    let shown = file.shown.clone();
+    write(file.writer(), &shown)?;
+    file.commit()
+}
+
+/// A file written under a temporary name in its folder and moved to its
+/// own by [`AtomicFile::commit`]; dropped uncommitted (an error, a panic),
+/// the temporary file is removed and `path` is left as it was.
+pub(crate) struct AtomicFile {
+    path: std::path::PathBuf,
+    tmp: std::path::PathBuf,
+    /// `path` as the user gave it, for messages.
+    pub(crate) shown: String,
+    overwrite: bool,
+    out: Option<std::io::BufWriter<std::fs::File>>,
+}
+
+impl AtomicFile {
+    /// Creates the temporary file for `path`. Refuses an existing `path`
+    /// unless `overwrite`; names a missing folder.
+    pub(crate) fn create(path: &Path, overwrite: bool) -> Result<Self> {
+        let shown = path.display().to_string();
+        let io_err = |cause| Error::Io {
+            path: shown.clone(),
+            cause,
+        };
+        if !overwrite && path.exists() {
+            return Err(io_err(std::io::Error::new(
+                std::io::ErrorKind::AlreadyExists,
+                "the file exists and was left unchanged",
+            )));
+        }
+        let file_name = path
+            .file_name()
+            .map(|n| n.to_string_lossy().into_owned())
+            .unwrap_or_else(|| "output".into());
+        let dir = path
+            .parent()
+            .filter(|d| !d.as_os_str().is_empty())
+            .unwrap_or_else(|| Path::new("."));
+        let tmp = dir.join(format!(".{file_name}.{}.tmp", std::process::id()));
         // the temporary file is an implementation detail: name the target
         let file = std::fs::File::create(&tmp).map_err(|cause| {
             if cause.kind() == std::io::ErrorKind::NotFound && !dir.is_dir() {
@@ -133,28 +153,60 @@ pub(crate) fn write_atomically(
                 io_err(cause)
             }
         })?;
-        let mut w = std::io::BufWriter::with_capacity(1 << 16, file);
-        write(&mut w, &shown)?;
-        w.flush().map_err(io_err)?;
-        w.into_inner().map_err(|e| io_err(e.into_error()))?;
-        Ok(())
-    })();
-    if let Err(e) = result {
-        let _ = std::fs::remove_file(&tmp);
-        return Err(e);
-    }
-    let moved = if overwrite {
-        std::fs::rename(&tmp, path)
-    } else {
-        // a hard link does not replace a file that appeared meanwhile
-        std::fs::hard_link(&tmp, path).or_else(|e| match e.kind() {
-            std::io::ErrorKind::AlreadyExists => Err(e),
-            _ if !path.exists() => std::fs::rename(&tmp, path),
-            _ => Err(e),
+        Ok(AtomicFile {
+            path: path.to_path_buf(),
+            tmp,
+            shown,
+            overwrite,
+            out: Some(std::io::BufWriter::with_capacity(1 << 16, file)),
         })
-    };
-    let _ = std::fs::remove_file(&tmp);
-    moved.map_err(io_err)
+    }
+
+    fn io_err(&self, cause: std::io::Error) -> Error {
+        Error::Io {
+            path: self.shown.clone(),
+            cause,
+        }
+    }
+
+    /// The buffered writer of the temporary file.
+    pub(crate) fn writer(&mut self) -> &mut dyn std::io::Write {
+        match &mut self.out {
+            Some(w) => w,
+            // `out` is taken only by `commit`, which consumes `self`
+            None => unreachable!("AtomicFile::writer after commit"),
+        }
+    }
+
+    /// Flushes the temporary file and moves it to `path` (without
+    /// `overwrite`, never over a file that appeared meanwhile).
+    pub(crate) fn commit(mut self) -> Result<()> {
+        use std::io::Write as _;
+        if let Some(mut w) = self.out.take() {
+            w.flush().map_err(|e| self.io_err(e))?;
+            w.into_inner().map_err(|e| self.io_err(e.into_error()))?;
+        }
+        let (tmp, path) = (&self.tmp, &self.path);
+        let moved = if self.overwrite {
+            std::fs::rename(tmp, path)
+        } else {
+            // a hard link does not replace a file that appeared meanwhile
+            std::fs::hard_link(tmp, path).or_else(|e| match e.kind() {
+                std::io::ErrorKind::AlreadyExists => Err(e),
+                _ if !path.exists() => std::fs::rename(tmp, path),
+                _ => Err(e),
+            })
+        };
+        moved.map_err(|e| self.io_err(e))
+        // the temporary name (a hard link's other name) goes in `drop`
+    }
+}
+
+impl Drop for AtomicFile {
+    fn drop(&mut self) {
+        drop(self.out.take());
+        let _ = std::fs::remove_file(&self.tmp);
+    }
 }
 
 #[cfg(test)]

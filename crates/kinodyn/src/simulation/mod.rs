@@ -50,7 +50,8 @@ use crate::trajectory::{JointTrajectory, TrajectoryPoint};
 /// Which output times a simulation reports.
 #[derive(Clone, Debug, PartialEq)]
 pub enum Outputs {
-    /// `n >= 2` evenly spaced times from 0 to `t_end`, both included.
+    /// `n >= 2` evenly spaced times from 0 to `t_end`, both included:
+    /// `k * t_end / (n - 1)`, the times [`crate::trajectory::sample`] takes.
     Count(usize),
     /// These times (non-decreasing, in `[0, t_end]`).
     Times(Vec<f64>),
@@ -88,43 +89,66 @@ impl SimOptions {
         }
     }
 
-    fn output_times(&self) -> Result<Vec<f64>> {
+    /// The output times, checked: evenly spaced ones are computed when
+    /// asked ([`OutputGrid::at`]), not stored.
+    fn output_grid(&self) -> Result<OutputGrid<'_>> {
         if !(self.t_end.is_finite() && self.t_end > 0.0) {
             return Err(Error::InvalidArgument(format!(
                 "the end time must be finite and > 0 s, got {}",
                 self.t_end
             )));
         }
-        let times = match &self.outputs {
+        match &self.outputs {
             Outputs::Count(n) => {
                 if *n < 2 {
                     return Err(Error::InvalidArgument(format!(
                         "need at least 2 output samples, got {n}"
                     )));
                 }
-                let last = (*n - 1) as f64;
-                (0..*n)
-                    .map(|k| {
-                        if k == *n - 1 {
-                            self.t_end
-                        } else {
-                            self.t_end * (k as f64 / last)
-                        }
-                    })
-                    .collect()
+                Ok(OutputGrid::Even {
+                    n: *n,
+                    t_end: self.t_end,
+                })
             }
-            Outputs::Times(t) => t.clone(),
-        };
-        integrators::check_output_times(0.0, &times)?;
-        if let Some(&last) = times.last() {
-            if last > self.t_end {
-                return Err(Error::InvalidArgument(format!(
-                    "output time {last} s is after the end time {} s",
-                    self.t_end
-                )));
+            Outputs::Times(times) => {
+                integrators::check_output_times(0.0, times)?;
+                if let Some(&last) = times.last() {
+                    if last > self.t_end {
+                        return Err(Error::InvalidArgument(format!(
+                            "output time {last} s is after the end time {} s",
+                            self.t_end
+                        )));
+                    }
+                }
+                Ok(OutputGrid::Given(times))
             }
         }
-        Ok(times)
+    }
+}
+
+/// A simulation's output times.
+#[derive(Clone, Copy, Debug)]
+enum OutputGrid<'a> {
+    /// `n` evenly spaced times from 0 to `t_end`, both included.
+    Even { n: usize, t_end: f64 },
+    /// These times.
+    Given(&'a [f64]),
+}
+
+impl OutputGrid<'_> {
+    fn len(&self) -> usize {
+        match self {
+            OutputGrid::Even { n, .. } => *n,
+            OutputGrid::Given(t) => t.len(),
+        }
+    }
+    /// Output time `k`: `k * t_end / (n - 1)`, the last exactly `t_end`,
+    /// as [`crate::trajectory::sample`] places its samples.
+    fn at(&self, k: usize) -> f64 {
+        match self {
+            OutputGrid::Even { n, t_end } => crate::trajectory::even_time(k, *n, *t_end),
+            OutputGrid::Given(t) => t[k],
+        }
     }
 }
 
@@ -529,7 +553,142 @@ pub fn simulate_system(
     progress: Option<&mut dyn FnMut(f64)>,
 ) -> Result<SimResult> {
     let n = system.dof();
-    simulate_inner(system, controller, q0, qd0, options, progress).map_err(|e| match e {
+    let grid = options.output_grid()?;
+    let len = grid.len();
+    let mut whole = WholeRun {
+        result: SimResult {
+            dof: n,
+            times: (0..len).map(|k| grid.at(k)).collect(),
+            q: vec![0.0; n * len],
+            qd: vec![0.0; n * len],
+            tau: vec![0.0; n * len],
+            events: Vec::new(),
+            stats: StepStats::default(),
+        },
+    };
+    let (events, stats) =
+        simulate_named(system, controller, q0, qd0, options, progress, &mut whole)?;
+    let mut result = whole.result;
+    result.events = events;
+    result.stats = stats;
+    Ok(result)
+}
+
+/// A block of consecutive output samples of [`simulate_chunked`], stored
+/// flat by sample as in [`SimResult`]: joint `j` at the block's sample `k`
+/// is `q[k * dof + j]`, output sample `first + k` of the run.
+#[derive(Clone, Copy, Debug)]
+pub struct SimChunk<'a> {
+    /// Index of the block's first sample among all output samples.
+    pub first: usize,
+    /// Output times, s.
+    pub times: &'a [f64],
+    /// Joint positions per sample.
+    pub q: &'a [f64],
+    /// Joint velocities per sample.
+    pub qd: &'a [f64],
+    /// The controller's torques per sample.
+    pub tau: &'a [f64],
+}
+
+/// What [`simulate_chunked`] returns once its samples are handed over.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SimSummary {
+    /// Number of output samples handed over.
+    pub samples: usize,
+    /// Every stop and release, in time order.
+    pub events: Vec<LimitEvent>,
+    /// Step counters.
+    pub stats: StepStats,
+}
+
+/// [`simulate_system`] handing its output samples to `sink` in blocks of
+/// `chunk` samples (the last may be shorter) as the run reaches them,
+/// instead of keeping them: memory stays bounded however many output
+/// samples there are. The samples are those [`simulate_system`] returns,
+/// bit for bit. An error from `sink` stops the run and is returned.
+#[allow(clippy::too_many_arguments)]
+pub fn simulate_system_chunked(
+    system: &mut dyn MechanicalSystem,
+    controller: &mut dyn Controller,
+    q0: &[f64],
+    qd0: &[f64],
+    options: &SimOptions,
+    chunk: usize,
+    progress: Option<&mut dyn FnMut(f64)>,
+    sink: &mut dyn FnMut(SimChunk<'_>) -> Result<()>,
+) -> Result<SimSummary> {
+    if chunk == 0 {
+        return Err(Error::InvalidArgument(
+            "the block size of a chunked simulation must be > 0".into(),
+        ));
+    }
+    let n = system.dof();
+    let grid = options.output_grid()?;
+    let size = chunk.min(grid.len());
+    let mut blocks = Blocks {
+        n,
+        chunk: size,
+        first: 0,
+        times: Vec::with_capacity(size),
+        q: Vec::with_capacity(n * size),
+        qd: Vec::with_capacity(n * size),
+        tau: vec![0.0; n * size],
+        clamped: Vec::with_capacity(size),
+        sink,
+    };
+    let (events, stats) =
+        simulate_named(system, controller, q0, qd0, options, progress, &mut blocks)?;
+    Ok(SimSummary {
+        samples: grid.len(),
+        events,
+        stats,
+    })
+}
+
+/// [`simulate_system_chunked`] of `model` (by ABA, see [`RobotSystem`]),
+/// checked as [`simulate`] checks.
+#[allow(clippy::too_many_arguments)]
+pub fn simulate_chunked(
+    model: &Model,
+    controller: &mut dyn Controller,
+    q0: &[f64],
+    qd0: &[f64],
+    options: &SimOptions,
+    chunk: usize,
+    progress: Option<&mut dyn FnMut(f64)>,
+    sink: &mut dyn FnMut(SimChunk<'_>) -> Result<()>,
+) -> Result<SimSummary> {
+    model.check_q(q0)?;
+    model.check_q(qd0)?;
+    if options.hard_stops {
+        model.check_q_limits(q0)?;
+    }
+    let mut system = RobotSystem::new(model)?;
+    simulate_system_chunked(
+        &mut system,
+        controller,
+        q0,
+        qd0,
+        options,
+        chunk,
+        progress,
+        sink,
+    )
+}
+
+/// [`simulate_inner`] with the state components of its errors named.
+fn simulate_named(
+    system: &mut dyn MechanicalSystem,
+    controller: &mut dyn Controller,
+    q0: &[f64],
+    qd0: &[f64],
+    options: &SimOptions,
+    progress: Option<&mut dyn FnMut(f64)>,
+    recorder: &mut dyn Recorder,
+) -> Result<(Vec<LimitEvent>, StepStats)> {
+    let n = system.dof();
+    simulate_inner(system, controller, q0, qd0, options, progress, recorder).map_err(|e| match e {
         Error::NonFiniteState { t, what, value } => Error::NonFiniteState {
             t,
             what: name_state_component(&what, n),
@@ -537,6 +696,101 @@ pub fn simulate_system(
         },
         e => e,
     })
+}
+
+/// Where a run's output samples go.
+trait Recorder {
+    /// The state `x` at output sample `k` (time `t`), in order.
+    fn record(&mut self, plant: &mut Plant<'_, '_>, k: usize, t: f64, x: &[f64]) -> Result<()>;
+    /// Every sample is recorded.
+    fn finish(&mut self, plant: &mut Plant<'_, '_>) -> Result<()>;
+}
+
+/// The samples the controller's torques are taken at: those at or before
+/// the start at t = 0, as the state is.
+fn torque_time(t: f64) -> f64 {
+    if t <= 0.0 { 0.0 } else { t }
+}
+
+/// Every sample kept in a [`SimResult`]; the controller's torques taken at
+/// the end, all at once ([`Controller::torques_at`]).
+struct WholeRun {
+    result: SimResult,
+}
+
+impl Recorder for WholeRun {
+    fn record(&mut self, plant: &mut Plant<'_, '_>, k: usize, _t: f64, x: &[f64]) -> Result<()> {
+        let n = plant.n;
+        let (q, qd) = x.split_at(n);
+        self.result.q[k * n..(k + 1) * n].copy_from_slice(q);
+        self.result.qd[k * n..(k + 1) * n].copy_from_slice(qd);
+        Ok(())
+    }
+    fn finish(&mut self, plant: &mut Plant<'_, '_>) -> Result<()> {
+        let r = &mut self.result;
+        let sample_times: Vec<f64> = r.times.iter().map(|&t| torque_time(t)).collect();
+        plant
+            .controller
+            .torques_at(&mut *plant.system, &sample_times, &r.q, &r.qd, &mut r.tau)
+    }
+}
+
+/// Samples gathered in blocks and handed to a sink, the controller's
+/// torques taken per block.
+struct Blocks<'s> {
+    n: usize,
+    chunk: usize,
+    first: usize,
+    times: Vec<f64>,
+    q: Vec<f64>,
+    qd: Vec<f64>,
+    tau: Vec<f64>,
+    clamped: Vec<f64>,
+    sink: &'s mut dyn FnMut(SimChunk<'_>) -> Result<()>,
+}
+
+impl Blocks<'_> {
+    fn flush(&mut self, plant: &mut Plant<'_, '_>) -> Result<()> {
+        let len = self.times.len();
+        if len == 0 {
+            return Ok(());
+        }
+        self.clamped.clear();
+        self.clamped
+            .extend(self.times.iter().map(|&t| torque_time(t)));
+        let tau = &mut self.tau[..len * self.n];
+        plant
+            .controller
+            .torques_at(&mut *plant.system, &self.clamped, &self.q, &self.qd, tau)?;
+        (self.sink)(SimChunk {
+            first: self.first,
+            times: &self.times,
+            q: &self.q,
+            qd: &self.qd,
+            tau,
+        })?;
+        self.first += len;
+        self.times.clear();
+        self.q.clear();
+        self.qd.clear();
+        Ok(())
+    }
+}
+
+impl Recorder for Blocks<'_> {
+    fn record(&mut self, plant: &mut Plant<'_, '_>, _k: usize, t: f64, x: &[f64]) -> Result<()> {
+        let (q, qd) = x.split_at(self.n);
+        self.times.push(t);
+        self.q.extend_from_slice(q);
+        self.qd.extend_from_slice(qd);
+        if self.times.len() == self.chunk {
+            self.flush(plant)?;
+        }
+        Ok(())
+    }
+    fn finish(&mut self, plant: &mut Plant<'_, '_>) -> Result<()> {
+        self.flush(plant)
+    }
 }
 
 /// `x[i]` -> `q{i+1}` or `qd{i-n+1}`; `f(t, x)[i]` -> `qd{i+1}` or `qdd{i-n+1}`.
@@ -563,7 +817,8 @@ fn simulate_inner(
     qd0: &[f64],
     options: &SimOptions,
     mut progress: Option<&mut dyn FnMut(f64)>,
-) -> Result<SimResult> {
+    recorder: &mut dyn Recorder,
+) -> Result<(Vec<LimitEvent>, StepStats)> {
     let n = system.dof();
     for (what, v) in [("q0", q0), ("qd0", qd0)] {
         if v.len() != n {
@@ -595,7 +850,7 @@ fn simulate_inner(
     if options.max_steps == 0 {
         return Err(Error::InvalidArgument("max_steps must be > 0".into()));
     }
-    let times = options.output_times()?;
+    let times = options.output_grid()?;
     let t_end = options.t_end;
     let limits: Vec<Option<(f64, f64)>> = (0..n)
         .map(|j| {
@@ -636,15 +891,7 @@ fn simulate_inner(
         locked_before: vec![None; n],
         qd_pre: vec![0.0; n],
     };
-    let mut result = SimResult {
-        dof: n,
-        times: times.clone(),
-        q: vec![0.0; n * times.len()],
-        qd: vec![0.0; n * times.len()],
-        tau: vec![0.0; n * times.len()],
-        events: Vec::new(),
-        stats: StepStats::default(),
-    };
+    let mut events = Vec::new();
     let mut x = vec![0.0; 2 * n];
     let mut xi = vec![0.0; 2 * n];
     let mut xe = vec![0.0; 2 * n];
@@ -663,22 +910,13 @@ fn simulate_inner(
                 None
             };
             if let Some(side) = side {
-                stop_joint(
-                    &mut plant,
-                    &mut result.events,
-                    &limits,
-                    t,
-                    &mut x,
-                    j,
-                    side,
-                    false,
-                )?;
+                stop_joint(&mut plant, &mut events, &limits, t, &mut x, j, side, false)?;
             }
         }
     }
     settle(
         &mut plant,
-        &mut result.events,
+        &mut events,
         &limits,
         options.capture_velocity,
         t,
@@ -688,8 +926,8 @@ fn simulate_inner(
 
     let mut k_out = 0;
     let mut next_progress = 0.01;
-    while k_out < times.len() && times[k_out] <= 0.0 {
-        write_sample(&mut plant, &mut result, k_out, &x)?;
+    while k_out < times.len() && times.at(k_out) <= 0.0 {
+        recorder.record(&mut plant, k_out, times.at(k_out), &x)?;
         k_out += 1;
     }
     while t < t_end {
@@ -761,9 +999,10 @@ fn simulate_inner(
             }
         }
         let t_valid = first.as_ref().map_or(t_b, |(te, _)| *te);
-        while k_out < times.len() && times[k_out] <= t_valid {
-            stepper.interpolate(times[k_out], &mut xi);
-            write_sample(&mut plant, &mut result, k_out, &xi)?;
+        while k_out < times.len() && times.at(k_out) <= t_valid {
+            let tk = times.at(k_out);
+            stepper.interpolate(tk, &mut xi);
+            recorder.record(&mut plant, k_out, tk, &xi)?;
             k_out += 1;
         }
         match first {
@@ -776,24 +1015,15 @@ fn simulate_inner(
                 match cand {
                     Candidate::Cross(j, side, limit) => {
                         x[j] = limit;
-                        stop_joint(
-                            &mut plant,
-                            &mut result.events,
-                            &limits,
-                            te,
-                            &mut x,
-                            j,
-                            side,
-                            true,
-                        )?;
+                        stop_joint(&mut plant, &mut events, &limits, te, &mut x, j, side, true)?;
                     }
                     Candidate::Release(j) => {
-                        release_joint(&mut plant, &mut result.events, te, &x, j);
+                        release_joint(&mut plant, &mut events, te, &x, j);
                     }
                 }
                 settle(
                     &mut plant,
-                    &mut result.events,
+                    &mut events,
                     &limits,
                     options.capture_velocity,
                     te,
@@ -811,44 +1041,16 @@ fn simulate_inner(
     }
     // Output times equal to t_end are written by the last step; guard rounding.
     while k_out < times.len() {
-        stepper.interpolate(times[k_out], &mut xi);
-        write_sample(&mut plant, &mut result, k_out, &xi)?;
+        let tk = times.at(k_out);
+        stepper.interpolate(tk, &mut xi);
+        recorder.record(&mut plant, k_out, tk, &xi)?;
         k_out += 1;
     }
-    // the controller's torques at the output samples, all at once (samples
-    // at or before the start are taken at t = 0, as the state is)
-    let sample_times: Vec<f64> = times
-        .iter()
-        .map(|&t| if t <= 0.0 { 0.0 } else { t })
-        .collect();
-    plant.controller.torques_at(
-        &mut *plant.system,
-        &sample_times,
-        &result.q,
-        &result.qd,
-        &mut result.tau,
-    )?;
+    recorder.finish(&mut plant)?;
     if let Some(cb) = progress {
         cb(1.0);
     }
-    result.stats = stepper.stats();
-    Ok(result)
-}
-
-/// Records the state `x` at output sample `k`; the controller's
-/// torques at the samples are recorded once the run ends
-/// ([`Controller::torques_at`]).
-fn write_sample(
-    plant: &mut Plant<'_, '_>,
-    result: &mut SimResult,
-    k: usize,
-    x: &[f64],
-) -> Result<()> {
-    let n = plant.n;
-    let (q, qd) = x.split_at(n);
-    result.q[k * n..(k + 1) * n].copy_from_slice(q);
-    result.qd[k * n..(k + 1) * n].copy_from_slice(qd);
-    Ok(())
+    Ok((events, stepper.stats()))
 }
 
 /// Locks joint `j` (already placed on its limit) and applies the plastic

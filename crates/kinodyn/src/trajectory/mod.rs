@@ -30,7 +30,9 @@ mod via;
 pub use cartesian::cartesian_line;
 pub use plan::{DurationSpec, ProfileKind, TrajectorySpec, plan};
 pub use polynomial::{PolynomialProfile, PolynomialTrajectory};
-pub use sampled::{SampledTrajectory, TrajectoryPeaks, sample, sample_into};
+pub use sampled::{
+    SampledTrajectory, TrajectoryPeaks, even_time, sample, sample_into, sample_range_into,
+};
 pub use time_scaling::{lspb_min_duration, polynomial_min_duration, velocity_limits};
 pub use trapezoid::{LspbTrajectory, lspb_profile};
 pub use via::ViaPointPath;

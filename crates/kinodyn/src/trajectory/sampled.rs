@@ -287,7 +287,30 @@ pub fn sample(traj: &dyn JointTrajectory, samples: usize) -> Result<SampledTraje
 /// Errors: [`Error::InvalidArgument`] when `out` has fewer than 2 samples or
 /// another number of joints than `traj`, or the duration is not > 0.
 pub fn sample_into(traj: &dyn JointTrajectory, out: &mut SampledTrajectory) -> Result<()> {
-    check_samples(out.len())?;
+    sample_range_into(traj, out.len(), 0, out)
+}
+
+/// Samples `first .. first + out.len()` of the `samples` evenly spaced
+/// samples [`sample`] takes of `traj`, into `out` (bit for bit those of
+/// [`sample`]; nothing is allocated): a long trajectory sampled a block at
+/// a time.
+///
+/// Errors: [`Error::InvalidArgument`] when `samples < 2`, the block does not
+/// fit in `samples`, `out` has another number of joints than `traj`, or the
+/// duration is not > 0.
+pub fn sample_range_into(
+    traj: &dyn JointTrajectory,
+    samples: usize,
+    first: usize,
+    out: &mut SampledTrajectory,
+) -> Result<()> {
+    check_samples(samples)?;
+    if first.checked_add(out.len()).is_none_or(|end| end > samples) {
+        return Err(Error::InvalidArgument(format!(
+            "samples {first}..{} are not among the {samples} samples",
+            first.saturating_add(out.len())
+        )));
+    }
     if out.dof != traj.dof() {
         return Err(Error::InvalidArgument(format!(
             "the buffer is for {} joints, the trajectory has {}",
@@ -298,18 +321,23 @@ pub fn sample_into(traj: &dyn JointTrajectory, out: &mut SampledTrajectory) -> R
     let tt = traj.duration();
     super::check_duration(tt)?;
     let mut p = std::mem::replace(&mut out.scratch, TrajectoryPoint::zeros(0));
-    let last = (out.len() - 1) as f64;
     for k in 0..out.len() {
-        let t = if k == out.len() - 1 {
-            tt
-        } else {
-            k as f64 * tt / last
-        };
+        let t = even_time(first + k, samples, tt);
         traj.eval(t, &mut p);
         out.set_point(k, t, &p);
     }
     out.scratch = p;
     Ok(())
+}
+
+/// Time of sample `k` of `samples >= 2` evenly spaced over `[0, duration]`:
+/// `k * duration / (samples - 1)`, the last exactly `duration`.
+pub fn even_time(k: usize, samples: usize, duration: f64) -> f64 {
+    if k + 1 == samples {
+        duration
+    } else {
+        k as f64 * duration / (samples - 1) as f64
+    }
 }
 
 fn check_samples(samples: usize) -> Result<()> {
