@@ -1,10 +1,12 @@
 //! The `kinodyn` command: parse, run, map errors to exit codes.
 //!
 //! Exit status: 0 success; 1 no solution (IK out of reach, outside the limits,
-//! not converged, a Cartesian path through an unreachable pose); 2 invalid input or any other error. A broken pipe exits 0.
+//! not converged, a Cartesian path through an unreachable pose); 2 invalid input or any other error;
+//! 130 interrupted (Ctrl-C, SIGTERM, SIGHUP: no file is left changed). A broken pipe exits 0.
 
 mod cli;
 mod cmd;
+mod interrupt;
 mod output;
 mod scene;
 
@@ -17,6 +19,7 @@ fn main() -> ExitCode {
         Ok(cli) => cli,
         Err(e) => return usage_error(&e),
     };
+    interrupt::arm();
     match cmd::run(cli) {
         Ok(()) => ExitCode::SUCCESS,
         Err(err) => {

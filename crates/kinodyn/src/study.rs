@@ -254,16 +254,41 @@ pub fn study_statistics(
 
 /// [`StudyStats`] gathered a block of samples at a time: the same numbers,
 /// bit for bit, however the samples are split (sums run in sample order).
+/// The sums of squares are compensated (Neumaier's variant of Kahan
+/// summation), so an RMS over 10^7 samples keeps its last digits.
 #[derive(Clone, Debug)]
 pub struct StudyStatsAccumulator {
     n: usize,
     samples: usize,
     peak_rnea: Vec<f64>,
     peak_lagrange: Vec<f64>,
-    squares_rnea: Vec<f64>,
-    squares_lagrange: Vec<f64>,
+    squares_rnea: Vec<Compensated>,
+    squares_lagrange: Vec<Compensated>,
     difference: Vec<f64>,
     tracking: Vec<f64>,
+}
+
+/// A running sum and the low-order part its additions lost.
+#[derive(Clone, Copy, Debug, Default)]
+struct Compensated {
+    sum: f64,
+    lost: f64,
+}
+
+impl Compensated {
+    /// Adds `x` (Neumaier, 1974).
+    fn add(&mut self, x: f64) {
+        let t = self.sum + x;
+        self.lost += if self.sum.abs() >= x.abs() {
+            (self.sum - t) + x
+        } else {
+            (x - t) + self.sum
+        };
+        self.sum = t;
+    }
+    fn value(&self) -> f64 {
+        self.sum + self.lost
+    }
 }
 
 impl StudyStatsAccumulator {
@@ -274,8 +299,8 @@ impl StudyStatsAccumulator {
             samples: 0,
             peak_rnea: vec![0.0; n],
             peak_lagrange: vec![0.0; n],
-            squares_rnea: vec![0.0; n],
-            squares_lagrange: vec![0.0; n],
+            squares_rnea: vec![Compensated::default(); n],
+            squares_lagrange: vec![Compensated::default(); n],
             difference: vec![0.0; n],
             tracking: vec![0.0; n],
         }
@@ -307,8 +332,8 @@ impl StudyStatsAccumulator {
             for k in 0..len {
                 self.peak_rnea[j] = self.peak_rnea[j].max(r[k].abs());
                 self.peak_lagrange[j] = self.peak_lagrange[j].max(l[k].abs());
-                self.squares_rnea[j] += r[k] * r[k];
-                self.squares_lagrange[j] += l[k] * l[k];
+                self.squares_rnea[j].add(r[k] * r[k]);
+                self.squares_lagrange[j].add(l[k] * l[k]);
                 self.difference[j] = self.difference[j].max((r[k] - l[k]).abs());
                 self.tracking[j] = self.tracking[j].max(e[k].abs());
             }
@@ -318,9 +343,9 @@ impl StudyStatsAccumulator {
 
     /// The statistics of every sample added.
     pub fn finish(&self) -> StudyStats {
-        let rms = |s: &[f64]| -> Vec<f64> {
+        let rms = |s: &[Compensated]| -> Vec<f64> {
             s.iter()
-                .map(|v| (v / self.samples.max(1) as f64).sqrt())
+                .map(|v| (v.value() / self.samples.max(1) as f64).sqrt())
                 .collect()
         };
         StudyStats {

@@ -260,3 +260,23 @@ fn a_sink_error_stops_the_streamed_study() {
     let e = run_study_streaming(&m, &spec, 0, &|_, _| {}, &mut |_| Ok(())).unwrap_err();
     assert_eq!(e.to_string(), "the study's block size must be > 0");
 }
+
+/// The RMS values keep the small samples a plain sum would drop: one force
+/// of 1 then 10^6 of 1e-8 have a sum of squares of 1 + 1e-10, not 1.
+#[test]
+fn rms_sums_are_compensated() {
+    use kinodyn::study::StudyStatsAccumulator;
+    let mut acc = StudyStatsAccumulator::new(1);
+    let mut tau = vec![1e-8; 1_000_001];
+    tau[0] = 1.0;
+    let zeros = vec![0.0; tau.len()];
+    // in two blocks, as a stream would give them
+    acc.add(&tau[..1000], &tau[..1000], &zeros[..1000]);
+    acc.add(&tau[1000..], &tau[1000..], &zeros[1000..]);
+    let s = acc.finish();
+    let squares = s.rms_tau_rnea[0].powi(2) * tau.len() as f64;
+    assert!((squares - (1.0 + 1e-10)).abs() < 1e-15, "{squares}");
+    assert_eq!(s.rms_tau_rnea, s.rms_tau_lagrange);
+    assert_eq!(s.peak_abs_tau_rnea, vec![1.0]);
+    assert_eq!(s.max_abs_difference, vec![0.0]);
+}

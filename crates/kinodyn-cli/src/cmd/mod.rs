@@ -12,6 +12,9 @@ mod robots;
 mod sim_csv;
 mod simulate;
 mod study;
+mod study_folder;
+pub use study_folder::abandon_on_interrupt;
+mod study_stream;
 mod traj;
 mod view;
 

@@ -38,17 +38,33 @@ pub fn write_simulation_csv(
     let q: Vec<Vec<f64>> = (0..n).map(|j| sim.joint_column(&sim.q, j)).collect();
     let qd: Vec<Vec<f64>> = (0..n).map(|j| sim.joint_column(&sim.qd, j)).collect();
     let tau: Vec<Vec<f64>> = (0..n).map(|j| sim.joint_column(&sim.tau, j)).collect();
+    let mut cols: Vec<&[f64]> = vec![&sim.times];
+    cols.extend(q.iter().map(Vec::as_slice));
+    cols.extend(qd.iter().map(Vec::as_slice));
+    cols.extend(tau.iter().map(Vec::as_slice));
+    if let Some(errors) = errors {
+        anyhow::ensure!(
+            errors.len() == n,
+            "{} tracking-error columns for {n} joints",
+            errors.len()
+        );
+        cols.extend_from_slice(errors);
+    }
+    let header = simulation_header(model, errors.is_some());
+    // the time and the applied forces: 0 and 1 + 2n .. 1 + 3n
+    let which: Vec<usize> = std::iter::once(0).chain(1 + 2 * n..1 + 3 * n).collect();
+    let shared = shared.map(|s| (s, which.as_slice()));
+    write_columns_csv_shared(path, &header, &cols, shared, overwrite)?;
+    Ok(())
+}
+
+/// The simulation CSV's header (see [`write_simulation_csv`]), with the
+/// tracking-error columns when `errors`.
+pub fn simulation_header(model: &Model, errors: bool) -> String {
     let joints = model.joints();
     let mut header = vec!["t [s]".to_string()];
-    let mut cols: Vec<&[f64]> = vec![&sim.times];
     for (j, joint) in joints.iter().enumerate() {
-        header.push(format!(
-            "q{} {} [{}]",
-            j + 1,
-            joint.name,
-            joint.kind.si_unit()
-        ));
-        cols.push(&q[j]);
+        header.push(format!("q{} {} [{}]", j + 1, joint.name, joint.kind.si_unit()));
     }
     for (j, joint) in joints.iter().enumerate() {
         header.push(format!(
@@ -57,7 +73,6 @@ pub fn write_simulation_csv(
             joint.name,
             joint.kind.si_unit()
         ));
-        cols.push(&qd[j]);
     }
     for (j, joint) in joints.iter().enumerate() {
         header.push(format!(
@@ -66,14 +81,8 @@ pub fn write_simulation_csv(
             joint.name,
             effort_unit(joint.kind)
         ));
-        cols.push(&tau[j]);
     }
-    if let Some(errors) = errors {
-        anyhow::ensure!(
-            errors.len() == n,
-            "{} tracking-error columns for {n} joints",
-            errors.len()
-        );
+    if errors {
         for (j, joint) in joints.iter().enumerate() {
             header.push(format!(
                 "error{} {} [{}]",
@@ -81,12 +90,7 @@ pub fn write_simulation_csv(
                 joint.name,
                 joint.kind.si_unit()
             ));
-            cols.push(errors[j]);
         }
     }
-    // the time and the applied forces: 0 and 1 + 2n .. 1 + 3n
-    let which: Vec<usize> = std::iter::once(0).chain(1 + 2 * n..1 + 3 * n).collect();
-    let shared = shared.map(|s| (s, which.as_slice()));
-    write_columns_csv_shared(path, &header.join(","), &cols, shared, overwrite)?;
-    Ok(())
+    header.join(",")
 }

@@ -17,9 +17,9 @@ use kinodyn::batch::{lagrange_batch, rnea_batch};
 use kinodyn::io::columns::{SharedColumns, write_columns_csv_shared};
 use kinodyn::io::parse_joint_vector;
 use kinodyn::io::trajectory_csv::write_trajectory_csv;
-use kinodyn::simulation::SimResult;
+use kinodyn::simulation::{SimResult, StepStats};
 use kinodyn::study::{
-    StudyReport, StudySpec, StudyStage, StudyStats, check_study, joint_force_columns, plan_study,
+    StudyReport, StudySpec, StudyStage, StudyStats, StudySummary, check_study, joint_force_columns, plan_study,
     simulate_study, study_statistics, tracking_errors,
 };
 use kinodyn::trajectory::PolynomialProfile;
@@ -30,7 +30,7 @@ use kinodyn_viz::{
     comparison_figure, write_both_pooled,
 };
 use serde_json::json;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::time::Instant;
 
 /// The study's specification from the command line (defaults: SCARA.md).
@@ -110,60 +110,115 @@ pub fn run(args: &StudyArgs) -> anyhow::Result<()> {
     check_study(&model, &spec)?;
     let bar = progress_bar();
     let progress = Progress::new(&bar, !args.no_plots);
-    let partial = partial_dir(&out);
-    if partial.exists() {
-        std::fs::remove_dir_all(&partial)
-            .with_context(|| format!("removing {}", partial.display()))?;
-    }
-    std::fs::create_dir_all(&partial).with_context(|| format!("creating {}", partial.display()))?;
+    let staging = super::study_folder::Staging::create(&out, &bar)?;
     let base = super::model_dir(&args.robot.robot);
-    let (report, files_s, plots_s) =
-        match pipeline(&model, &spec, base, !args.no_plots, &partial, &progress) {
-            Ok(done) => done,
-            Err(e) => {
-                // nothing half-written is left behind
-                let _ = std::fs::remove_dir_all(&partial);
-                bar.finish_and_clear();
-                return Err(e);
-            }
-        };
+    let dir = staging.dir();
+    // Without plots nothing needs every sample at once: the study streams
+    // its blocks to the files in bounded memory. The plots need whole
+    // columns: the study is kept in memory.
+    let done = if args.no_plots {
+        super::study_stream::stream_pipeline(&model, &spec, dir, &progress)
+            .map(|(s, files_s)| (Finished::Streamed(s), files_s, 0.0))
+    } else {
+        pipeline(&model, &spec, base, true, dir, &progress)
+            .map(|(r, files_s, plots_s)| (Finished::Whole(Box::new(r)), files_s, plots_s))
+    };
+    let (finished, files_s, plots_s) = match done {
+        Ok(done) => done,
+        Err(e) => {
+            // nothing half-written is left behind
+            staging.abandon();
+            bar.finish_and_clear();
+            return Err(e);
+        }
+    };
+    let outcome = finished.outcome();
     let summary = summary_json(
         &model,
-        &report,
+        &outcome,
         files_s,
         plots_s,
         started.elapsed().as_secs_f64(),
     );
     let text = serde_json::to_string_pretty(&summary)? + "\n";
-    std::fs::write(partial.join("summary.json"), text).context("writing summary.json")?;
-    if out.exists() {
-        std::fs::remove_dir_all(&out).with_context(|| format!("replacing {}", out.display()))?;
+    let written = std::fs::write(dir.join("summary.json"), text).context("writing summary.json");
+    if let Err(e) = written {
+        staging.abandon();
+        bar.finish_and_clear();
+        return Err(e);
     }
-    std::fs::rename(&partial, &out)
-        .with_context(|| format!("moving the results to {}", out.display()))?;
+    staging.commit(args.force)?;
     bar.finish_and_clear();
     if args.json {
         return print_json(&summary);
     }
     print(&summary_text(
         &model,
-        &report,
+        &outcome,
         &out,
         files_s,
         plots_s,
         started.elapsed().as_secs_f64(),
+        args.no_plots,
     ))
+}
+
+/// The study's results, kept whole (with plots) or streamed (without).
+enum Finished {
+    Whole(Box<StudyReport>),
+    Streamed(StudySummary),
+}
+
+/// What the summary reports, from either kind of run.
+struct Outcome<'a> {
+    spec: &'a StudySpec,
+    samples: usize,
+    stats: &'a StudyStats,
+    steps: StepStats,
+    events: usize,
+    timings: &'a [(StudyStage, f64)],
+}
+
+impl Finished {
+    fn outcome(&self) -> Outcome<'_> {
+        match self {
+            Finished::Whole(r) => Outcome {
+                spec: &r.spec,
+                samples: r.samples(),
+                stats: &r.stats,
+                steps: r.simulation.stats,
+                events: r.simulation.events.len(),
+                timings: &r.timings,
+            },
+            Finished::Streamed(s) => Outcome {
+                spec: &s.spec,
+                samples: s.samples,
+                stats: &s.stats,
+                steps: s.simulation.stats,
+                events: s.simulation.events.len(),
+                timings: &s.timings,
+            },
+        }
+    }
+}
+
+/// This process's peak resident memory, bytes (Linux: `VmHWM`).
+fn peak_rss_bytes() -> Option<u64> {
+    let status = std::fs::read_to_string("/proc/self/status").ok()?;
+    let line = status.lines().find(|l| l.starts_with("VmHWM:"))?;
+    let kb: u64 = line.split_whitespace().nth(1)?.parse().ok()?;
+    Some(kb * 1024)
 }
 
 /// The progress bar over every part of the run: the five stages (some of
 /// which overlap), the files and the plots, each counting 1.
-struct Progress<'a> {
+pub(super) struct Progress<'a> {
     bar: &'a indicatif::ProgressBar,
     parts: std::sync::Mutex<[f64; 7]>,
 }
 
 /// The bar's part for the CSV files and for the plots.
-const FILES: usize = 5;
+pub(super) const FILES: usize = 5;
 const PLOTS: usize = 6;
 
 impl<'a> Progress<'a> {
@@ -178,7 +233,7 @@ impl<'a> Progress<'a> {
         }
     }
     /// Part `part` is `fraction` done; the bar shows `name`.
-    fn set(&self, part: usize, name: &str, fraction: f64) {
+    pub(super) fn set(&self, part: usize, name: &str, fraction: f64) {
         let done = {
             let mut parts = self.parts.lock().unwrap_or_else(|e| e.into_inner());
             parts[part] = fraction.clamp(0.0, 1.0);
@@ -188,7 +243,7 @@ impl<'a> Progress<'a> {
         self.bar
             .set_position((1000.0 * done / self.parts_len()) as u64);
     }
-    fn stage(&self, stage: StudyStage, fraction: f64) {
+    pub(super) fn stage(&self, stage: StudyStage, fraction: f64) {
         let k = StudyStage::ALL
             .iter()
             .position(|s| *s == stage)
@@ -465,14 +520,6 @@ fn plot(figure: &Figure<'_>, dir: &Path, name: &str, pool: &BitmapPool) -> anyho
     Ok(())
 }
 
-/// `<out>.partial-<pid>` next to `<out>`.
-fn partial_dir(out: &Path) -> PathBuf {
-    let name = out
-        .file_name()
-        .map_or("study".into(), |n| n.to_string_lossy().into_owned());
-    out.with_file_name(format!(".{name}.partial-{}", std::process::id()))
-}
-
 /// `torques.csv`: time, then both methods' forces and their difference per
 /// joint; the time and Newton–Euler columns' text shared with
 /// `simulation.csv` (its applied forces are the same numbers).
@@ -492,16 +539,9 @@ fn write_torques_csv(
                 .collect()
         })
         .collect();
-    let mut header = vec!["t [s]".to_string()];
     let mut cols: Vec<&[f64]> = vec![r.times];
-    for (label, get) in [("rnea", 0), ("lagrange", 1), ("difference", 2)] {
-        for (j, joint) in model.joints().iter().enumerate() {
-            header.push(format!(
-                "{} {} {label} [{}]",
-                tau_name(j, joint.kind),
-                joint.name,
-                effort_unit(joint.kind)
-            ));
+    for get in 0..3 {
+        for j in 0..n {
             cols.push(match get {
                 0 => r.rnea(j),
                 1 => r.lagrange(j),
@@ -512,12 +552,29 @@ fn write_torques_csv(
     let which: Vec<usize> = (0..=n).collect();
     write_columns_csv_shared(
         &dir.join("torques.csv"),
-        &header.join(","),
+        &torques_header(model),
         &cols,
         Some((shared, &which)),
         false,
     )?;
     Ok(())
+}
+
+/// `torques.csv`'s header: `t [s]`, then per joint its RNEA forces, its
+/// Euler–Lagrange forces, their difference (`tau2 theta2 rnea [N m]`).
+pub(super) fn torques_header(model: &Model) -> String {
+    let mut header = vec!["t [s]".to_string()];
+    for label in ["rnea", "lagrange", "difference"] {
+        for (j, joint) in model.joints().iter().enumerate() {
+            header.push(format!(
+                "{} {} {label} [{}]",
+                tau_name(j, joint.kind),
+                joint.name,
+                effort_unit(joint.kind)
+            ));
+        }
+    }
+    header.join(",")
 }
 
 /// The robot's meshes and its initial and final stills as PNG bytes.
@@ -692,20 +749,20 @@ fn tracking_figure<'a>(
 
 fn summary_json(
     model: &Model,
-    r: &StudyReport,
+    r: &Outcome<'_>,
     files_s: f64,
     plots_s: f64,
     total_s: f64,
 ) -> serde_json::Value {
     let s = &r.stats;
     let mut timings = serde_json::Map::new();
-    for (stage, secs) in &r.timings {
+    for (stage, secs) in r.timings {
         timings.insert(stage.name().to_string(), json!(secs));
     }
     timings.insert("files".into(), json!(files_s));
     timings.insert("plots".into(), json!(plots_s));
     timings.insert("total".into(), json!(total_s));
-    let st = &r.simulation.stats;
+    let st = &r.steps;
     json!({
         "robot": model.name(),
         "joints": model.joints().iter().map(|j| j.name.clone()).collect::<Vec<_>>(),
@@ -714,8 +771,8 @@ fn summary_json(
         "from": r.spec.q_start.as_slice(),
         "to": r.spec.q_end.as_slice(),
         "duration": r.spec.duration,
-        "samples": r.samples(),
-        "dt": r.spec.duration / (r.samples() - 1) as f64,
+        "samples": r.samples,
+        "dt": r.spec.duration / (r.samples - 1) as f64,
         "peak_abs_tau": {"rnea": s.peak_abs_tau_rnea, "lagrange": s.peak_abs_tau_lagrange},
         "rms_tau": {"rnea": s.rms_tau_rnea, "lagrange": s.rms_tau_lagrange},
         "max_abs_difference": s.max_abs_difference,
@@ -726,19 +783,21 @@ fn summary_json(
             "atol": r.spec.atol,
             "steps_accepted": st.accepted,
             "steps_rejected": st.rejected,
-            "limit_events": r.simulation.events.len(),
+            "limit_events": r.events,
         },
         "wall_time_s": timings,
+        "peak_memory_bytes": peak_rss_bytes(),
     })
 }
 
 fn summary_text(
     model: &Model,
-    r: &StudyReport,
+    r: &Outcome<'_>,
     out: &Path,
     files_s: f64,
     plots_s: f64,
     total_s: f64,
+    streamed: bool,
 ) -> String {
     let s = &r.stats;
     let mut text = format!(
@@ -746,8 +805,8 @@ fn summary_text(
         header(model),
         r.spec.profile.name(),
         r.spec.duration,
-        r.samples(),
-        r.spec.duration / (r.samples() - 1) as f64
+        r.samples,
+        r.spec.duration / (r.samples - 1) as f64
     );
     let mut t = Table::new([
         "joint",
@@ -772,17 +831,17 @@ fn summary_text(
         ]);
     }
     text += &t.render();
-    let st = &r.simulation.stats;
+    let st = &r.steps;
     text += &format!(
         "\nsimulation: Dormand-Prince 5(4), rtol {:.0e}, atol {:.0e}: {} steps accepted, {} rejected, {} limit events\n",
         r.spec.rtol,
         r.spec.atol,
         st.accepted,
         st.rejected,
-        r.simulation.events.len()
+        r.events
     );
     let mut tt = Table::new(["stage", "wall time [ms]"]);
-    for (stage, secs) in &r.timings {
+    for (stage, secs) in r.timings {
         tt.row([stage.name().to_string(), num(secs * 1e3, 1)]);
     }
     tt.row(["files".to_string(), num(files_s * 1e3, 1)]);
@@ -790,9 +849,14 @@ fn summary_text(
     tt.row(["total".to_string(), num(total_s * 1e3, 1)]);
     text += "\n";
     text += &tt.render();
-    text += &format!(
-        "\nwrote {}/: trajectory.csv, torques.csv, simulation.csv, summary.json, trajectory/torques/tracking .png and .svg, viewer.html, initial.png, final.png\n",
-        out.display()
-    );
+    if let Some(bytes) = peak_rss_bytes() {
+        text += &format!("peak memory: {:.0} MB\n", bytes as f64 / 1e6);
+    }
+    let files = if streamed {
+        "trajectory.csv, torques.csv, simulation.csv, summary.json (streamed, no plots)"
+    } else {
+        "trajectory.csv, torques.csv, simulation.csv, summary.json, trajectory/torques/tracking .png and .svg, viewer.html, initial.png, final.png"
+    };
+    text += &format!("\nwrote {}/: {files}\n", out.display());
     text
 }

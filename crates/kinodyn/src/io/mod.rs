@@ -106,9 +106,26 @@ pub(crate) fn write_atomically(
     file.commit()
 }
 
+/// The temporary files of the [`AtomicFile`]s being written.
+static UNFINISHED: std::sync::Mutex<Vec<std::path::PathBuf>> = std::sync::Mutex::new(Vec::new());
+
+fn unfinished() -> std::sync::MutexGuard<'static, Vec<std::path::PathBuf>> {
+    UNFINISHED.lock().unwrap_or_else(|e| e.into_inner())
+}
+
+/// Removes the temporary file of every output being written, for a program
+/// about to exit on an interrupt (its destructors do not run then): the
+/// files they would have replaced stay as they were.
+pub fn remove_unfinished_outputs() {
+    for tmp in unfinished().drain(..) {
+        let _ = std::fs::remove_file(tmp);
+    }
+}
+
 /// A file written under a temporary name in its folder and moved to its
 /// own by [`AtomicFile::commit`]; dropped uncommitted (an error, a panic),
-/// the temporary file is removed and `path` is left as it was.
+/// the temporary file is removed and `path` is left as it was. While it is
+/// written, [`remove_unfinished_outputs`] removes it too.
 pub(crate) struct AtomicFile {
     path: std::path::PathBuf,
     tmp: std::path::PathBuf,
@@ -142,6 +159,7 @@ impl AtomicFile {
             .filter(|d| !d.as_os_str().is_empty())
             .unwrap_or_else(|| Path::new("."));
         let tmp = dir.join(format!(".{file_name}.{}.tmp", std::process::id()));
+        unfinished().push(tmp.clone());
         // the temporary file is an implementation detail: name the target
         let file = std::fs::File::create(&tmp).map_err(|cause| {
             if cause.kind() == std::io::ErrorKind::NotFound && !dir.is_dir() {
@@ -152,7 +170,14 @@ impl AtomicFile {
             } else {
                 io_err(cause)
             }
-        })?;
+        });
+        let file = match file {
+            Ok(f) => f,
+            Err(e) => {
+                unfinished().retain(|p| *p != tmp);
+                return Err(e);
+            }
+        };
         Ok(AtomicFile {
             path: path.to_path_buf(),
             tmp,
@@ -206,6 +231,10 @@ impl Drop for AtomicFile {
     fn drop(&mut self) {
         drop(self.out.take());
         let _ = std::fs::remove_file(&self.tmp);
+        let mut list = unfinished();
+        if let Some(i) = list.iter().position(|p| *p == self.tmp) {
+            list.swap_remove(i);
+        }
     }
 }
 
