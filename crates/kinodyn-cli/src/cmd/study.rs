@@ -108,6 +108,15 @@ pub fn run(args: &StudyArgs) -> anyhow::Result<()> {
         }
     }
     check_study(&model, &spec)?;
+    if !args.no_plots && spec.samples > 1_000_001 {
+        // about 650 bytes per sample for a 4-joint arm, measured
+        let bytes = spec.samples as f64 * (60.0 + 150.0 * model.dof() as f64);
+        crate::output::warn(&format!(
+            "the plots need all {} samples in memory at once (about {:.1} GB); --no-plots streams the files in bounded memory",
+            spec.samples,
+            bytes / 1e9
+        ));
+    }
     let bar = progress_bar();
     let progress = Progress::new(&bar, !args.no_plots);
     let staging = super::study_folder::Staging::create(&out, &bar)?;
@@ -118,7 +127,7 @@ pub fn run(args: &StudyArgs) -> anyhow::Result<()> {
     // columns: the study is kept in memory.
     let done = if args.no_plots {
         super::study_stream::stream_pipeline(&model, &spec, dir, &progress)
-            .map(|(s, files_s)| (Finished::Streamed(s), files_s, 0.0))
+            .map(|(s, files_s)| (Finished::Streamed(Box::new(s)), files_s, 0.0))
     } else {
         pipeline(&model, &spec, base, true, dir, &progress)
             .map(|(r, files_s, plots_s)| (Finished::Whole(Box::new(r)), files_s, plots_s))
@@ -166,7 +175,7 @@ pub fn run(args: &StudyArgs) -> anyhow::Result<()> {
 /// The study's results, kept whole (with plots) or streamed (without).
 enum Finished {
     Whole(Box<StudyReport>),
-    Streamed(StudySummary),
+    Streamed(Box<StudySummary>),
 }
 
 /// What the summary reports, from either kind of run.
