@@ -39,7 +39,10 @@ fn snapshot(dir: &Path) -> BTreeMap<PathBuf, Vec<u8>> {
             if p.is_dir() {
                 stack.push(p);
             } else {
-                files.insert(p.strip_prefix(dir).unwrap().into(), std::fs::read(&p).unwrap());
+                files.insert(
+                    p.strip_prefix(dir).unwrap().into(),
+                    std::fs::read(&p).unwrap(),
+                );
             }
         }
     }
@@ -74,13 +77,26 @@ fn the_streamed_study_writes_the_files_of_the_whole_study() {
         ("scara", vec![]),
         (
             "ur5",
-            vec!["--from", "0,0,0,0,0,0", "--to", "30deg,-20deg,40deg,10deg,20deg,-30deg"],
+            vec![
+                "--from",
+                "0,0,0,0,0,0",
+                "--to",
+                "30deg,-20deg,40deg,10deg,20deg,-30deg",
+            ],
         ),
     ] {
         let mut runs = Vec::new();
         for plots in [true, false] {
             let out = format!("{robot}-{plots}");
-            let mut args = vec!["study", "--robot", robot, "--samples", "40001", "--out", &out];
+            let mut args = vec![
+                "study",
+                "--robot",
+                robot,
+                "--samples",
+                "40001",
+                "--out",
+                &out,
+            ];
             args.extend(&extra);
             if !plots {
                 args.push("--no-plots");
@@ -116,7 +132,9 @@ fn the_streamed_study_runs_in_bounded_memory() {
     );
     assert!(o.status.success(), "{}", stderr(&o));
     let v: Value = serde_json::from_slice(&o.stdout).unwrap();
-    let peak = v["peak_memory_bytes"].as_f64().expect("peak memory known on Linux");
+    let peak = v["peak_memory_bytes"]
+        .as_f64()
+        .expect("peak memory known on Linux");
     assert!(peak < 60e6, "peak resident memory {:.1} MB", peak / 1e6);
     let rows = std::fs::read_to_string(dir.join("study/simulation.csv"))
         .unwrap()
@@ -162,7 +180,8 @@ fn a_killed_runs_leftover_is_named() {
     let o = kinodyn_in(&dir, &["study", "--no-plots", "--samples", "101"]);
     assert!(o.status.success(), "{}", stderr(&o));
     assert!(
-        stderr(&o).contains(".study.partial-4000000000 holds the unfinished results of an earlier run"),
+        stderr(&o)
+            .contains(".study.partial-4000000000 holds the unfinished results of an earlier run"),
         "{}",
         stderr(&o)
     );
@@ -203,7 +222,10 @@ fn interrupt(
         .unwrap();
     assert!(sent.success());
     let out = child.wait_with_output().unwrap();
-    (out.status.code(), String::from_utf8_lossy(&out.stderr).into_owned())
+    (
+        out.status.code(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
 }
 
 /// [`interrupt`] of a study replacing `results` in `dir`, once it writes
@@ -232,13 +254,23 @@ fn interrupt_study(dir: &Path, extra: &[&str], signal: &str) -> (Option<i32>, St
 fn an_interrupted_file_output_leaves_the_previous_file() {
     let dir = tmpdir("interrupt-file");
     std::fs::write(dir.join("motion.csv"), "previous").unwrap();
-    let args = ["traj", "--samples", "3000001", "--out", "motion.csv", "--force"];
+    let args = [
+        "traj",
+        "--samples",
+        "3000001",
+        "--out",
+        "motion.csv",
+        "--force",
+    ];
     let (code, err) = interrupt(&dir, &args, "INT", |pid| {
         dir.join(format!(".motion.csv.{pid}.tmp")).exists()
     });
     assert_eq!(code, Some(130), "{err}");
     assert_eq!(err.trim(), "error: interrupted");
-    assert_eq!(std::fs::read_to_string(dir.join("motion.csv")).unwrap(), "previous");
+    assert_eq!(
+        std::fs::read_to_string(dir.join("motion.csv")).unwrap(),
+        "previous"
+    );
     assert!(leftovers(&dir).is_empty(), "{:?}", leftovers(&dir));
     std::fs::remove_dir_all(&dir).unwrap();
 }
@@ -252,7 +284,14 @@ fn an_interrupted_study_leaves_the_previous_results() {
     let dir = tmpdir("interrupt");
     let o = kinodyn_in(
         &dir,
-        &["study", "--out", "results", "--samples", "101", "--no-plots"],
+        &[
+            "study",
+            "--out",
+            "results",
+            "--samples",
+            "101",
+            "--no-plots",
+        ],
     );
     assert!(o.status.success(), "{}", stderr(&o));
     let before = snapshot(&dir.join("results"));
@@ -264,11 +303,17 @@ fn an_interrupted_study_leaves_the_previous_results() {
         let (code, err) = interrupt_study(&dir, extra, signal);
         assert_eq!(code, Some(130), "SIG{signal} {extra:?}: {err}");
         assert!(
-            err.contains("error: interrupted; nothing of this run was kept, results was left as it was"),
+            err.contains(
+                "error: interrupted; nothing of this run was kept, results was left as it was"
+            ),
             "{err}"
         );
         assert!(!err.contains("panicked"), "{err}");
-        assert_eq!(snapshot(&dir.join("results")), before, "SIG{signal} {extra:?}");
+        assert_eq!(
+            snapshot(&dir.join("results")),
+            before,
+            "SIG{signal} {extra:?}"
+        );
         assert!(leftovers(&dir).is_empty(), "{:?}", leftovers(&dir));
     }
     std::fs::remove_dir_all(&dir).unwrap();
@@ -284,7 +329,15 @@ fn a_replaced_folder_holds_only_the_new_results() {
     std::fs::write(out.join("old.txt"), "old").unwrap();
     let o = kinodyn_in(
         &dir,
-        &["study", "--out", "results", "--samples", "101", "--no-plots", "--force"],
+        &[
+            "study",
+            "--out",
+            "results",
+            "--samples",
+            "101",
+            "--no-plots",
+            "--force",
+        ],
     );
     assert!(o.status.success(), "{}", stderr(&o));
     let names: Vec<String> = snapshot(&out)
@@ -293,7 +346,12 @@ fn a_replaced_folder_holds_only_the_new_results() {
         .collect();
     assert_eq!(
         names,
-        ["simulation.csv", "summary.json", "torques.csv", "trajectory.csv"]
+        [
+            "simulation.csv",
+            "summary.json",
+            "torques.csv",
+            "trajectory.csv"
+        ]
     );
     assert!(leftovers(&dir).is_empty(), "{:?}", leftovers(&dir));
     std::fs::remove_dir_all(&dir).unwrap();

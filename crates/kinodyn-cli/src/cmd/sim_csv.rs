@@ -64,7 +64,12 @@ pub fn simulation_header(model: &Model, errors: bool) -> String {
     let joints = model.joints();
     let mut header = vec!["t [s]".to_string()];
     for (j, joint) in joints.iter().enumerate() {
-        header.push(format!("q{} {} [{}]", j + 1, joint.name, joint.kind.si_unit()));
+        header.push(format!(
+            "q{} {} [{}]",
+            j + 1,
+            joint.name,
+            joint.kind.si_unit()
+        ));
     }
     for (j, joint) in joints.iter().enumerate() {
         header.push(format!(

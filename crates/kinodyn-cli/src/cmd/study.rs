@@ -19,8 +19,8 @@ use kinodyn::io::parse_joint_vector;
 use kinodyn::io::trajectory_csv::write_trajectory_csv;
 use kinodyn::simulation::{SimResult, StepStats};
 use kinodyn::study::{
-    StudyReport, StudySpec, StudyStage, StudyStats, StudySummary, check_study, joint_force_columns, plan_study,
-    simulate_study, study_statistics, tracking_errors,
+    StudyReport, StudySpec, StudyStage, StudyStats, StudySummary, check_study, joint_force_columns,
+    plan_study, simulate_study, study_statistics, tracking_errors,
 };
 use kinodyn::trajectory::PolynomialProfile;
 use kinodyn::trajectory::SampledTrajectory;
@@ -843,11 +843,7 @@ fn summary_text(
     let st = &r.steps;
     text += &format!(
         "\nsimulation: Dormand-Prince 5(4), rtol {:.0e}, atol {:.0e}: {} steps accepted, {} rejected, {} limit events\n",
-        r.spec.rtol,
-        r.spec.atol,
-        st.accepted,
-        st.rejected,
-        r.events
+        r.spec.rtol, r.spec.atol, st.accepted, st.rejected, r.events
     );
     let mut tt = Table::new(["stage", "wall time [ms]"]);
     for (stage, secs) in r.timings {

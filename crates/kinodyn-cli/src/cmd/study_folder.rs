@@ -100,8 +100,9 @@ impl Staging {
         let old = swapped.with_context(|| format!("moving the results to {}", out.display()))?;
         *active = None;
         if let Some(old) = old {
-            std::fs::remove_dir_all(&old)
-                .with_context(|| format!("removing the previous results, now in {}", old.display()))?;
+            std::fs::remove_dir_all(&old).with_context(|| {
+                format!("removing the previous results, now in {}", old.display())
+            })?;
         }
         Ok(())
     }
@@ -167,9 +168,15 @@ pub fn abandon_on_interrupt() -> Option<String> {
         }
     }
     Some(if a.out.exists() {
-        format!("nothing of this run was kept, {} was left as it was", a.out.display())
+        format!(
+            "nothing of this run was kept, {} was left as it was",
+            a.out.display()
+        )
     } else {
-        format!("nothing of this run was kept, {} was not created", a.out.display())
+        format!(
+            "nothing of this run was kept, {} was not created",
+            a.out.display()
+        )
     })
 }
 

@@ -28,8 +28,12 @@ pub fn stream_pipeline(
         1 + 4 * n,
         false,
     )?;
-    let mut torques =
-        ColumnsWriter::create(&dir.join("torques.csv"), &torques_header(model), 1 + 3 * n, false)?;
+    let mut torques = ColumnsWriter::create(
+        &dir.join("torques.csv"),
+        &torques_header(model),
+        1 + 3 * n,
+        false,
+    )?;
     let mut simulation = ColumnsWriter::create(
         &dir.join("simulation.csv"),
         &simulation_header(model, true),
@@ -60,11 +64,7 @@ pub fn stream_pipeline(
         cols.extend((0..n).map(|j| b.joint(b.tracking_error, j)));
         simulation.write_rows(&cols)?;
         writing += clock.elapsed().as_secs_f64();
-        progress.set(
-            FILES,
-            "files",
-            (b.first + b.len()) as f64 / samples as f64,
-        );
+        progress.set(FILES, "files", (b.first + b.len()) as f64 / samples as f64);
         Ok(())
     };
     let summary = run_study_streaming(
@@ -97,16 +97,11 @@ impl BlockColumns {
         self.simulated.clear();
         for flat in [b.simulation.q, b.simulation.qd, b.simulation.tau] {
             for j in 0..n {
-                self.simulated
-                    .extend((0..len).map(|k| flat[k * n + j]));
+                self.simulated.extend((0..len).map(|k| flat[k * n + j]));
             }
         }
         self.difference.clear();
-        self.difference.extend(
-            b.tau_rnea
-                .iter()
-                .zip(b.tau_lagrange)
-                .map(|(r, l)| r - l),
-        );
+        self.difference
+            .extend(b.tau_rnea.iter().zip(b.tau_lagrange).map(|(r, l)| r - l));
     }
 }
