@@ -342,7 +342,7 @@ pub struct JacobianArgs {
     #[arg(long, value_enum, default_value = "both")]
     pub frame: FrameArg,
     /// Singularity tolerance: singular when sigma_min <= tol * max(1, sigma_max).
-    #[arg(long, default_value_t = 1e-9)]
+    #[arg(long, default_value_t = 1e-9, allow_hyphen_values = true)]
     pub tolerance: f64,
     #[command(flatten)]
     pub out: OutputArgs,
@@ -361,7 +361,7 @@ pub struct DynamicsArgs {
     /// Joint accelerations, one per joint (default zero), e.g. `1m/s^2,0,2rad/s^2,0`.
     #[arg(long, value_name = "QDD", allow_hyphen_values = true)]
     pub qdd: Option<String>,
-    /// Wrench the environment exerts on the tool, `fx,fy,fz,mx,my,mz` in N and N m, base axes, moment about the tool point.
+    /// Wrench the environment exerts on the tool, `fx,fy,fz,mx,my,mz`: forces then moments, with units (`10N,0,0,0,0,2Nm`; a bare number is N or N m), base axes, moment about the tool point.
     #[arg(long, value_name = "W", allow_hyphen_values = true)]
     pub wrench: Option<String>,
     #[command(flatten)]
@@ -485,7 +485,7 @@ pub struct IkArgs {
     #[arg(long, default_value_t = 1)]
     pub seed: u64,
     /// Residual below which a numeric solution counts as converged (SI: m and rad).
-    #[arg(long, default_value_t = 1e-10)]
+    #[arg(long, default_value_t = 1e-10, allow_hyphen_values = true)]
     pub tolerance: f64,
     /// Pose components the numeric solver matches, a subset of `x,y,z,rx,ry,rz` (default all).
     #[arg(long, value_name = "LIST")]

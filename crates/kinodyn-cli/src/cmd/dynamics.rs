@@ -10,6 +10,7 @@ use kinodyn::dynamics::{
 };
 use kinodyn::io::{JointQuantity, parse_joint_values};
 use kinodyn::math::Vec6;
+use kinodyn::units::{Dimension, parse};
 use kinodyn::{Data, JointKind};
 use serde_json::json;
 
@@ -31,19 +32,24 @@ pub fn run(args: &DynamicsArgs) -> anyhow::Result<()> {
     let wrench = match &args.wrench {
         None => None,
         Some(text) => {
-            let vals: Vec<f64> = text
-                .split(',')
-                .map(|s| s.trim().parse::<f64>())
-                .collect::<Result<_, _>>()
-                .map_err(|_| {
-                    anyhow::anyhow!(
-                        "--wrench: expected six numbers fx,fy,fz,mx,my,mz (N, N m), got `{text}`"
-                    )
-                })?;
-            if vals.len() != 6 || vals.iter().any(|v| !v.is_finite()) {
+            let parts: Vec<&str> = text.split(',').collect();
+            if parts.len() != 6 {
                 anyhow::bail!(
-                    "--wrench: expected six finite numbers fx,fy,fz,mx,my,mz (N, N m), got `{text}`"
+                    "--wrench: expected six values fx,fy,fz,mx,my,mz (forces, then moments), got {} in `{text}`",
+                    parts.len()
                 );
+            }
+            let names = ["fx", "fy", "fz", "mx", "my", "mz"];
+            let mut vals = [0.0; 6];
+            for (i, part) in parts.iter().enumerate() {
+                let dim = if i < 3 {
+                    Dimension::Force
+                } else {
+                    Dimension::Torque
+                };
+                // the parser refuses NaN and inf
+                vals[i] =
+                    parse(part.trim(), dim).with_context(|| format!("--wrench {}", names[i]))?;
             }
             Some(Vec6::from_column_slice(&vals))
         }

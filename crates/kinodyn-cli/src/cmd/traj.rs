@@ -74,6 +74,21 @@ pub fn run(args: &TrajArgs) -> anyhow::Result<()> {
             "--profile lspb needs --max-acc (one acceleration limit per joint, e.g. 2m/s^2,180deg/s^2,...)"
         );
     }
+    // each limit > 0 (or inf), named by its flag and joint
+    for (flag, limits) in [
+        ("--max-vel", &max_velocity),
+        ("--max-acc", &max_acceleration),
+    ] {
+        if let Some(v) = limits {
+            if let Some((j, x)) = v.iter().enumerate().find(|(_, x)| x.is_nan() || **x <= 0.0) {
+                bail!(
+                    "{flag}: the limit of joint {} ({}) is {x}; limits must be > 0 (inf: no limit)",
+                    j + 1,
+                    model.joints()[j].name
+                );
+            }
+        }
+    }
     let limits_given = max_velocity.is_some() || max_acceleration.is_some();
     let duration = match args.duration.as_deref().map(str::trim) {
         Some("auto") => DurationSpec::Shortest,

@@ -60,8 +60,8 @@ pub struct LspbTrajectory {
 /// Checks limits: one per joint, each > 0 (infinity allowed: unlimited).
 pub(crate) fn check_limits(n: usize, max_velocity: &[f64], max_acceleration: &[f64]) -> Result<()> {
     for (what, v) in [
-        ("max_velocity", max_velocity),
-        ("max_acceleration", max_acceleration),
+        ("the velocity limit", max_velocity),
+        ("the acceleration limit", max_acceleration),
     ] {
         if v.len() != n {
             return Err(Error::InvalidArgument(format!(
