@@ -14,6 +14,7 @@ pub mod model;
 pub mod simulation;
 pub mod spatial;
 pub mod study;
+pub mod symbolic;
 pub mod trajectory;
 pub mod units;
 

@@ -22,5 +22,6 @@ mod model;
 mod model_file;
 mod simulation;
 mod study;
+mod symbolic;
 mod trajectory;
 mod urdf;
