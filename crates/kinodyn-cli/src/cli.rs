@@ -394,7 +394,7 @@ pub struct StudyArgs {
     /// Replace a non-empty output folder.
     #[arg(long)]
     pub force: bool,
-    /// Skip the plots (CSV and JSON only).
+    /// Skip the plots, the viewer and the stills: CSV and JSON only, streamed a block of samples at a time in bounded memory (10 million samples in about 26 MB).
     #[arg(long)]
     pub no_plots: bool,
     /// Print the summary as JSON (SI) instead of a table.
