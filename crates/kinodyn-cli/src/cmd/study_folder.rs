@@ -26,10 +26,12 @@ struct Active {
     bar: indicatif::ProgressBar,
 }
 
-/// A study's results being built for `out`.
+/// A study's results being built for `out`. Dropped without
+/// [`Staging::commit`] (an early error return, a panic), it removes them.
 pub struct Staging {
     partial: PathBuf,
     out: PathBuf,
+    done: bool,
 }
 
 /// `.<name>.partial-<pid>` next to `out`.
@@ -69,6 +71,7 @@ impl Staging {
         Ok(Staging {
             partial,
             out: out.to_path_buf(),
+            done: false,
         })
     }
 
@@ -80,7 +83,8 @@ impl Staging {
     /// Moves the finished results to `out`, replacing what is there (an
     /// empty folder, or anything with `force`; checked again now, as
     /// another program may have written there meanwhile).
-    pub fn commit(self, force: bool) -> anyhow::Result<()> {
+    pub fn commit(mut self, force: bool) -> anyhow::Result<()> {
+        self.done = true;
         let mut active = lock();
         let (partial, out) = (&self.partial, &self.out);
         if out.exists() && !force && !is_empty_dir(out) {
@@ -91,14 +95,25 @@ impl Staging {
                 out.display()
             );
         }
-        std::fs::remove_file(partial.join(MARKER)).context("finishing the results")?;
+        if let Err(e) = std::fs::remove_file(partial.join(MARKER)) {
+            drop(active.take());
+            let _ = std::fs::remove_dir_all(partial);
+            return Err(e).context("finishing the results");
+        }
         let swapped = if out.exists() {
             replace(partial, out)
         } else {
             std::fs::rename(partial, out).map(|_| None)
         };
-        let old = swapped.with_context(|| format!("moving the results to {}", out.display()))?;
+        // the results stay where they are when they cannot be moved: say where
         *active = None;
+        let old = swapped.with_context(|| {
+            format!(
+                "moving the results to {} (they are in {})",
+                out.display(),
+                partial.display()
+            )
+        })?;
         if let Some(old) = old {
             std::fs::remove_dir_all(&old).with_context(|| {
                 format!("removing the previous results, now in {}", old.display())
@@ -109,9 +124,17 @@ impl Staging {
 
     /// Removes the unfinished results (after an error).
     pub fn abandon(self) {
-        let mut active = lock();
-        *active = None;
-        let _ = std::fs::remove_dir_all(&self.partial);
+        // `drop` does it
+    }
+}
+
+impl Drop for Staging {
+    fn drop(&mut self) {
+        if !self.done {
+            let mut active = lock();
+            *active = None;
+            let _ = std::fs::remove_dir_all(&self.partial);
+        }
     }
 }
 
