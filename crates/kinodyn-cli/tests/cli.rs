@@ -1,17 +1,12 @@
 //! The `kinodyn` binary, run as a user runs it.
 #![allow(clippy::unwrap_used, clippy::expect_used)]
 
+mod common;
+
+use common::{kinodyn_in, stderr, stdout, tmpdir};
 use serde_json::Value;
 use std::path::Path;
-use std::process::{Command, Output};
-
-fn kinodyn_in(dir: &Path, args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_kinodyn"))
-        .args(args)
-        .current_dir(dir)
-        .output()
-        .expect("binary runs")
-}
+use std::process::Output;
 
 fn workspace_root() -> std::path::PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
@@ -19,14 +14,6 @@ fn workspace_root() -> std::path::PathBuf {
 
 fn kinodyn(args: &[&str]) -> Output {
     kinodyn_in(&workspace_root(), args)
-}
-
-fn stdout(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stdout).into_owned()
-}
-
-fn stderr(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
 }
 
 fn json(args: &[&str]) -> Value {
@@ -55,13 +42,6 @@ fn fails(args: &[&str], code: i32, message: &str) -> String {
         "{err}"
     );
     err
-}
-
-fn tmpdir(name: &str) -> std::path::PathBuf {
-    let d = std::env::temp_dir().join(format!("kinodyn-cli-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).expect("temp dir");
-    d
 }
 
 #[test]
@@ -1135,32 +1115,12 @@ fn study_writes_the_whole_case_study() {
 }
 
 #[test]
-fn study_never_replaces_a_folder_without_force() {
+fn study_replaces_a_folder_with_force() {
+    // without --force it is refused and left as it is: tests/outputs.rs
     let dir = tmpdir("study-force");
     let out = dir.join("results");
     std::fs::create_dir_all(&out).unwrap();
     std::fs::write(out.join("notes.txt"), "mine").unwrap();
-    let o = kinodyn_in(
-        &dir,
-        &[
-            "study",
-            "--out",
-            "results",
-            "--samples",
-            "101",
-            "--no-plots",
-        ],
-    );
-    assert_eq!(o.status.code(), Some(2));
-    assert!(
-        stderr(&o).contains("exists and is not empty; pass --force"),
-        "{}",
-        stderr(&o)
-    );
-    assert_eq!(
-        std::fs::read_to_string(out.join("notes.txt")).unwrap(),
-        "mine"
-    );
     let o = kinodyn_in(
         &dir,
         &[

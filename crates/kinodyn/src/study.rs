@@ -81,6 +81,10 @@ impl StudyStage {
         StudyStage::Simulation,
         StudyStage::Statistics,
     ];
+    /// The stage's position in [`StudyStage::ALL`].
+    pub fn index(self) -> usize {
+        self as usize
+    }
     /// A short name (`trajectory`, `rnea`, `lagrange`, `simulation`, `statistics`).
     pub fn name(self) -> &'static str {
         match self {
@@ -228,15 +232,29 @@ pub fn simulate_study(
 /// `q_simulated - q_planned` at every sample, joint-major (part of the
 /// [`StudyStage::Statistics`] stage).
 pub fn tracking_errors(trajectory: &SampledTrajectory, simulation: &SimResult) -> Vec<f64> {
+    let mut sim_error = vec![0.0; trajectory.dof() * trajectory.len()];
+    tracking_errors_into(trajectory, &simulation.q, &mut sim_error);
+    sim_error
+}
+
+/// `q_simulated - q_planned` at the samples of `trajectory` into the
+/// joint-major `sim_error`, from simulated positions stored by sample
+/// (`q[k * dof + j]`, as in [`SimResult`]).
+///
+/// # Panics
+/// If `q` or `sim_error` does not hold `dof * len` values.
+pub fn tracking_errors_into(trajectory: &SampledTrajectory, q: &[f64], sim_error: &mut [f64]) {
     let (n, len) = (trajectory.dof(), trajectory.len());
-    let mut sim_error = vec![0.0; n * len];
-    for k in 0..len {
-        let qs = simulation.q_at(k);
-        for j in 0..n {
-            sim_error[j * len + k] = qs[j] - trajectory.q(j)[k];
+    assert!(
+        q.len() == n * len && sim_error.len() == n * len,
+        "tracking_errors_into: buffers of the wrong length"
+    );
+    for j in 0..n {
+        let planned = trajectory.q(j);
+        for k in 0..len {
+            sim_error[j * len + k] = q[k * n + j] - planned[k];
         }
     }
-    sim_error
 }
 
 /// The [`StudyStage::Statistics`] stage's numbers from the joint-major

@@ -370,7 +370,10 @@ pub fn parse(input: &str, dim: Dimension) -> Result<f64> {
     if unsigned.starts_with("inf") || unsigned.starts_with("nan") {
         return Err(qerr(input, format!("\"{text}\" is not finite")));
     }
-    let Some((dec, used)) = Decimal::scan(text) else {
+    // no number, or the rest of a mistyped one where the unit would be
+    let scanned =
+        Decimal::scan(text).filter(|(_, used)| !malformed_number_tail(text[*used..].trim()));
+    let Some((dec, used)) = scanned else {
         return Err(qerr(
             input,
             format!(
@@ -381,16 +384,6 @@ pub fn parse(input: &str, dim: Dimension) -> Result<f64> {
         ));
     };
     let unit = text[used..].trim();
-    if malformed_number_tail(unit) {
-        return Err(qerr(
-            input,
-            format!(
-                "\"{text}\" is not a number (expected {} such as \"{}\")",
-                dim.name(),
-                example(dim)
-            ),
-        ));
-    }
     let value = if unit.is_empty() {
         dec.to_f64_shifted(0)
     } else {

@@ -280,3 +280,12 @@ fn rms_sums_are_compensated() {
     assert_eq!(s.peak_abs_tau_rnea, vec![1.0]);
     assert_eq!(s.max_abs_difference, vec![0.0]);
 }
+
+/// A stage's index is its place in `StudyStage::ALL` (timings and progress
+/// bars are arrays in that order).
+#[test]
+fn stage_indices_follow_the_order_of_all() {
+    for (i, stage) in StudyStage::ALL.iter().enumerate() {
+        assert_eq!(stage.index(), i, "{stage:?}");
+    }
+}

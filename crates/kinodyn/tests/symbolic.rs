@@ -49,12 +49,14 @@ fn scara_fk_is_the_reports_closed_form() {
         .iter()
         .map(|row| row.iter().map(|e| text(e, &n)).collect())
         .collect();
-    for row in &r {
-        for e in row {
-            assert!(!e.contains('e') || e.contains("theta"), "noise in {e}");
-        }
-    }
-    println!("{r:?}");
+    assert_eq!(
+        r,
+        [
+            ["cos(theta2 + theta3)", "sin(theta2 + theta3)", "0"],
+            ["0", "0", "1"],
+            ["sin(theta2 + theta3)", "-cos(theta2 + theta3)", "0"],
+        ]
+    );
 }
 
 /// A random D-H robot whose lengths are decimals of 0.1 mm and whose base
@@ -107,39 +109,15 @@ fn closed_form_fk_equals_numeric_fk_on_random_robots() {
     for n in 2..=7 {
         for convention in [DhConvention::Standard, DhConvention::Modified] {
             let m = random_exact_robot(&mut rng, n, convention);
-            let clock = std::time::Instant::now();
             let chain = sym_chain(&m).unwrap();
-            let terms: usize = chain.t_world_tool.p.iter().map(Expr::len).sum();
-            println!(
-                "n {n} {convention:?}: {terms} terms in p, {:?}",
-                clock.elapsed()
+            assert_fk_matches(
+                &m,
+                &chain,
+                &mut rng,
+                100,
+                1e-10,
+                &format!("n {n} {convention:?}"),
             );
-            let mut data = Data::new(&m);
-            for _ in 0..100 {
-                let q = random_q(&mut rng, &m);
-                let t = fk(&m, &mut data, &q);
-                let at = Values {
-                    q: &q,
-                    angles: &chain.angles.values,
-                    ..Values::default()
-                };
-                let tt = &chain.t_world_tool;
-                for i in 0..3 {
-                    let p = tt.p[i].eval(&at);
-                    assert!(
-                        (p - t.translation[i]).abs() < 1e-10,
-                        "n {n} {convention:?} p{i}: {p} vs {}",
-                        t.translation[i]
-                    );
-                    for j in 0..3 {
-                        let r = tt.r[i][j].eval(&at);
-                        assert!(
-                            (r - t.rotation[(i, j)]).abs() < 1e-10,
-                            "n {n} {convention:?} r{i}{j}"
-                        );
-                    }
-                }
-            }
             // the rotation is orthonormal exactly: R R^T = I term by term
             // (short chains: the products of long ones hold 10^4 terms)
             if n > 3 {
@@ -160,6 +138,41 @@ fn closed_form_fk_equals_numeric_fk_on_random_robots() {
     }
 }
 
+/// The closed form's tool pose equals `fk`'s to `tol` at `states` random
+/// states of `m`.
+fn assert_fk_matches(
+    m: &Model,
+    chain: &kinodyn::symbolic::SymChain,
+    rng: &mut impl Rng,
+    states: usize,
+    tol: f64,
+    what: &str,
+) {
+    let mut data = Data::new(m);
+    for _ in 0..states {
+        let q = random_q(rng, m);
+        let t = fk(m, &mut data, &q);
+        let at = Values {
+            q: &q,
+            angles: &chain.angles.values,
+            ..Values::default()
+        };
+        let tt = &chain.t_world_tool;
+        for i in 0..3 {
+            let p = tt.p[i].eval(&at);
+            assert!(
+                (p - t.translation[i]).abs() < tol,
+                "{what} p{i}: {p} vs {}",
+                t.translation[i]
+            );
+            for j in 0..3 {
+                let r = tt.r[i][j].eval(&at);
+                assert!((r - t.rotation[(i, j)]).abs() < tol, "{what} r{i}{j}");
+            }
+        }
+    }
+}
+
 /// Every built-in arm's closed-form FK equals its numeric FK.
 #[test]
 fn closed_form_fk_of_the_built_in_arms() {
@@ -167,23 +180,6 @@ fn closed_form_fk_of_the_built_in_arms() {
     for name in ["scara", "puma560", "stanford", "ur5", "panda", "planar2r"] {
         let m = kinodyn::model::library::builtin(name).unwrap();
         let chain = sym_chain(&m).unwrap();
-        let mut data = Data::new(&m);
-        for _ in 0..50 {
-            let q = random_q(&mut rng, &m);
-            let t = fk(&m, &mut data, &q);
-            let at = Values {
-                q: &q,
-                angles: &chain.angles.values,
-                ..Values::default()
-            };
-            for i in 0..3 {
-                let p = chain.t_world_tool.p[i].eval(&at);
-                assert!((p - t.translation[i]).abs() < 1e-12, "{name} p{i}");
-                for j in 0..3 {
-                    let r = chain.t_world_tool.r[i][j].eval(&at);
-                    assert!((r - t.rotation[(i, j)]).abs() < 1e-12, "{name} r{i}{j}");
-                }
-            }
-        }
+        assert_fk_matches(&m, &chain, &mut rng, 50, 1e-12, name);
     }
 }

@@ -129,14 +129,14 @@ pub fn run(args: &StudyArgs) -> anyhow::Result<()> {
         super::study_stream::stream_pipeline(&model, &spec, dir, &progress)
             .map(|(s, files_s)| (Finished::Streamed(Box::new(s)), files_s, 0.0))
     } else {
-        pipeline(&model, &spec, base, true, dir, &progress)
+        pipeline(&model, &spec, base, dir, &progress)
             .map(|(r, files_s, plots_s)| (Finished::Whole(Box::new(r)), files_s, plots_s))
     };
     let (finished, files_s, plots_s) = match done {
         Ok(done) => done,
         Err(e) => {
             // nothing half-written is left behind
-            staging.abandon();
+            drop(staging);
             bar.finish_and_clear();
             return Err(e);
         }
@@ -152,7 +152,7 @@ pub fn run(args: &StudyArgs) -> anyhow::Result<()> {
     let text = serde_json::to_string_pretty(&summary)? + "\n";
     let written = std::fs::write(dir.join("summary.json"), text).context("writing summary.json");
     if let Err(e) = written {
-        staging.abandon();
+        drop(staging);
         bar.finish_and_clear();
         return Err(e);
     }
@@ -253,11 +253,7 @@ impl<'a> Progress<'a> {
             .set_position((1000.0 * done / self.parts_len()) as u64);
     }
     pub(super) fn stage(&self, stage: StudyStage, fraction: f64) {
-        let k = StudyStage::ALL
-            .iter()
-            .position(|s| *s == stage)
-            .unwrap_or(0);
-        self.set(k, stage.name(), fraction);
+        self.set(stage.index(), stage.name(), fraction);
     }
     /// One more of `of` tasks of `part` (files or plots) is done.
     fn task_done(&self, part: usize, of: usize) {
@@ -297,12 +293,12 @@ type Task<'scope> = std::thread::ScopedJoinHandle<'scope, anyhow::Result<()>>;
 /// is sampled, `torques.csv`, the force plot and the viewer once both
 /// methods' forces are known, `simulation.csv` and the tracking plot after
 /// the statistics. Returns the report and the wall time from the first to
-/// the last file and plot written (s).
+/// the last file and plot written (s). (Without plots the study streams
+/// instead: `study_stream.rs`.)
 fn pipeline(
     model: &Model,
     spec: &StudySpec,
     base: Option<&Path>,
-    plots: bool,
     dir: &Path,
     progress: &Progress<'_>,
 ) -> anyhow::Result<(StudyReport, f64, f64)> {
@@ -342,7 +338,7 @@ fn pipeline(
         // The stills need only the model and the two poses: they are drawn
         // on the other core while the trajectory is sampled, and written
         // with the viewer once the forces are known.
-        let stills = plots.then(|| s.spawn(move || render_stills(model, spec, base)));
+        let stills = s.spawn(move || render_stills(model, spec, base));
         progress.stage(StudyStage::Trajectory, 0.0);
         let clock = Instant::now();
         let plan = plan_study(spec)?;
@@ -370,16 +366,14 @@ fn pipeline(
                 })
             }),
         ));
-        if plots {
-            tasks.push((
-                "trajectory plot",
-                s.spawn(move || {
-                    timed(PLOTS, n_plots, &|| {
-                        plot(&motion_figure(model, traj, spec), dir, "trajectory", pool)
-                    })
-                }),
-            ));
-        }
+        tasks.push((
+            "trajectory plot",
+            s.spawn(move || {
+                timed(PLOTS, n_plots, &|| {
+                    plot(&motion_figure(model, traj, spec), dir, "trajectory", pool)
+                })
+            }),
+        ));
 
         progress.stage(StudyStage::NewtonEuler, 0.0);
         let clock = Instant::now();
@@ -407,23 +401,21 @@ fn pipeline(
                 })
             }),
         ));
-        if let Some(stills) = stills {
-            tasks.push((
-                "torques plot",
-                s.spawn(move || timed(PLOTS, n_plots, &|| plot_torques(model, &forces, dir, pool))),
-            ));
-            tasks.push((
-                "robot views",
-                s.spawn(move || {
-                    let stills = stills
-                        .join()
-                        .map_err(|_| anyhow::anyhow!("the stills thread panicked"))??;
-                    timed(PLOTS, n_plots, &|| {
-                        write_robot_views(model, traj, &forces, dir, &stills)
-                    })
-                }),
-            ));
-        }
+        tasks.push((
+            "torques plot",
+            s.spawn(move || timed(PLOTS, n_plots, &|| plot_torques(model, &forces, dir, pool))),
+        ));
+        tasks.push((
+            "robot views",
+            s.spawn(move || {
+                let stills = stills
+                    .join()
+                    .map_err(|_| anyhow::anyhow!("the stills thread panicked"))??;
+                timed(PLOTS, n_plots, &|| {
+                    write_robot_views(model, traj, &forces, dir, &stills)
+                })
+            }),
+        ));
 
         let (simulation, sim_s) = simulation
             .join()
@@ -458,21 +450,19 @@ fn pipeline(
                 })
             }),
         ));
-        if plots {
-            tasks.push((
-                "tracking plot",
-                s.spawn(move || {
-                    timed(PLOTS, n_plots, &|| {
-                        plot(
-                            &tracking_figure(model, simulation, sim_error, stats),
-                            dir,
-                            "tracking",
-                            pool,
-                        )
-                    })
-                }),
-            ));
-        }
+        tasks.push((
+            "tracking plot",
+            s.spawn(move || {
+                timed(PLOTS, n_plots, &|| {
+                    plot(
+                        &tracking_figure(model, simulation, sim_error, stats),
+                        dir,
+                        "tracking",
+                        pool,
+                    )
+                })
+            }),
+        ));
         for (what, task) in tasks {
             task.join()
                 .map_err(|_| anyhow::anyhow!("the {what} thread panicked"))??;

@@ -27,7 +27,7 @@ struct Active {
 }
 
 /// A study's results being built for `out`. Dropped without
-/// [`Staging::commit`] (an early error return, a panic), it removes them.
+/// [`Staging::commit`] (an error, a panic), it removes them.
 pub struct Staging {
     partial: PathBuf,
     out: PathBuf,
@@ -83,23 +83,23 @@ impl Staging {
     /// Moves the finished results to `out`, replacing what is there (an
     /// empty folder, or anything with `force`; checked again now, as
     /// another program may have written there meanwhile).
+    /// On an error before the swap the results are removed (by `drop`).
     pub fn commit(mut self, force: bool) -> anyhow::Result<()> {
-        self.done = true;
         let mut active = lock();
         let (partial, out) = (&self.partial, &self.out);
         if out.exists() && !force && !is_empty_dir(out) {
-            drop(active.take());
-            let _ = std::fs::remove_dir_all(partial);
+            drop(active);
             anyhow::bail!(
                 "{} was written to by another program during the study; left as it is (pass --force to replace it)",
                 out.display()
             );
         }
         if let Err(e) = std::fs::remove_file(partial.join(MARKER)) {
-            drop(active.take());
-            let _ = std::fs::remove_dir_all(partial);
+            drop(active);
             return Err(e).context("finishing the results");
         }
+        // from here on the results are kept, wherever they end up
+        self.done = true;
         let swapped = if out.exists() {
             replace(partial, out)
         } else {
@@ -120,11 +120,6 @@ impl Staging {
             })?;
         }
         Ok(())
-    }
-
-    /// Removes the unfinished results (after an error).
-    pub fn abandon(self) {
-        // `drop` does it
     }
 }
 

@@ -528,13 +528,24 @@ pub fn simulate_with_progress(
     options: &SimOptions,
     progress: Option<&mut dyn FnMut(f64)>,
 ) -> Result<SimResult> {
+    let mut system = robot_system(model, q0, qd0, options)?;
+    simulate_system(&mut system, controller, q0, qd0, options, progress)
+}
+
+/// `model` as a [`RobotSystem`], once the start state is checked against it
+/// (sizes, finite values, the limits when they are hard stops).
+fn robot_system<'m>(
+    model: &'m Model,
+    q0: &[f64],
+    qd0: &[f64],
+    options: &SimOptions,
+) -> Result<RobotSystem<'m>> {
     model.check_q(q0)?;
     model.check_q(qd0)?;
     if options.hard_stops {
         model.check_q_limits(q0)?;
     }
-    let mut system = RobotSystem::new(model)?;
-    simulate_system(&mut system, controller, q0, qd0, options, progress)
+    RobotSystem::new(model)
 }
 
 /// Simulates `system` driven by `controller` from `(q0, qd0)` at t = 0 to
@@ -659,12 +670,7 @@ pub fn simulate_chunked(
     progress: Option<&mut dyn FnMut(f64)>,
     sink: &mut dyn FnMut(SimChunk<'_>) -> Result<()>,
 ) -> Result<SimSummary> {
-    model.check_q(q0)?;
-    model.check_q(qd0)?;
-    if options.hard_stops {
-        model.check_q_limits(q0)?;
-    }
-    let mut system = RobotSystem::new(model)?;
+    let mut system = robot_system(model, q0, qd0, options)?;
     simulate_system_chunked(
         &mut system,
         controller,

@@ -8,6 +8,7 @@
 
 use super::{
     StudySpec, StudyStage, StudyStats, StudyStatsAccumulator, check_study, reference_trajectory,
+    tracking_errors_into,
 };
 use crate::batch::{StatesMut, lagrange_batch, rnea_batch, trajectory_states};
 use crate::error::{Error, Result};
@@ -160,11 +161,7 @@ pub fn run_study_streaming(
         let mut tau_lagrange = vec![0.0; n * block];
         let mut error = vec![0.0; n * block];
         let mut lap = |stage: StudyStage, clock: &mut Instant| {
-            let i = StudyStage::ALL
-                .iter()
-                .position(|s| *s == stage)
-                .unwrap_or(0);
-            timings[i] += clock.elapsed().as_secs_f64();
+            timings[stage.index()] += clock.elapsed().as_secs_f64();
             *clock = Instant::now();
         };
         let mut first = 0;
@@ -202,12 +199,7 @@ pub fn run_study_streaming(
                 }
                 let mut clock = Instant::now();
                 let error = &mut error[..n * len];
-                for j in 0..n {
-                    let planned = traj.q(j);
-                    for k in 0..len {
-                        error[j * len + k] = sim.q[k * n + j] - planned[k];
-                    }
-                }
+                tracking_errors_into(&traj, &sim.q, error);
                 stats.add(&tau_rnea[..n * len], &tau_lagrange[..n * len], error);
                 progress(StudyStage::Statistics, fraction);
                 lap(StudyStage::Statistics, &mut clock);
@@ -243,11 +235,7 @@ pub fn run_study_streaming(
                 "the simulation ended after {first} of {samples} samples"
             )));
         }
-        let i = StudyStage::ALL
-            .iter()
-            .position(|s| *s == StudyStage::Simulation)
-            .unwrap_or(0);
-        timings[i] = sim_s;
+        timings[StudyStage::Simulation.index()] = sim_s;
         Ok(StudySummary {
             spec: spec.clone(),
             samples,

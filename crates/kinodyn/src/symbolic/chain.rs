@@ -15,8 +15,6 @@ use super::rational::Q;
 use crate::error::{Error, Result};
 use crate::math::{Mat3, Vec3};
 use crate::model::{DhConvention, JointKind, Model};
-#[allow(unused_imports)]
-use std::ops::{Add, Mul, Neg, Sub};
 
 /// A rigid transform with symbolic entries: `p` and `r` of `T = [r p; 0 1]`.
 #[derive(Clone, Debug, PartialEq)]

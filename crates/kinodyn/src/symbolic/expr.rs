@@ -17,8 +17,6 @@
 
 use super::rational::Q;
 use std::collections::BTreeMap;
-#[allow(unused_imports)]
-use std::ops::{Add, Mul, Neg, Sub};
 
 /// Most angles an expression can hold: the joints' and the constant angles
 /// (D-H offsets and twists that are not multiples of 15 degrees) after them.
@@ -116,7 +114,7 @@ fn trig_product(a: Trig, b: Trig) -> [(Trig, Q); 2] {
     let none = (Trig::One, Q::ZERO);
     let pair = |cos: bool, k: Freq, c: Q| {
         let (t, s) = trig_of(cos, k);
-        (t, c.mul(Q::int(s as i128)))
+        (t, c * Q::int(s as i128))
     };
     match (a, b) {
         (Trig::One, t) | (t, Trig::One) => [(t, Q::ONE), none],
@@ -126,7 +124,7 @@ fn trig_product(a: Trig, b: Trig) -> [(Trig, Q); 2] {
         ],
         (Trig::Sin(x), Trig::Sin(y)) => [
             pair(true, add_freq(&x, &y, -1), half),
-            pair(true, add_freq(&x, &y, 1), half.neg()),
+            pair(true, add_freq(&x, &y, 1), -half),
         ],
         (Trig::Sin(x), Trig::Cos(y)) => [
             pair(false, add_freq(&x, &y, 1), half),
@@ -134,7 +132,7 @@ fn trig_product(a: Trig, b: Trig) -> [(Trig, Q); 2] {
         ],
         (Trig::Cos(x), Trig::Sin(y)) => [
             pair(false, add_freq(&x, &y, 1), half),
-            pair(false, add_freq(&x, &y, -1), half.neg()),
+            pair(false, add_freq(&x, &y, -1), -half),
         ],
     }
 }
@@ -250,7 +248,7 @@ impl Expr {
                 v.insert(c);
             }
             std::collections::btree_map::Entry::Occupied(mut o) => {
-                let s = o.get().add(c);
+                let s = *o.get() + c;
                 if s.is_zero() {
                     o.remove();
                 } else {
@@ -303,7 +301,7 @@ impl Expr {
     pub fn sub(&self, o: &Expr) -> Expr {
         let mut e = self.clone();
         for (t, c) in &o.terms {
-            e.add_term(t.clone(), c.neg());
+            e.add_term(t.clone(), -*c);
         }
         e
     }
@@ -316,7 +314,7 @@ impl Expr {
             terms: self
                 .terms
                 .iter()
-                .map(|(t, k)| (t.clone(), k.mul(c)))
+                .map(|(t, k)| (t.clone(), *k * c))
                 .collect(),
         }
     }
@@ -330,7 +328,7 @@ impl Expr {
         for (ta, ca) in &self.terms {
             for (tb, cb) in &o.terms {
                 let (mono, f) = ta.mono.times(&tb.mono);
-                let c = ca.mul(*cb).mul(Q::int(f));
+                let c = *ca * *cb * Q::int(f);
                 for (trig, k) in trig_product(ta.trig, tb.trig) {
                     if !k.is_zero() {
                         e.add_term(
@@ -338,7 +336,7 @@ impl Expr {
                                 trig,
                                 mono: mono.clone(),
                             },
-                            c.mul(k),
+                            c * k,
                         );
                     }
                 }
@@ -369,7 +367,7 @@ impl Expr {
                         trig,
                         mono: t.mono.clone(),
                     },
-                    c.mul(Q::int((s * kj as i32) as i128)),
+                    *c * Q::int((s * kj as i32) as i128),
                 );
             }
             e.add_diff_mono(t, *c, v);
@@ -393,7 +391,7 @@ impl Expr {
                     trig: t.trig,
                     mono: t.mono.without_one(v),
                 },
-                c.mul(Q::int(p as i128)),
+                c * Q::int(p as i128),
             );
         }
     }

@@ -5,8 +5,6 @@
 
 use super::expr::{Expr, Freq, Monomial, Term, Trig, Var};
 use super::rational::Q;
-#[allow(unused_imports)]
-use std::ops::{Add, Mul, Neg, Sub};
 
 /// Names for printing: the joints' and the parameters', and the constant
 /// angles' values.
@@ -54,7 +52,7 @@ impl Names {
                     .get(j - self.joints.len())
                     .copied()
                     .unwrap_or(f64::NAN);
-                format!("{} deg", crate::symbolic::print::short(v.to_degrees()))
+                format!("{} deg", short(v.to_degrees()))
             };
             let mag = c.unsigned_abs();
             let body = if mag == 1 {
@@ -119,7 +117,7 @@ fn print_key(t: &Term) -> (u8, Vec<(usize, i8)>, u8, bool, Monomial) {
 /// `e` as text with `names`; each coefficient multiplied by `scale(term)`
 /// (a unit change, e.g. m to mm) first.
 pub fn text_scaled(e: &Expr, names: &Names, scale: &dyn Fn(&Term) -> Q) -> String {
-    let mut terms: Vec<(&Term, Q)> = e.terms().map(|(t, c)| (t, c.mul(scale(t)))).collect();
+    let mut terms: Vec<(&Term, Q)> = e.terms().map(|(t, c)| (t, *c * scale(t))).collect();
     terms.sort_by_key(|a| print_key(a.0));
     let mut out = String::new();
     for (t, c) in terms {
