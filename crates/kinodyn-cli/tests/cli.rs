@@ -1115,29 +1115,8 @@ fn study_writes_the_whole_case_study() {
 }
 
 #[test]
-fn study_replaces_a_folder_with_force() {
-    // without --force it is refused and left as it is: tests/outputs.rs
-    let dir = tmpdir("study-force");
-    let out = dir.join("results");
-    std::fs::create_dir_all(&out).unwrap();
-    std::fs::write(out.join("notes.txt"), "mine").unwrap();
-    let o = kinodyn_in(
-        &dir,
-        &[
-            "study",
-            "--out",
-            "results",
-            "--samples",
-            "101",
-            "--no-plots",
-            "--force",
-            "--json",
-        ],
-    );
-    assert!(o.status.success(), "{}", stderr(&o));
-    assert!(!out.join("notes.txt").exists() && out.join("summary.json").is_file());
-    let v: Value = serde_json::from_str(&stdout(&o)).unwrap();
-    assert_eq!(v["samples"], 101);
+fn study_refuses_bad_settings() {
+    // refusing and replacing a folder: tests/outputs.rs
     fails(
         &["study", "--samples", "1", "--out", "/nonexistent/x"],
         2,

@@ -321,9 +321,12 @@ fn a_replaced_folder_holds_only_the_new_results() {
             "101",
             "--no-plots",
             "--force",
+            "--json",
         ],
     );
     assert!(o.status.success(), "{}", stderr(&o));
+    let v: Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(v["samples"], 101);
     let names: Vec<String> = snapshot(&out)
         .keys()
         .map(|p| p.to_string_lossy().into_owned())
