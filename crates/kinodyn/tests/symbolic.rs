@@ -5,7 +5,9 @@
 use crate::support::{random_dh_table, random_q, rng, scara};
 use kinodyn::kinematics::fk;
 use kinodyn::model::dh::{DhConvention, DhExtras};
-use kinodyn::symbolic::{Expr, Names, Q, Term, Values, Var, sym_chain, text, text_scaled};
+use kinodyn::symbolic::{
+    Expr, Names, Q, Symbols, Term, Values, Var, length_unit_scale, sym_chain, text, text_scaled,
+};
 use kinodyn::{Data, Model, Se3};
 use rand::Rng;
 
@@ -17,26 +19,23 @@ fn names(m: &Model, angles: &[f64]) -> Names {
     }
 }
 
-/// Lengths in mm: a length expression's constant terms (no prismatic
-/// joint value in them) times 1000.
-fn in_mm(m: &Model) -> impl Fn(&Term) -> Q + '_ {
-    move |t: &Term| {
-        let prismatic = t
-            .mono
-            .0
-            .iter()
-            .any(|(v, _)| matches!(v, Var::Q(j) if m.joints()[*j as usize].kind == kinodyn::JointKind::Prismatic));
-        if prismatic { Q::ONE } else { Q::int(1000) }
-    }
+/// Lengths of dimension `dim` shown in mm: the SCARA's prismatic joint
+/// values are lengths.
+fn in_mm(m: &Model, dim: i32) -> impl Fn(&Term) -> Q + '_ {
+    length_unit_scale(
+        dim,
+        Q::int(1000),
+        move |v| matches!(v, Var::Q(j) if m.joints()[j as usize].kind == kinodyn::JointKind::Prismatic),
+    )
 }
 
 #[test]
 fn scara_fk_is_the_reports_closed_form() {
     let m = scara();
-    let chain = sym_chain(&m).unwrap();
+    let chain = sym_chain(&m, &mut Symbols::numeric()).unwrap();
     let n = names(&m, &chain.angles.values);
     let p = &chain.t_world_tool.p;
-    let mm = in_mm(&m);
+    let mm = in_mm(&m, 1);
     let x = text_scaled(&p[0], &n, &mm);
     let y = text_scaled(&p[1], &n, &mm);
     let z = text_scaled(&p[2], &n, &mm);
@@ -61,18 +60,23 @@ fn scara_fk_is_the_reports_closed_form() {
 
 /// A random D-H robot whose lengths are decimals of 0.1 mm and whose base
 /// and tool turn by multiples of 15 degrees (closed forms need exact
-/// constants). The twists and offsets are any angle up to 5 joints; beyond,
-/// multiples of 15 degrees, as on real arms: every other constant angle
-/// doubles the terms of the expanded closed form (a 7-joint chain with 14
-/// of them has 1.3 million).
-fn random_exact_robot(rng: &mut impl Rng, n: usize, convention: DhConvention) -> Model {
+/// constants). The twists and offsets are any angle when `any_angles`,
+/// else multiples of 15 degrees, as on real arms: every other constant
+/// angle doubles the terms of the expanded closed form (a 7-joint chain
+/// with 14 of them has 1.3 million terms in its position).
+fn random_exact_robot(
+    rng: &mut impl Rng,
+    n: usize,
+    convention: DhConvention,
+    any_angles: bool,
+) -> Model {
     let mut table = random_dh_table(rng, n, convention);
     let round = |x: f64| (x * 1e4).round() / 1e4;
     let step = 15f64.to_radians();
     for row in &mut table.rows {
         row.a = round(row.a);
         row.d = round(row.d);
-        if n > 5 {
+        if !any_angles {
             row.alpha = (row.alpha / step).round() * step;
             row.theta = (row.theta / step).round() * step;
         }
@@ -108,8 +112,8 @@ fn closed_form_fk_equals_numeric_fk_on_random_robots() {
     let mut rng = rng(808);
     for n in 2..=7 {
         for convention in [DhConvention::Standard, DhConvention::Modified] {
-            let m = random_exact_robot(&mut rng, n, convention);
-            let chain = sym_chain(&m).unwrap();
+            let m = random_exact_robot(&mut rng, n, convention, n <= 5);
+            let chain = sym_chain(&m, &mut Symbols::numeric()).unwrap();
             assert_fk_matches(
                 &m,
                 &chain,
@@ -179,7 +183,177 @@ fn closed_form_fk_of_the_built_in_arms() {
     let mut rng = rng(809);
     for name in ["scara", "puma560", "stanford", "ur5", "panda", "planar2r"] {
         let m = kinodyn::model::library::builtin(name).unwrap();
-        let chain = sym_chain(&m).unwrap();
+        let chain = sym_chain(&m, &mut Symbols::numeric()).unwrap();
         assert_fk_matches(&m, &chain, &mut rng, 50, 1e-12, name);
+    }
+}
+
+/// The closed-form dynamics (M, C by Christoffel, g, tau) and Jacobian
+/// equal the numeric ones (Euler–Lagrange, RNEA, the tool Jacobian) at
+/// random states: the built-in arms with their constants substituted
+/// exactly, random D-H robots (both conventions) with every constant a
+/// named parameter.
+#[test]
+fn closed_form_dynamics_and_jacobian_equal_the_numeric_ones() {
+    use kinodyn::ReferenceFrame;
+    use kinodyn::dynamics::lagrange::{coriolis_matrix, gravity_vector, mass_matrix};
+    use kinodyn::dynamics::rnea;
+    use kinodyn::kinematics::tool_jacobian;
+    use kinodyn::symbolic::{dynamics, geometric_jacobian};
+    let mut rng = rng(810);
+    let mut cases: Vec<(String, Model, bool)> = ["scara", "puma560", "stanford", "ur5", "planar2r"]
+        .iter()
+        .map(|name| {
+            (
+                name.to_string(),
+                kinodyn::model::library::builtin(name).unwrap(),
+                false,
+            )
+        })
+        .collect();
+    // (5 joints and more: up to 30 s each, the expanded sums swell)
+    for n in 2..=4 {
+        for convention in [DhConvention::Standard, DhConvention::Modified] {
+            let m = random_exact_robot(&mut rng, n, convention, n <= 3);
+            cases.push((format!("random {n} {convention:?}"), m, true));
+        }
+    }
+    for (what, m, symbolic) in &cases {
+        let n = m.dof();
+        let mut symbols = if *symbolic {
+            Symbols::symbolic()
+        } else {
+            Symbols::numeric()
+        };
+        let chain = sym_chain(m, &mut symbols).unwrap();
+        let dy = dynamics(m, &chain, &mut symbols).unwrap();
+        let jac = geometric_jacobian(&chain, n);
+        let mut data = Data::new(m);
+        for _ in 0..100 {
+            let q = random_q(&mut rng, m);
+            let qd: Vec<f64> = (0..n).map(|_| rng.random_range(-2.0..2.0)).collect();
+            let qdd: Vec<f64> = (0..n).map(|_| rng.random_range(-2.0..2.0)).collect();
+            let at = Values {
+                q: &q,
+                qd: &qd,
+                qdd: &qdd,
+                params: &symbols.values,
+                angles: &chain.angles.values,
+            };
+            let close = |a: f64, b: f64| (a - b).abs() <= 1e-10 * b.abs().max(1.0);
+            let mm = mass_matrix(m, &mut data, &q).clone();
+            let cc = coriolis_matrix(m, &mut data, &q, &qd).clone();
+            let gg = gravity_vector(m, &mut data, &q).clone();
+            let tau = rnea(m, &mut data, &q, &qd, &qdd).clone();
+            let jj = tool_jacobian(m, &mut data, &q, ReferenceFrame::World).clone();
+            for r in 0..n {
+                for c in 0..n {
+                    let v = dy.mass_matrix[r][c].eval(&at);
+                    assert!(
+                        close(v, mm[(r, c)]),
+                        "{what}: M[{r}][{c}] {v} vs {}",
+                        mm[(r, c)]
+                    );
+                    let v = dy.coriolis[r][c].eval(&at);
+                    assert!(
+                        close(v, cc[(r, c)]),
+                        "{what}: C[{r}][{c}] {v} vs {}",
+                        cc[(r, c)]
+                    );
+                }
+                let v = dy.gravity[r].eval(&at);
+                assert!(close(v, gg[r]), "{what}: g[{r}] {v} vs {}", gg[r]);
+                let v = dy.tau[r].eval(&at);
+                assert!(close(v, tau[r]), "{what}: tau[{r}] {v} vs {}", tau[r]);
+            }
+            for r in 0..6 {
+                for c in 0..n {
+                    let v = jac[r][c].eval(&at);
+                    assert!(
+                        close(v, jj[(r, c)]),
+                        "{what}: J[{r}][{c}] {v} vs {}",
+                        jj[(r, c)]
+                    );
+                }
+            }
+        }
+    }
+}
+
+/// The SCARA's task coordinates, task Jacobian (the report's eq 16, as
+/// corrected in SCARA.md) and gravity forces in closed form.
+#[test]
+fn scara_task_space_and_dynamics_in_closed_form() {
+    use kinodyn::symbolic::{TaskValue, dynamics, task_space};
+    let m = scara();
+    let mut symbols = Symbols::numeric();
+    let chain = sym_chain(&m, &mut symbols).unwrap();
+    let n = names(&m, &chain.angles.values);
+    let mm = in_mm(&m, 1);
+    let ratio = in_mm(&m, 0);
+    let task = task_space(&m, &chain).unwrap();
+    let shown: Vec<(String, String, Vec<String>)> = task
+        .iter()
+        .map(|(name, value, row)| {
+            let value = match value {
+                TaskValue::Exact(e) if name == "phi" => text(e, &n),
+                TaskValue::Exact(e) => text_scaled(e, &n, &mm),
+                TaskValue::Atan2(..) => "atan2".into(),
+            };
+            // d x / d b1 is a ratio, d x / d theta2 a length per radian
+            let row = row
+                .iter()
+                .zip(m.joints())
+                .map(|(e, joint)| match (name == "phi", joint.kind) {
+                    (true, _) => text(e, &n),
+                    (false, kinodyn::JointKind::Prismatic) => text_scaled(e, &n, &ratio),
+                    (false, kinodyn::JointKind::Revolute) => text_scaled(e, &n, &mm),
+                })
+                .collect();
+            (name.clone(), value, row)
+        })
+        .collect();
+    let s = |v: &[&str]| v.iter().map(|x| x.to_string()).collect::<Vec<_>>();
+    assert_eq!(
+        shown,
+        [
+            (
+                "phi".to_string(),
+                "theta2 + theta3".to_string(),
+                s(&["0", "1", "1", "0"])
+            ),
+            (
+                "x".to_string(),
+                "400 cos(theta2) + 250 cos(theta2 + theta3)".to_string(),
+                s(&[
+                    "0",
+                    "-400 sin(theta2) - 250 sin(theta2 + theta3)",
+                    "-250 sin(theta2 + theta3)",
+                    "0"
+                ])
+            ),
+            (
+                "y".to_string(),
+                "b4 - 257.7".to_string(),
+                s(&["0", "0", "0", "1"])
+            ),
+            (
+                "z".to_string(),
+                "b1 + 400 sin(theta2) + 250 sin(theta2 + theta3)".to_string(),
+                s(&[
+                    "1",
+                    "400 cos(theta2) + 250 cos(theta2 + theta3)",
+                    "250 cos(theta2 + theta3)",
+                    "0"
+                ])
+            ),
+        ]
+    );
+    let d = dynamics(&m, &chain, &mut symbols).unwrap();
+    let g: Vec<String> = d.gravity.iter().map(|e| text(e, &n)).collect();
+    // y1 points down: the rail and the revolute joints carry no weight, the quill does
+    assert_eq!(g, ["0", "0", "0", "-1.4715"]); // m4 g = 0.15 kg * 9.81 m/s^2, exactly
+    for e in d.mass_matrix.iter().flatten().chain(&d.tau) {
+        assert!(!e.overflowed());
     }
 }

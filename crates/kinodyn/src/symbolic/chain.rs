@@ -86,6 +86,72 @@ pub fn exact(x: f64, what: &str) -> Result<Expr> {
     })
 }
 
+/// The model's constants in a derivation: numbers (exact decimals), or
+/// named parameters (`a2`, `m3`, `I2zz`, ...) with their values kept for
+/// evaluation. A constant that is 0 stays 0 either way (structural zeros);
+/// one with no exact decimal is a parameter either way.
+#[derive(Clone, Debug, Default)]
+pub struct Symbols {
+    /// Keep the constants as named parameters.
+    pub symbolic: bool,
+    /// Parameter names, by index.
+    pub names: Vec<String>,
+    /// Parameter values (SI), by index.
+    pub values: Vec<f64>,
+    /// Whether each parameter is a length (m), by index.
+    pub lengths: Vec<bool>,
+}
+
+impl Symbols {
+    /// Constants as exact numbers.
+    pub fn numeric() -> Self {
+        Symbols::default()
+    }
+    /// Constants as named parameters.
+    pub fn symbolic() -> Self {
+        Symbols {
+            symbolic: true,
+            ..Symbols::default()
+        }
+    }
+    /// The constant `name = value`: a parameter when symbolic and non-zero,
+    /// else its exact decimal; a value that is no decimal of at most 15
+    /// digits (one computed, such as a cylinder's inertia) stays a
+    /// parameter too, its value listed with the result.
+    pub fn constant(&mut self, name: &str, value: f64) -> Result<Expr> {
+        self.named(name, value, false)
+    }
+
+    /// [`Symbols::constant`] for a length (m), which a printer may show in
+    /// another unit.
+    pub fn length(&mut self, name: &str, value: f64) -> Result<Expr> {
+        self.named(name, value, true)
+    }
+
+    fn named(&mut self, name: &str, value: f64, length: bool) -> Result<Expr> {
+        if !value.is_finite() {
+            return Err(Error::Unsupported(format!(
+                "{name} = {value} is not finite"
+            )));
+        }
+        if value == 0.0 {
+            return Ok(Expr::zero());
+        }
+        if !self.symbolic {
+            if let Some(q) = Q::from_decimal_f64(value) {
+                return Ok(Expr::constant(q));
+            }
+        }
+        if self.names.len() >= u16::MAX as usize {
+            return Err(Error::Unsupported("too many parameters".into()));
+        }
+        self.names.push(name.to_string());
+        self.values.push(value);
+        self.lengths.push(length);
+        Ok(Expr::var(Var::Param((self.names.len() - 1) as u16)))
+    }
+}
+
 /// The constant angles of a derivation that are not multiples of 15
 /// degrees: each gets an angle index after the joints' and stays symbolic
 /// inside sin and cos (`cos(theta2 + 37.4 deg)`), so identities stay exact.
@@ -209,10 +275,11 @@ pub struct SymChain {
     pub angles: ConstAngles,
 }
 
-/// The D-H model's forward kinematics in closed form. Errors for a model
-/// without a D-H table, with more than [`MAX_JOINTS`] joints, or with a
-/// constant that has no exact form.
-pub fn sym_chain(model: &Model) -> Result<SymChain> {
+/// The D-H model's forward kinematics in closed form, its lengths `a_i`,
+/// `d_i` from `symbols` (numbers, or parameters `a2`, `d1`, ...). Errors for
+/// a model without a D-H table, with more than half of [`MAX_ANGLES`]
+/// joints, or with a constant that has no exact form.
+pub fn sym_chain(model: &Model, symbols: &mut Symbols) -> Result<SymChain> {
     let table = model.dh_table().ok_or_else(|| {
         Error::Unsupported(format!(
             "model `{}` is not a D-H chain: closed forms need a D-H table",
@@ -235,7 +302,6 @@ pub fn sym_chain(model: &Model) -> Result<SymChain> {
     let mut t_world_link = Vec::with_capacity(table.rows.len());
     for (j, row) in table.rows.iter().enumerate() {
         let sign: i8 = if row.flip { -1 } else { 1 };
-        let name = &row.joint_name;
         let (c_theta, s_theta, d) = match row.kind {
             JointKind::Revolute => {
                 // theta = sign q + offset
@@ -243,20 +309,16 @@ pub fn sym_chain(model: &Model) -> Result<SymChain> {
                 let (cq, sq) = (Expr::cos(unit_freq(j, sign)), Expr::sin(unit_freq(j, sign)));
                 let c = cq.mul(&co).sub(&sq.mul(&so));
                 let s = sq.mul(&co).add(&cq.mul(&so));
-                (c, s, exact(row.d, &format!("d of {name}"))?)
+                (c, s, symbols.length(&format!("d{}", j + 1), row.d)?)
             }
             JointKind::Prismatic => {
                 let (c, s) = angles.cos_sin(row.theta)?;
                 let q = Expr::var(Var::Q(j as u8)).scale(Q::int(sign as i128));
-                (
-                    c,
-                    s,
-                    q.add(&exact(row.d, &format!("the d offset of {name}"))?),
-                )
+                (c, s, q.add(&symbols.length(&format!("d{}", j + 1), row.d)?))
             }
         };
         let (c_alpha, s_alpha) = angles.cos_sin(row.alpha)?;
-        let a = exact(row.a, &format!("a of {name}"))?;
+        let a = symbols.length(&format!("a{}", j + 1), row.a)?;
         let rz = SymTransform::rot_z(&c_theta, &s_theta);
         let tz = SymTransform::along(2, &d);
         let tx = SymTransform::along(0, &a);

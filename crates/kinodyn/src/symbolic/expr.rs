@@ -32,6 +32,8 @@ pub enum Var {
     Qd(u8),
     /// Joint `j`'s acceleration `qdd_j`.
     Qdd(u8),
+    /// `sign(qd_j)` (0 at rest), for Coulomb friction.
+    SignQd(u8),
     /// A named parameter, by its index in the derivation's [`Symbols`](super::Symbols).
     Param(u16),
     /// `sqrt(2)` (its square is reduced to 2).
@@ -402,6 +404,16 @@ impl Expr {
             Var::Q(j) => x.q[j as usize],
             Var::Qd(j) => x.qd[j as usize],
             Var::Qdd(j) => x.qdd[j as usize],
+            Var::SignQd(j) => {
+                let v = x.qd[j as usize];
+                if v > 0.0 {
+                    1.0
+                } else if v < 0.0 {
+                    -1.0
+                } else {
+                    0.0
+                }
+            }
             Var::Param(i) => x.params[i as usize],
             Var::Sqrt2 => std::f64::consts::SQRT_2,
             Var::Sqrt3 => 3f64.sqrt(),

@@ -8,11 +8,13 @@
 //! ([`print`]).
 
 pub mod chain;
+pub mod derive;
 pub mod expr;
 pub mod print;
 pub mod rational;
 
-pub use chain::{ConstAngles, SymChain, SymTransform, sym_chain};
+pub use chain::{ConstAngles, SymChain, SymTransform, Symbols, sym_chain};
+pub use derive::{SymDynamics, TaskValue, dynamics, geometric_jacobian, task_space};
 pub use expr::{Expr, Freq, MAX_ANGLES, Monomial, Term, Trig, Values, Var};
-pub use print::{Names, text, text_scaled};
+pub use print::{Names, length_unit_scale, text, text_scaled};
 pub use rational::Q;

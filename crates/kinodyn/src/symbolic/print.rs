@@ -30,6 +30,7 @@ impl Names {
             Var::Q(j) => joint(j),
             Var::Qd(j) => format!("{}'", joint(j)),
             Var::Qdd(j) => format!("{}''", joint(j)),
+            Var::SignQd(j) => format!("sign({}')", joint(j)),
             Var::Param(i) => self
                 .params
                 .get(i as usize)
@@ -146,6 +147,32 @@ pub fn text_scaled(e: &Expr, names: &Names, scale: &dyn Fn(&Term) -> Q) -> Strin
         }
     }
     if out.is_empty() { "0".into() } else { out }
+}
+
+/// The factor per term that shows an expression of length dimension `dim`
+/// (1 for a position, 0 for a ratio such as a prismatic joint's Jacobian
+/// column) in a unit of `per_metre` per metre (1000: mm): each power of a
+/// length variable (`is_length`) in a term carries that much of the unit.
+pub fn length_unit_scale(
+    dim: i32,
+    per_metre: Q,
+    is_length: impl Fn(Var) -> bool,
+) -> impl Fn(&Term) -> Q {
+    move |t: &Term| {
+        let carried: i32 = t
+            .mono
+            .0
+            .iter()
+            .filter(|(v, _)| is_length(*v))
+            .map(|(_, e)| *e as i32)
+            .sum();
+        let p = dim - carried;
+        let mut f = Q::ONE;
+        for _ in 0..p.unsigned_abs() {
+            f = if p > 0 { f * per_metre } else { f / per_metre };
+        }
+        f
+    }
 }
 
 /// `e` as text with `names`.
