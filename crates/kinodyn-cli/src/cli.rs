@@ -171,6 +171,18 @@ pub enum Command {
         "Importing the export gives the same kinematics and dynamics. Existing files are kept unless --force. ",
         "Units: URDF values are SI (m, rad, kg, kg m^2), and so are the numbers the TOML writer writes."))]
     Convert(ConvertArgs),
+    /// Exact closed forms of a D-H robot: FK, Jacobians or Euler–Lagrange dynamics, as text, LaTeX or source code.
+    #[command(after_help = concat!(
+        "Examples:\n  kinodyn symbolic --what fk\n  kinodyn symbolic --robot puma560 --what dynamics --symbolic-params\n",
+        "  kinodyn symbolic --what dynamics --format rust --out scara_dynamics.rs\n",
+        "  kinodyn symbolic --what jacobian --format latex\n\n",
+        "Every constant is exact: lengths and masses as the decimals the model gives (257.7 mm is 2577/10000 m), ",
+        "angles that are multiples of 15 deg as exact sines and cosines (with sqrt(2), sqrt(3)); other constant angles ",
+        "stay symbolic inside sin and cos. With --symbolic-params the lengths (a2, d1), masses (m2), centres of mass ",
+        "(r2x), inertias (I2xx), armatures (Ja2) and friction (Fv2, Fc2) stay named, with their values listed. ",
+        "Text and LaTeX show FK and Jacobian lengths in mm unless --si; dynamics and code are SI. ",
+        "Joint rates print as b1', accelerations as b1''."))]
+    Symbolic(SymbolicArgs),
 }
 
 /// `--robot` and the options that adjust it, shared by the commands that take a model.
@@ -495,6 +507,59 @@ pub struct IkArgs {
     pub ignore_limits: bool,
     #[command(flatten)]
     pub out: OutputArgs,
+}
+
+/// Arguments of `kinodyn symbolic`.
+#[derive(Debug, Args)]
+pub struct SymbolicArgs {
+    #[command(flatten)]
+    pub robot: RobotArg,
+    /// What to derive.
+    #[arg(long, value_enum, default_value = "fk")]
+    pub what: SymbolicWhat,
+    /// Output format.
+    #[arg(long, value_enum, default_value = "text")]
+    pub format: SymbolicFormat,
+    /// Keep the model's lengths, masses and inertias as named parameters (a2, m2, I2xx, ...).
+    #[arg(long)]
+    pub symbolic_params: bool,
+    /// Show lengths in m (text and LaTeX show FK and Jacobian lengths in mm).
+    #[arg(long)]
+    pub si: bool,
+    /// Write to this file instead of stdout.
+    #[arg(long, value_name = "FILE")]
+    pub out: Option<std::path::PathBuf>,
+    /// Replace an existing --out file.
+    #[arg(long)]
+    pub force: bool,
+}
+
+/// What `kinodyn symbolic` derives.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum SymbolicWhat {
+    /// Tool position, rotation and task coordinates.
+    Fk,
+    /// Geometric Jacobian of the tool (base axes) and the task Jacobian.
+    Jacobian,
+    /// M(q), C(q, qd) (Christoffel), g(q) and tau per joint.
+    Dynamics,
+}
+
+/// Output format of `kinodyn symbolic`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum SymbolicFormat {
+    /// Readable text in the report's notation.
+    Text,
+    /// LaTeX equations.
+    Latex,
+    /// A Rust module of `pub fn`s.
+    Rust,
+    /// C99 functions.
+    C,
+    /// Python functions.
+    Python,
+    /// MATLAB/Octave functions.
+    Matlab,
 }
 
 /// The time law of `kinodyn traj`.

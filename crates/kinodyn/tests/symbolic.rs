@@ -16,6 +16,7 @@ fn names(m: &Model, angles: &[f64]) -> Names {
         joints: m.joints().iter().map(|j| j.name.clone()).collect(),
         params: Vec::new(),
         angles: angles.to_vec(),
+        latex: false,
     }
 }
 

@@ -15,6 +15,7 @@ mod study;
 mod study_folder;
 pub use study_folder::abandon_on_interrupt;
 mod study_stream;
+mod symbolic;
 mod traj;
 mod view;
 
@@ -37,6 +38,7 @@ pub fn run(cli: Cli) -> anyhow::Result<()> {
         Command::MassProperties(a) => mass_properties::run(&a),
         Command::Bench(a) => bench::run(&a),
         Command::Convert(a) => convert::run(&a),
+        Command::Symbolic(a) => symbolic::run(&a),
     }
 }
 

@@ -106,6 +106,17 @@ pub(crate) fn write_atomically(
     file.commit()
 }
 
+/// Writes `text` to `path` through a temporary file moved into place;
+/// refuses to replace an existing file unless `overwrite`.
+pub fn write_text_file(path: &Path, text: &str, overwrite: bool) -> Result<()> {
+    write_atomically(path, overwrite, |w, name| {
+        w.write_all(text.as_bytes()).map_err(|cause| Error::Io {
+            path: name.to_string(),
+            cause,
+        })
+    })
+}
+
 /// The temporary files of the [`AtomicFile`]s being written.
 static UNFINISHED: std::sync::Mutex<Vec<std::path::PathBuf>> = std::sync::Mutex::new(Vec::new());
 

@@ -22,9 +22,15 @@ use std::collections::BTreeMap;
 /// (D-H offsets and twists that are not multiples of 15 degrees) after them.
 pub const MAX_ANGLES: usize = 32;
 
-/// A polynomial variable.
+/// A polynomial variable, ordered constants first (as they print).
 #[derive(Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, Debug)]
 pub enum Var {
+    /// A named parameter, by its index in the derivation's [`Symbols`](super::Symbols).
+    Param(u16),
+    /// `sqrt(2)` (its square is reduced to 2).
+    Sqrt2,
+    /// `sqrt(3)` (its square is reduced to 3).
+    Sqrt3,
     /// Joint `j`'s value `q_j` (0-based): a prismatic joint's position, or a
     /// revolute joint's angle where it stands outside sin and cos (`phi`).
     Q(u8),
@@ -34,12 +40,6 @@ pub enum Var {
     Qdd(u8),
     /// `sign(qd_j)` (0 at rest), for Coulomb friction.
     SignQd(u8),
-    /// A named parameter, by its index in the derivation's [`Symbols`](super::Symbols).
-    Param(u16),
-    /// `sqrt(2)` (its square is reduced to 2).
-    Sqrt2,
-    /// `sqrt(3)` (its square is reduced to 3).
-    Sqrt3,
 }
 
 /// Integer multiples of the angles: the joints' (0 for prismatic) at their

@@ -8,6 +8,7 @@
 //! ([`print`]).
 
 pub mod chain;
+pub mod code;
 pub mod derive;
 pub mod expr;
 pub mod print;

@@ -16,28 +16,70 @@ pub struct Names {
     pub params: Vec<String>,
     /// Constant angles (rad), at the angle indices after the joints'.
     pub angles: Vec<f64>,
+    /// Typeset as LaTeX (`\theta_{2}`, `\cos`, `\dot{b}_{1}`) instead of text.
+    pub latex: bool,
+}
+
+/// `theta2` as `\theta_{2}`, `I2xx` as `I_{2xx}`, `b1` as `b_{1}`.
+fn latex_name(name: &str) -> String {
+    const GREEK: [&str; 16] = [
+        "alpha", "beta", "gamma", "delta", "epsilon", "zeta", "eta", "theta", "iota", "kappa",
+        "lambda", "mu", "nu", "phi", "psi", "omega",
+    ];
+    let split = name
+        .find(|c: char| c.is_ascii_digit())
+        .unwrap_or(name.len());
+    let (base, sub) = name.split_at(split);
+    let base = if GREEK.contains(&base) {
+        format!("\\{base}")
+    } else {
+        base.replace('_', "\\_")
+    };
+    if sub.is_empty() {
+        base
+    } else {
+        format!("{base}_{{{sub}}}")
+    }
 }
 
 impl Names {
     fn var(&self, v: Var) -> String {
         let joint = |j: u8| {
-            self.joints
+            let name = self
+                .joints
                 .get(j as usize)
                 .cloned()
-                .unwrap_or_else(|| format!("q{}", j + 1))
+                .unwrap_or_else(|| format!("q{}", j + 1));
+            if self.latex { latex_name(&name) } else { name }
         };
-        match v {
-            Var::Q(j) => joint(j),
-            Var::Qd(j) => format!("{}'", joint(j)),
-            Var::Qdd(j) => format!("{}''", joint(j)),
-            Var::SignQd(j) => format!("sign({}')", joint(j)),
-            Var::Param(i) => self
-                .params
-                .get(i as usize)
-                .cloned()
-                .unwrap_or_else(|| format!("p{i}")),
-            Var::Sqrt2 => "sqrt(2)".into(),
-            Var::Sqrt3 => "sqrt(3)".into(),
+        // `\dot{b}_{1}` from `b_{1}`
+        let dotted = |j: u8, dots: &str| {
+            let name = joint(j);
+            match name.split_once('_') {
+                Some((base, sub)) => format!("\\{dots}{{{base}}}_{sub}"),
+                None => format!("\\{dots}{{{name}}}"),
+            }
+        };
+        match (v, self.latex) {
+            (Var::Q(j), _) => joint(j),
+            (Var::Qd(j), false) => format!("{}'", joint(j)),
+            (Var::Qdd(j), false) => format!("{}''", joint(j)),
+            (Var::SignQd(j), false) => format!("sign({}')", joint(j)),
+            (Var::Qd(j), true) => dotted(j, "dot"),
+            (Var::Qdd(j), true) => dotted(j, "ddot"),
+            (Var::SignQd(j), true) => format!("\\operatorname{{sign}}({})", dotted(j, "dot")),
+            (Var::Param(i), _) => {
+                let name = self
+                    .params
+                    .get(i as usize)
+                    .cloned()
+                    .unwrap_or_else(|| format!("p{i}"));
+                if self.latex { latex_name(&name) } else { name }
+            }
+            (Var::Sqrt2, false) => "sqrt(2)".into(),
+            (Var::Sqrt3, false) => "sqrt(3)".into(),
+            (Var::Sqrt2, true) => "\\sqrt{2}".into(),
+            (Var::Sqrt3, true) => "\\sqrt{3}".into(),
         }
     }
     /// `theta2 + theta3`, `2 theta2 - theta3`.
@@ -53,7 +95,11 @@ impl Names {
                     .get(j - self.joints.len())
                     .copied()
                     .unwrap_or(f64::NAN);
-                format!("{} deg", short(v.to_degrees()))
+                if self.latex {
+                    format!("{}^\\circ", short(v.to_degrees()))
+                } else {
+                    format!("{} deg", short(v.to_degrees()))
+                }
             };
             let mag = c.unsigned_abs();
             let body = if mag == 1 {
@@ -75,6 +121,8 @@ impl Names {
             .map(|&(v, e)| {
                 if e == 1 {
                     self.var(v)
+                } else if self.latex {
+                    format!("{}^{{{e}}}", self.var(v))
                 } else {
                     format!("{}^{e}", self.var(v))
                 }
@@ -85,6 +133,8 @@ impl Names {
     fn trig(&self, t: &Trig) -> Option<String> {
         match t {
             Trig::One => None,
+            Trig::Cos(k) if self.latex => Some(format!("\\cos({})", self.angle(k))),
+            Trig::Sin(k) if self.latex => Some(format!("\\sin({})", self.angle(k))),
             Trig::Cos(k) => Some(format!("cos({})", self.angle(k))),
             Trig::Sin(k) => Some(format!("sin({})", self.angle(k))),
         }
@@ -116,37 +166,100 @@ fn print_key(t: &Term) -> (u8, Vec<(usize, i8)>, u8, bool, Monomial) {
 }
 
 /// `e` as text with `names`; each coefficient multiplied by `scale(term)`
-/// (a unit change, e.g. m to mm) first.
+/// (a unit change, e.g. m to mm) first. Terms that differ only in their
+/// parameters are collected: `(m1 + m2 + m3 + m4) b1''`.
 pub fn text_scaled(e: &Expr, names: &Names, scale: &dyn Fn(&Term) -> Q) -> String {
-    let mut terms: Vec<(&Term, Q)> = e.terms().map(|(t, c)| (t, *c * scale(t))).collect();
-    terms.sort_by_key(|a| print_key(a.0));
+    // group by the trig factor and the joint variables; parameters inside
+    let mut groups: Vec<(Term, Vec<(Q, Monomial)>)> = Vec::new();
+    for (t, c) in e.terms() {
+        let c = *c * scale(t);
+        let (params, rest): (Vec<_>, Vec<_>) = t
+            .mono
+            .0
+            .iter()
+            .partition(|(v, _)| matches!(v, Var::Param(_) | Var::Sqrt2 | Var::Sqrt3));
+        let key = Term {
+            trig: t.trig,
+            mono: Monomial(rest),
+        };
+        match groups.iter_mut().find(|(k, _)| *k == key) {
+            Some((_, members)) => members.push((c, Monomial(params))),
+            None => groups.push((key, vec![(c, Monomial(params))])),
+        }
+    }
+    groups.sort_by_key(|(k, _)| print_key(k));
     let mut out = String::new();
-    for (t, c) in terms {
-        let factors: Vec<String> = [
-            (!t.mono.0.is_empty()).then(|| names.monomial(&t.mono)),
-            names.trig(&t.trig),
+    let sep = if names.latex { " \\, " } else { " " };
+    for (key, members) in groups {
+        let rest: Vec<String> = [
+            (!key.mono.0.is_empty()).then(|| names.monomial(&key.mono)),
+            names.trig(&key.trig),
         ]
         .into_iter()
         .flatten()
         .collect();
-        let mag = c.abs();
-        let body = match (factors.is_empty(), mag == Q::ONE) {
-            (true, _) => mag.to_string(),
-            (false, true) => factors.join(" "),
-            (false, false) => format!("{mag} {}", factors.join(" ")),
-        };
-        if out.is_empty() {
-            out = if c.is_negative() {
-                format!("-{body}")
-            } else {
-                body
-            };
+        let (negative, body) = if members.len() == 1 {
+            let (c, params) = &members[0];
+            let mut factors: Vec<String> = Vec::new();
+            if !params.0.is_empty() {
+                factors.push(names.monomial(params));
+            }
+            factors.extend(rest);
+            (c.is_negative(), product(names, c.abs(), &factors, sep))
         } else {
-            out += if c.is_negative() { " - " } else { " + " };
-            out += &body;
-        }
+            // all negative: the sign goes in front of the parentheses
+            let flip = members.iter().all(|(c, _)| c.is_negative());
+            let sum = members
+                .iter()
+                .map(|(c, params)| (if flip { -*c } else { *c }, params))
+                .map(|(c, params)| {
+                    let factors = if params.0.is_empty() {
+                        Vec::new()
+                    } else {
+                        vec![names.monomial(params)]
+                    };
+                    (c.is_negative(), product(names, c.abs(), &factors, sep))
+                })
+                .fold(String::new(), |acc, (neg, t)| signed(acc, neg, &t));
+            let inner = if rest.is_empty() {
+                sum
+            } else {
+                let (open, close) = if names.latex {
+                    ("\\left(", "\\right)")
+                } else {
+                    ("(", ")")
+                };
+                format!("{open}{sum}{close}{sep}{}", rest.join(sep))
+            };
+            (flip, inner)
+        };
+        out = signed(out, negative, &body);
     }
     if out.is_empty() { "0".into() } else { out }
+}
+
+/// `acc + t` or `acc - t` (`-t` when `acc` is empty).
+fn signed(acc: String, negative: bool, t: &str) -> String {
+    match (acc.is_empty(), negative) {
+        (true, false) => t.to_string(),
+        (true, true) => format!("-{t}"),
+        (false, false) => format!("{acc} + {t}"),
+        (false, true) => format!("{acc} - {t}"),
+    }
+}
+
+/// `mag factors...`, the magnitude omitted when 1 and factors follow.
+fn product(names: &Names, mag: Q, factors: &[String], sep: &str) -> String {
+    let number = if names.latex && mag.to_string().contains('/') {
+        format!("\\frac{{{}}}{{{}}}", mag.num(), mag.den())
+    } else {
+        mag.to_string()
+    };
+    match (factors.is_empty(), mag == Q::ONE) {
+        (true, _) => number,
+        (false, true) => factors.join(sep),
+        (false, false) => format!("{number}{sep}{}", factors.join(sep)),
+    }
 }
 
 /// The factor per term that shows an expression of length dimension `dim`
