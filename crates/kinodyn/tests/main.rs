@@ -10,6 +10,7 @@ mod dynamics;
 mod edge_cases;
 mod fk;
 mod frames;
+mod generated;
 mod geometry;
 mod ik;
 mod ik_arms;

@@ -6,7 +6,7 @@ use super::load_robot;
 use super::sim_csv::tau_name;
 use crate::cli::{SymbolicArgs, SymbolicFormat, SymbolicWhat};
 use crate::output::print;
-use kinodyn::symbolic::code::{Language, Signature, emit, functions};
+use kinodyn::symbolic::code::{Language, Quantities, generate};
 use kinodyn::symbolic::{
     Expr, Names, Q, SymChain, Symbols, TaskValue, Term, Var, dynamics, geometric_jacobian,
     length_unit_scale, sym_chain, task_space, text_scaled,
@@ -28,8 +28,6 @@ pub fn run(args: &SymbolicArgs) -> anyhow::Result<()> {
     } else {
         Symbols::numeric()
     };
-    let chain = sym_chain(&model, &mut symbols)?;
-    let n = model.dof();
     let language = match args.format {
         SymbolicFormat::Text | SymbolicFormat::Latex => None,
         SymbolicFormat::Rust => Some(Language::Rust),
@@ -37,45 +35,24 @@ pub fn run(args: &SymbolicArgs) -> anyhow::Result<()> {
         SymbolicFormat::Python => Some(Language::Python),
         SymbolicFormat::Matlab => Some(Language::Matlab),
     };
-    let task = model
-        .task_space()
-        .map(|_| task_space(&model, &chain))
-        .transpose()?;
     let what = match args.what {
         SymbolicWhat::Fk => "forward kinematics",
         SymbolicWhat::Jacobian => "Jacobians",
         SymbolicWhat::Dynamics => "Euler–Lagrange dynamics",
     };
     let text = if let Some(lang) = language {
-        let jac = (args.what == SymbolicWhat::Jacobian).then(|| geometric_jacobian(&chain, n));
-        let task_rows: Option<Vec<Vec<Expr>>> = task
-            .as_ref()
-            .map(|t| t.iter().map(|(_, _, row)| row.clone()).collect());
-        let dy = match args.what {
-            SymbolicWhat::Dynamics => Some(dynamics(&model, &chain, &mut symbols)?),
-            _ => None,
+        let quantities = match args.what {
+            SymbolicWhat::Fk => Quantities::Fk,
+            SymbolicWhat::Jacobian => Quantities::Jacobian,
+            SymbolicWhat::Dynamics => Quantities::Dynamics,
         };
-        let fs = functions(
-            &format!("{}_", identifier(model.name())),
-            (args.what == SymbolicWhat::Fk).then_some(&chain.t_world_tool),
-            jac.as_deref().map(|j| (j, task_rows.as_deref())),
-            dy.as_ref(),
-        );
-        let sig = Signature {
-            joints: n,
-            params: symbols.names.len(),
-            angles: chain.angles.values.clone(),
-        };
-        let mut title = format!("{}: {what} in closed form", model.name());
-        title += &format!(
-            "; inputs q (and qd, qdd) in joint order: {}",
-            model.joint_names()
-        );
-        for (i, (name, value)) in symbols.names.iter().zip(&symbols.values).enumerate() {
-            title += &format!("\n{} p[{i}] = {name} = {value:?}", comment(lang));
-        }
-        emit(lang, &title, &sig, &fs)
+        generate(&model, lang, &[quantities], &mut symbols)?
     } else {
+        let chain = sym_chain(&model, &mut symbols)?;
+        let task = model
+            .task_space()
+            .map(|_| task_space(&model, &chain))
+            .transpose()?;
         let lines = lines(&model, &chain, &mut symbols, args.what, task.as_deref())?;
         let latex = args.format == SymbolicFormat::Latex;
         let names = Names {
@@ -109,32 +86,6 @@ pub fn run(args: &SymbolicArgs) -> anyhow::Result<()> {
         }
         None => print(&text),
     }
-}
-
-fn comment(lang: Language) -> &'static str {
-    match lang {
-        Language::Rust | Language::C => "//",
-        Language::Python => "#",
-        Language::Matlab => "%",
-    }
-}
-
-/// `scara` -> `scara`, `my-arm 2` -> `my_arm_2`, `2r` -> `robot_2r`.
-fn identifier(name: &str) -> String {
-    let mut s: String = name
-        .chars()
-        .map(|c| {
-            if c.is_ascii_alphanumeric() {
-                c.to_ascii_lowercase()
-            } else {
-                '_'
-            }
-        })
-        .collect();
-    if !s.starts_with(|c: char| c.is_ascii_alphabetic()) {
-        s = format!("robot_{s}");
-    }
-    s
 }
 
 /// The lines of `what`, in order.

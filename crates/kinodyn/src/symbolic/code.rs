@@ -210,11 +210,20 @@ fn function(lang: Language, sig: &Signature, f: &Function) -> String {
     let m = f.outputs.len();
     // the distinct angle combinations, numbered
     let mut freqs: BTreeMap<Freq, usize> = BTreeMap::new();
+    // whether each one's sine and cosine are used
+    let mut used: Vec<(bool, bool)> = Vec::new();
     for e in &f.outputs {
         for (t, _) in e.terms() {
             if let Trig::Cos(k) | Trig::Sin(k) = t.trig {
                 let next = freqs.len();
-                freqs.entry(k).or_insert(next);
+                let i = *freqs.entry(k).or_insert(next);
+                if i == used.len() {
+                    used.push((false, false));
+                }
+                match t.trig {
+                    Trig::Sin(_) => used[i].0 = true,
+                    _ => used[i].1 = true,
+                }
             }
         }
     }
@@ -228,21 +237,29 @@ fn function(lang: Language, sig: &Signature, f: &Function) -> String {
     };
     for (k, i) in &order {
         let a = angle_code(lang, sig, k);
-        let _ = match lang {
-            Language::Rust => writeln!(body, "{ind}let (s{i}, c{i}) = ({a}).sin_cos();"),
-            Language::C => writeln!(
-                body,
-                "{ind}const double a{i} = {a};\n{ind}const double s{i} = sin(a{i}), c{i} = cos(a{i});"
+        let (sin, cos) = used[**i];
+        // only what the outputs use: a C compiler with -Werror minds
+        let text = match (lang, sin, cos) {
+            (Language::Rust, true, true) => format!("let (s{i}, c{i}) = ({a}).sin_cos();"),
+            (Language::Rust, true, false) => format!("let s{i} = ({a}).sin();"),
+            (Language::Rust, _, _) => format!("let c{i} = ({a}).cos();"),
+            (Language::C, true, true) => format!(
+                "const double a{i} = {a};\n{ind}const double s{i} = sin(a{i}), c{i} = cos(a{i});"
             ),
-            Language::Python => writeln!(
-                body,
-                "{ind}a{i} = {a}\n{ind}s{i}, c{i} = math.sin(a{i}), math.cos(a{i})"
-            ),
-            Language::Matlab => writeln!(
-                body,
-                "{ind}a{i} = {a};\n{ind}s{i} = sin(a{i});\n{ind}c{i} = cos(a{i});"
-            ),
+            (Language::C, true, false) => format!("const double s{i} = sin({a});"),
+            (Language::C, _, _) => format!("const double c{i} = cos({a});"),
+            (Language::Python, true, true) => {
+                format!("a{i} = {a}\n{ind}s{i}, c{i} = math.sin(a{i}), math.cos(a{i})")
+            }
+            (Language::Python, true, false) => format!("s{i} = math.sin({a})"),
+            (Language::Python, _, _) => format!("c{i} = math.cos({a})"),
+            (Language::Matlab, true, true) => {
+                format!("a{i} = {a};\n{ind}s{i} = sin(a{i});\n{ind}c{i} = cos(a{i});")
+            }
+            (Language::Matlab, true, false) => format!("s{i} = sin({a});"),
+            (Language::Matlab, _, _) => format!("c{i} = cos({a});"),
         };
+        let _ = writeln!(body, "{ind}{text}");
     }
     for (o, e) in f.outputs.iter().enumerate() {
         // factored by the trig factors: the polynomial part of each
@@ -411,4 +428,92 @@ pub fn functions(
         });
     }
     out
+}
+
+/// What [`generate`] writes.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Quantities {
+    /// `<robot>_fk`.
+    Fk,
+    /// `<robot>_jacobian` and, with a task space, `<robot>_task_jacobian`.
+    Jacobian,
+    /// `<robot>_mass_matrix`, `_coriolis`, `_gravity`, `_inverse_dynamics`.
+    Dynamics,
+}
+
+/// `scara` -> `scara`, `my-arm 2` -> `my_arm_2`, `2r` -> `robot_2r`.
+pub fn identifier(name: &str) -> String {
+    let mut s: String = name
+        .chars()
+        .map(|c| {
+            if c.is_ascii_alphanumeric() {
+                c.to_ascii_lowercase()
+            } else {
+                '_'
+            }
+        })
+        .collect();
+    if !s.starts_with(|c: char| c.is_ascii_alphabetic()) {
+        s = format!("robot_{s}");
+    }
+    s
+}
+
+/// The source file of `what` for `model` in `lang`: its functions named
+/// after the model (`scara_inverse_dynamics`), the parameters (with
+/// `symbols` symbolic, or constants with no exact decimal) listed with
+/// their values in the header.
+pub fn generate(
+    model: &crate::Model,
+    lang: Language,
+    what: &[Quantities],
+    symbols: &mut super::Symbols,
+) -> crate::Result<String> {
+    let chain = super::sym_chain(model, symbols)?;
+    let n = model.dof();
+    let has = |q: Quantities| what.contains(&q);
+    let jac = has(Quantities::Jacobian).then(|| super::geometric_jacobian(&chain, n));
+    let task_rows: Option<Vec<Vec<Expr>>> = match (has(Quantities::Jacobian), model.task_space()) {
+        (true, Some(_)) => Some(
+            super::task_space(model, &chain)?
+                .into_iter()
+                .map(|(_, _, row)| row)
+                .collect(),
+        ),
+        _ => None,
+    };
+    let dy = match has(Quantities::Dynamics) {
+        true => Some(super::dynamics(model, &chain, symbols)?),
+        false => None,
+    };
+    let fs = functions(
+        &format!("{}_", identifier(model.name())),
+        has(Quantities::Fk).then_some(&chain.t_world_tool),
+        jac.as_deref().map(|j| (j, task_rows.as_deref())),
+        dy.as_ref(),
+    );
+    let sig = Signature {
+        joints: n,
+        params: symbols.names.len(),
+        angles: chain.angles.values.clone(),
+    };
+    let what: Vec<&str> = what
+        .iter()
+        .map(|w| match w {
+            Quantities::Fk => "forward kinematics",
+            Quantities::Jacobian => "Jacobians",
+            Quantities::Dynamics => "Euler–Lagrange dynamics",
+        })
+        .collect();
+    let what = what.join(", ");
+    let c = lang.comment();
+    let mut title = format!(
+        "{}: {what} in closed form; q (and qd, qdd) in joint order: {}",
+        model.name(),
+        model.joint_names()
+    );
+    for (i, (name, value)) in symbols.names.iter().zip(&symbols.values).enumerate() {
+        title += &format!("\n{c} p[{i}] = {name} = {value:?}");
+    }
+    Ok(emit(lang, &title, &sig, &fs))
 }
