@@ -23,19 +23,21 @@ fn sign0(x: f64) -> f64 {
 #[allow(clippy::all, unused_variables, non_snake_case)]
 #[inline]
 pub fn scara_fk(q: &[f64; 4], out: &mut [f64; 12]) {
-    let (s0, c0) = (q[1]).sin_cos();
-    let (s1, c1) = (q[1] + q[2]).sin_cos();
-    out[0] = 0.4 * c0 + 0.25 * c1;
+    let (s0, c0) = q[1].sin_cos();
+    let (s1, c1) = q[2].sin_cos();
+    let c2 = c1 * c0 - s1 * s0;
+    let s2 = s1 * c0 + c1 * s0;
+    out[0] = 0.4 * c0 + 0.25 * c2;
     out[1] = -0.2577 + q[3];
-    out[2] = q[0] + 0.4 * s0 + 0.25 * s1;
-    out[3] = c1;
-    out[4] = s1;
+    out[2] = q[0] + 0.4 * s0 + 0.25 * s2;
+    out[3] = c2;
+    out[4] = s2;
     out[5] = 0.0;
     out[6] = 0.0;
     out[7] = 0.0;
     out[8] = 1.0;
-    out[9] = s1;
-    out[10] = -c1;
+    out[9] = s2;
+    out[10] = -c2;
     out[11] = 0.0;
 }
 
@@ -43,19 +45,19 @@ pub fn scara_fk(q: &[f64; 4], out: &mut [f64; 12]) {
 #[allow(clippy::all, unused_variables, non_snake_case)]
 #[inline]
 pub fn scara_mass_matrix(q: &[f64; 4], out: &mut [f64; 16]) {
-    let c0 = (q[1]).cos();
-    let c1 = (q[1] + q[2]).cos();
-    let c2 = (q[2]).cos();
+    let (s0, c0) = q[2].sin_cos();
+    let (s1, c1) = q[1].sin_cos();
+    let c2 = c0 * c1 - s0 * s1;
     out[0] = 7.35;
-    out[1] = 0.94 * c0 + 0.1875 * c1;
-    out[2] = 0.1875 * c1;
+    out[1] = 0.94 * c1 + 0.1875 * c2;
+    out[2] = 0.1875 * c2;
     out[3] = 0.0;
-    out[4] = 0.94 * c0 + 0.1875 * c1;
-    out[5] = 0.3570525 + 0.15 * c2;
-    out[6] = 0.0343825 + 0.075 * c2;
+    out[4] = 0.94 * c1 + 0.1875 * c2;
+    out[5] = 0.3570525 + 0.15 * c0;
+    out[6] = 0.0343825 + 0.075 * c0;
     out[7] = 0.0;
-    out[8] = 0.1875 * c1;
-    out[9] = 0.0343825 + 0.075 * c2;
+    out[8] = 0.1875 * c2;
+    out[9] = 0.0343825 + 0.075 * c0;
     out[10] = 0.0343825;
     out[11] = 0.0;
     out[12] = 0.0;
@@ -68,19 +70,19 @@ pub fn scara_mass_matrix(q: &[f64; 4], out: &mut [f64; 16]) {
 #[allow(clippy::all, unused_variables, non_snake_case)]
 #[inline]
 pub fn scara_coriolis(q: &[f64; 4], qd: &[f64; 4], out: &mut [f64; 16]) {
-    let s0 = (q[1]).sin();
-    let s1 = (q[1] + q[2]).sin();
-    let s2 = (q[2]).sin();
+    let (s0, c0) = q[2].sin_cos();
+    let (s1, c1) = q[1].sin_cos();
+    let s2 = s0 * c1 + c0 * s1;
     out[0] = 0.0;
-    out[1] = -0.94 * s0 * qd[1] + s1 * (-0.1875 * qd[1] - 0.1875 * qd[2]);
-    out[2] = s1 * (-0.1875 * qd[1] - 0.1875 * qd[2]);
+    out[1] = -0.94 * s1 * qd[1] + s2 * (-0.1875 * qd[1] - 0.1875 * qd[2]);
+    out[2] = s2 * (-0.1875 * qd[1] - 0.1875 * qd[2]);
     out[3] = 0.0;
     out[4] = 0.0;
-    out[5] = -0.075 * s2 * qd[2];
-    out[6] = s2 * (-0.075 * qd[1] - 0.075 * qd[2]);
+    out[5] = -0.075 * s0 * qd[2];
+    out[6] = s0 * (-0.075 * qd[1] - 0.075 * qd[2]);
     out[7] = 0.0;
     out[8] = 0.0;
-    out[9] = 0.075 * s2 * qd[1];
+    out[9] = 0.075 * s0 * qd[1];
     out[10] = 0.0;
     out[11] = 0.0;
     out[12] = 0.0;
@@ -103,22 +105,23 @@ pub fn scara_gravity(q: &[f64; 4], out: &mut [f64; 4]) {
 #[allow(clippy::all, unused_variables, non_snake_case)]
 #[inline]
 pub fn scara_inverse_dynamics(q: &[f64; 4], qd: &[f64; 4], qdd: &[f64; 4], out: &mut [f64; 4]) {
-    let (s0, c0) = (q[1]).sin_cos();
-    let (s1, c1) = (q[1] + q[2]).sin_cos();
-    let (s2, c2) = (q[2]).sin_cos();
-    out[0] = 7.35 * qdd[0] + 0.94 * c0 * qdd[1] + c1 * (0.1875 * qdd[1] + 0.1875 * qdd[2])
-        - 0.94 * s0 * qd[1] * qd[1]
-        + s1 * (-0.375 * qd[1] * qd[2] - 0.1875 * qd[1] * qd[1] - 0.1875 * qd[2] * qd[2]);
+    let (s0, c0) = q[2].sin_cos();
+    let (s1, c1) = q[1].sin_cos();
+    let c2 = c0 * c1 - s0 * s1;
+    let s2 = s0 * c1 + c0 * s1;
+    out[0] = 7.35 * qdd[0] + 0.94 * c1 * qdd[1] + c2 * (0.1875 * qdd[1] + 0.1875 * qdd[2])
+        - 0.94 * s1 * qd[1] * qd[1]
+        + s2 * (-0.375 * qd[1] * qd[2] - 0.1875 * qd[1] * qd[1] - 0.1875 * qd[2] * qd[2]);
     out[1] = 0.3570525 * qdd[1]
         + 0.0343825 * qdd[2]
-        + 0.94 * c0 * qdd[0]
-        + 0.1875 * c1 * qdd[0]
-        + c2 * (0.15 * qdd[1] + 0.075 * qdd[2])
-        + s2 * (-0.15 * qd[1] * qd[2] - 0.075 * qd[2] * qd[2]);
+        + c0 * (0.15 * qdd[1] + 0.075 * qdd[2])
+        + 0.94 * c1 * qdd[0]
+        + 0.1875 * c2 * qdd[0]
+        + s0 * (-0.15 * qd[1] * qd[2] - 0.075 * qd[2] * qd[2]);
     out[2] = 0.0343825 * qdd[1]
         + 0.0343825 * qdd[2]
-        + 0.1875 * c1 * qdd[0]
-        + 0.075 * c2 * qdd[1]
-        + 0.075 * s2 * qd[1] * qd[1];
+        + 0.075 * c0 * qdd[1]
+        + 0.1875 * c2 * qdd[0]
+        + 0.075 * s0 * qd[1] * qd[1];
     out[3] = -1.4715 + 0.15 * qdd[3];
 }

@@ -2,10 +2,10 @@
 //! one function per quantity, its inputs the joint values (and rates,
 //! accelerations, parameters where the expressions use them), its output a
 //! flat array. Common subexpressions: the sine and cosine of every distinct
-//! angle combination are computed once per call and shared by every output
-//! (`s3, c3 = sin(q[1] + q[2]), cos(q[1] + q[2])`), and each output is
-//! factored by them (`c3 * (...) + s3 * (...) + (...)`), so a call costs one
-//! `sin_cos` per angle sum and a few multiply-adds per term.
+//! angle combination are formed once per call and shared by every output,
+//! each from a shorter combination by the angle-addition formulas (one
+//! `sin_cos` per joint in all), and each output is factored by them
+//! (`c3 * (...) + s3 * (...) + (...)`).
 
 use super::expr::{Expr, Freq, Monomial, Trig, Var};
 use std::collections::BTreeMap;
@@ -176,6 +176,150 @@ fn monomial_code(lang: Language, m: &Monomial) -> (Vec<String>, f64) {
     (factors, k)
 }
 
+/// How one angle combination's sine and cosine are formed.
+enum Recipe {
+    /// `sin`/`cos` of the angle itself (one joint, or a constant).
+    Direct,
+    /// `k = p + e_j` by the angle-addition formulas from `p` (its sine
+    /// negated when `negated`: `p` is the canonical `-p`) and joint `j`.
+    Sum {
+        parent: Freq,
+        negated: bool,
+        unit: Freq,
+    },
+}
+
+/// Numbers every angle combination `freqs` uses, and the ones their
+/// angle-addition chains pass through, and writes their sines and cosines
+/// into `body`: one `sin_cos` per joint (or constant angle), every sum from
+/// a shorter one by `cos(p + e) = cos p cos e - sin p sin e` and
+/// `sin(p + e) = sin p cos e + cos p sin e` (four multiplications, not a
+/// call). Only what is used is written (`used`: sine, cosine per number of
+/// `freqs`). Returns the numbering of every combination written.
+fn trig_prelude(
+    lang: Language,
+    sig: &Signature,
+    freqs: &BTreeMap<Freq, usize>,
+    used: &[(bool, bool)],
+    body: &mut String,
+) -> BTreeMap<Freq, usize> {
+    let mut plan: Vec<(Freq, Recipe)> = Vec::new();
+    let mut index: BTreeMap<Freq, usize> = BTreeMap::new();
+    fn ensure(k: Freq, plan: &mut Vec<(Freq, Recipe)>, index: &mut BTreeMap<Freq, usize>) -> usize {
+        if let Some(&i) = index.get(&k) {
+            return i;
+        }
+        let nonzero: Vec<usize> = (0..k.len()).filter(|&j| k[j] != 0).collect();
+        let recipe = if nonzero.len() == 1 && k[nonzero[0]] == 1 {
+            Recipe::Direct
+        } else {
+            // canonical: the first entry is positive; take one step of it off
+            let j = nonzero[0];
+            let mut unit = [0i8; super::expr::MAX_ANGLES];
+            unit[j] = 1;
+            let mut parent = k;
+            parent[j] -= 1;
+            let negated = parent.iter().find(|&&x| x != 0).is_some_and(|&x| x < 0);
+            if negated {
+                for x in parent.iter_mut() {
+                    *x = -*x;
+                }
+            }
+            ensure(parent, plan, index);
+            ensure(unit, plan, index);
+            Recipe::Sum {
+                parent,
+                negated,
+                unit,
+            }
+        };
+        plan.push((k, recipe));
+        let i = plan.len() - 1;
+        index.insert(k, i);
+        i
+    }
+    for k in freqs.keys() {
+        ensure(*k, &mut plan, &mut index);
+    }
+    // what is needed: the outputs' uses, and all of every link of a chain
+    let mut need = vec![(false, false); plan.len()];
+    for (k, i) in freqs {
+        need[index[k]] = used[*i];
+    }
+    for i in (0..plan.len()).rev() {
+        if let (Recipe::Sum { parent, unit, .. }, (true, _) | (_, true)) = (&plan[i].1, need[i]) {
+            need[index[parent]] = (true, true);
+            need[index[unit]] = (true, true);
+        }
+    }
+    let ind = "    ";
+    let decl = |name: String, value: String| -> String {
+        match lang {
+            Language::Rust => format!("{ind}let {name} = {value};\n"),
+            Language::C => format!("{ind}const double {name} = {value};\n"),
+            Language::Python => format!("{ind}{name} = {value}\n"),
+            Language::Matlab => format!("{ind}{name} = {value};\n"),
+        }
+    };
+    let (sin, cos) = match lang {
+        Language::Rust => ("", ""),
+        Language::C | Language::Matlab => ("sin", "cos"),
+        Language::Python => ("math.sin", "math.cos"),
+    };
+    for (i, (k, recipe)) in plan.iter().enumerate() {
+        let (ns, nc) = need[i];
+        match recipe {
+            Recipe::Direct => {
+                let a = angle_code(lang, sig, k);
+                let j = k.iter().position(|&x| x != 0).unwrap_or(0);
+                if j >= sig.joints {
+                    // a constant angle: its values
+                    let v = sig.angles.get(j - sig.joints).copied().unwrap_or(f64::NAN);
+                    if ns {
+                        *body += &decl(format!("s{i}"), literal(v.sin()));
+                    }
+                    if nc {
+                        *body += &decl(format!("c{i}"), literal(v.cos()));
+                    }
+                } else if lang == Language::Rust && ns && nc {
+                    *body += &format!("{ind}let (s{i}, c{i}) = {a}.sin_cos();\n");
+                } else if lang == Language::Rust {
+                    if ns {
+                        *body += &decl(format!("s{i}"), format!("{a}.sin()"));
+                    }
+                    if nc {
+                        *body += &decl(format!("c{i}"), format!("{a}.cos()"));
+                    }
+                } else {
+                    if ns {
+                        *body += &decl(format!("s{i}"), format!("{sin}({a})"));
+                    }
+                    if nc {
+                        *body += &decl(format!("c{i}"), format!("{cos}({a})"));
+                    }
+                }
+            }
+            Recipe::Sum {
+                parent,
+                negated,
+                unit,
+            } => {
+                let (p, e) = (index[parent], index[unit]);
+                // sin p is -s_p when negated
+                let minus = if *negated { " + " } else { " - " };
+                if nc {
+                    *body += &decl(format!("c{i}"), format!("c{p} * c{e}{minus}s{p} * s{e}"));
+                }
+                if ns {
+                    let lead = if *negated { "-" } else { "" };
+                    *body += &decl(format!("s{i}"), format!("{lead}s{p} * c{e} + c{p} * s{e}"));
+                }
+            }
+        }
+    }
+    index
+}
+
 /// Terms of code: a coefficient and the factors it multiplies.
 type CodeTerms = Vec<(f64, Vec<String>)>;
 
@@ -227,40 +371,13 @@ fn function(lang: Language, sig: &Signature, f: &Function) -> String {
             }
         }
     }
-    let mut order: Vec<(&Freq, &usize)> = freqs.iter().collect();
-    order.sort_by_key(|(_, i)| **i);
     let mut body = String::new();
     let ind = "    ";
     let end = match lang {
         Language::Rust | Language::C | Language::Matlab => ";",
         Language::Python => "",
     };
-    for (k, i) in &order {
-        let a = angle_code(lang, sig, k);
-        let (sin, cos) = used[**i];
-        // only what the outputs use: a C compiler with -Werror minds
-        let text = match (lang, sin, cos) {
-            (Language::Rust, true, true) => format!("let (s{i}, c{i}) = ({a}).sin_cos();"),
-            (Language::Rust, true, false) => format!("let s{i} = ({a}).sin();"),
-            (Language::Rust, _, _) => format!("let c{i} = ({a}).cos();"),
-            (Language::C, true, true) => format!(
-                "const double a{i} = {a};\n{ind}const double s{i} = sin(a{i}), c{i} = cos(a{i});"
-            ),
-            (Language::C, true, false) => format!("const double s{i} = sin({a});"),
-            (Language::C, _, _) => format!("const double c{i} = cos({a});"),
-            (Language::Python, true, true) => {
-                format!("a{i} = {a}\n{ind}s{i}, c{i} = math.sin(a{i}), math.cos(a{i})")
-            }
-            (Language::Python, true, false) => format!("s{i} = math.sin({a})"),
-            (Language::Python, _, _) => format!("c{i} = math.cos({a})"),
-            (Language::Matlab, true, true) => {
-                format!("a{i} = {a};\n{ind}s{i} = sin(a{i});\n{ind}c{i} = cos(a{i});")
-            }
-            (Language::Matlab, true, false) => format!("s{i} = sin({a});"),
-            (Language::Matlab, _, _) => format!("c{i} = cos({a});"),
-        };
-        let _ = writeln!(body, "{ind}{text}");
-    }
+    let freqs = trig_prelude(lang, sig, &freqs, &used, &mut body);
     for (o, e) in f.outputs.iter().enumerate() {
         // factored by the trig factors: the polynomial part of each
         let mut groups: BTreeMap<(u8, usize), CodeTerms> = BTreeMap::new();
