@@ -1517,3 +1517,71 @@ fn bench_table_lists_the_kernels_and_takes_the_robot_options() {
         "--tip-link applies to a URDF",
     );
 }
+
+/// `kinodyn symbolic` prints the report's closed forms exactly, with no
+/// floating-point noise, and its code output is written where asked.
+#[test]
+fn symbolic_prints_the_reports_closed_forms() {
+    let o = kinodyn(&["symbolic"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let text = stdout(&o);
+    for line in [
+        "x   = 400 cos(theta2) + 250 cos(theta2 + theta3)",
+        "y   = b4 - 257.7",
+        "z   = b1 + 400 sin(theta2) + 250 sin(theta2 + theta3)",
+        "phi = theta2 + theta3",
+        "R11 = cos(theta2 + theta3)",
+    ] {
+        assert!(
+            text.lines().any(|l| l == line),
+            "missing `{line}` in\n{text}"
+        );
+    }
+    for args in [
+        &["symbolic", "--what", "jacobian"][..],
+        &["symbolic", "--what", "dynamics"],
+        &["symbolic", "--robot", "puma560", "--what", "dynamics"],
+    ] {
+        let o = kinodyn(args);
+        assert!(o.status.success(), "{args:?}: {}", stderr(&o));
+        let text = stdout(&o);
+        // no 1.5e-14 noise: no exponent anywhere
+        assert!(
+            !text
+                .chars()
+                .zip(text.chars().skip(1))
+                .any(|(a, b)| a.is_ascii_digit() && b == 'e'),
+            "{args:?}: {text}"
+        );
+    }
+    let text = stdout(&kinodyn(&["symbolic", "--what", "dynamics"]));
+    assert!(
+        text.lines()
+            .any(|l| l == "M22  = 0.3570525 + 0.15 cos(theta3)"),
+        "{text}"
+    );
+    assert!(text.lines().any(|l| l == "g4   = -1.4715"), "{text}");
+    let text = stdout(&kinodyn(&[
+        "symbolic",
+        "--what",
+        "dynamics",
+        "--symbolic-params",
+    ]));
+    assert!(
+        text.lines().any(|l| l == "M11  = m1 + m2 + m3 + m4"),
+        "{text}"
+    );
+    assert!(text.contains("  a2 = 0.4\n"), "{text}");
+    let dir = tmpdir("symbolic");
+    let o = kinodyn_in(
+        &dir,
+        &[
+            "symbolic", "--what", "dynamics", "--format", "c", "--out", "scara.c",
+        ],
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    let c = std::fs::read_to_string(dir.join("scara.c")).unwrap();
+    assert!(c.contains("void scara_inverse_dynamics(const double q[4], const double qd[4], const double qdd[4], double out[4])"), "{c}");
+    let latex = stdout(&kinodyn(&["symbolic", "--format", "latex"]));
+    assert!(latex.contains("\\mathrm{x} &= 400 \\, \\cos(\\theta_{2}) + 250 \\, \\cos(\\theta_{2} + \\theta_{3}) \\\\"), "{latex}");
+}
