@@ -60,35 +60,38 @@ fn scara_fk_is_the_reports_closed_form() {
 }
 
 /// A random D-H robot whose lengths are decimals of 0.1 mm and whose base
-/// and tool turn by multiples of 15 degrees (closed forms need exact
-/// constants). The twists and offsets are any angle when `any_angles`,
-/// else multiples of 15 degrees, as on real arms: every other constant
-/// angle doubles the terms of the expanded closed form (a 7-joint chain
-/// with 14 of them has 1.3 million terms in its position).
+/// and tool turn by multiples of `step` degrees (15 when `None`; closed
+/// forms need exact constants). The twists and offsets are any angle when
+/// `step` is `None`, else multiples of it, as on real arms: every other
+/// constant angle doubles the terms of the expanded closed form (a 7-joint
+/// chain with 14 of them has 1.3 million terms in its position), and
+/// `sqrt(2)`, `sqrt(3)` from multiples of 15 degrees double them again.
 fn random_exact_robot(
     rng: &mut impl Rng,
     n: usize,
     convention: DhConvention,
-    any_angles: bool,
+    step: Option<f64>,
 ) -> Model {
     let mut table = random_dh_table(rng, n, convention);
     let round = |x: f64| (x * 1e4).round() / 1e4;
-    let step = 15f64.to_radians();
     for row in &mut table.rows {
         row.a = round(row.a);
         row.d = round(row.d);
-        if !any_angles {
+        if let Some(deg) = step {
+            let step = deg.to_radians();
             row.alpha = (row.alpha / step).round() * step;
             row.theta = (row.theta / step).round() * step;
         }
     }
+    let turns = 360.0 / step.unwrap_or(15.0);
     let turn = |rng: &mut dyn rand::RngCore| {
         let axis = [
             kinodyn::math::Vec3::x_axis(),
             kinodyn::math::Vec3::y_axis(),
             kinodyn::math::Vec3::z_axis(),
         ][rng.random_range(0..3)];
-        let angle = rng.random_range(-12..12) as f64 * 15f64.to_radians();
+        let k = rng.random_range(0..turns as i32) as f64;
+        let angle = k * (360.0 / turns).to_radians();
         let r = nalgebra::Rotation3::from_axis_angle(&axis, angle);
         let v = kinodyn::math::Vec3::new(
             round(rng.random_range(-0.5..0.5)),
@@ -113,7 +116,7 @@ fn closed_form_fk_equals_numeric_fk_on_random_robots() {
     let mut rng = rng(808);
     for n in 2..=7 {
         for convention in [DhConvention::Standard, DhConvention::Modified] {
-            let m = random_exact_robot(&mut rng, n, convention, n <= 5);
+            let m = random_exact_robot(&mut rng, n, convention, (n > 5).then_some(15.0));
             let chain = sym_chain(&m, &mut Symbols::numeric()).unwrap();
             assert_fk_matches(
                 &m,
@@ -212,10 +215,16 @@ fn closed_form_dynamics_and_jacobian_equal_the_numeric_ones() {
             )
         })
         .collect();
-    // (5 joints and more: up to 30 s each, the expanded sums swell)
-    for n in 2..=4 {
+    // any twist up to 3 joints, multiples of 15 deg at 4, of 90 deg at 5
+    // and 6 (as on real arms); 7 joints: see the note in ARCHITECTURE.md
+    for n in 2..=6 {
         for convention in [DhConvention::Standard, DhConvention::Modified] {
-            let m = random_exact_robot(&mut rng, n, convention, n <= 3);
+            let step = match n {
+                2 | 3 => None,
+                4 => Some(15.0),
+                _ => Some(90.0),
+            };
+            let m = random_exact_robot(&mut rng, n, convention, step);
             cases.push((format!("random {n} {convention:?}"), m, true));
         }
     }
