@@ -23,6 +23,13 @@ struct Line {
 
 pub fn run(args: &SymbolicArgs) -> anyhow::Result<()> {
     let model = load_robot(&args.robot)?;
+    if args.what == SymbolicWhat::Dynamics && model.dof() >= 7 {
+        // the expanded sums swell with the joints: the Panda's take 80 s
+        crate::output::warn(&format!(
+            "the closed-form dynamics of a {}-joint chain take a minute or more to derive (the Panda: about 80 s)",
+            model.dof()
+        ));
+    }
     let mut symbols = if args.symbolic_params {
         Symbols::symbolic()
     } else {
