@@ -14,10 +14,12 @@ use rand::{Rng, SeedableRng};
 use std::hint::black_box;
 
 #[allow(dead_code)]
+#[rustfmt::skip]
 #[path = "generated/scara.rs"]
 mod scara_closed;
 
 #[allow(dead_code)]
+#[rustfmt::skip]
 #[path = "generated/puma560.rs"]
 mod puma560_closed;
 

@@ -13,10 +13,12 @@ use rand::Rng;
 
 // (M, C and g are checked through tau; the benches use tau and FK)
 #[allow(dead_code)]
+#[rustfmt::skip]
 #[path = "../benches/generated/scara.rs"]
 mod scara_closed;
 
 #[allow(dead_code)]
+#[rustfmt::skip]
 #[path = "../benches/generated/puma560.rs"]
 mod puma560_closed;
 
