@@ -11,7 +11,7 @@ use kinodyn::symbolic::Symbols;
 use kinodyn::symbolic::code::{Language, Quantities, generate};
 use rand::Rng;
 
-// (M, C and g are checked through tau; the benches use tau and FK)
+// (C and g are checked through tau)
 #[allow(dead_code)]
 #[rustfmt::skip]
 #[path = "../benches/generated/scara.rs"]
@@ -58,8 +58,8 @@ fn generated_files_are_todays_output() {
     }
 }
 
-/// The compiled closed forms agree with FK and RNEA (with the PUMA's
-/// armature and friction) at random states.
+/// The compiled closed forms agree with FK, the mass matrix and RNEA (with
+/// the PUMA's armature and friction) at random states.
 #[test]
 fn generated_rust_equals_fk_and_rnea() {
     let mut rng = rng(811);
@@ -72,6 +72,7 @@ fn generated_rust_equals_fk_and_rnea() {
             let qd: Vec<f64> = (0..m.dof()).map(|_| rng.random_range(-2.0..2.0)).collect();
             let qdd: Vec<f64> = (0..m.dof()).map(|_| rng.random_range(-2.0..2.0)).collect();
             let (mut pose, mut tau) = ([0.0; 12], vec![0.0; m.dof()]);
+            let mut mass = vec![0.0; m.dof() * m.dof()];
             match robot {
                 "scara" => {
                     let a = |v: &[f64]| -> [f64; 4] { v.try_into().unwrap() };
@@ -79,6 +80,9 @@ fn generated_rust_equals_fk_and_rnea() {
                     let mut t = [0.0; 4];
                     scara_closed::scara_inverse_dynamics(&a(&q), &a(&qd), &a(&qdd), &mut t);
                     tau.copy_from_slice(&t);
+                    let mut mm = [0.0; 16];
+                    scara_closed::scara_mass_matrix(&a(&q), &mut mm);
+                    mass.copy_from_slice(&mm);
                 }
                 _ => {
                     let a = |v: &[f64]| -> [f64; 6] { v.try_into().unwrap() };
@@ -86,6 +90,9 @@ fn generated_rust_equals_fk_and_rnea() {
                     let mut t = [0.0; 6];
                     puma560_closed::puma560_inverse_dynamics(&a(&q), &a(&qd), &a(&qdd), &mut t);
                     tau.copy_from_slice(&t);
+                    let mut mm = [0.0; 36];
+                    puma560_closed::puma560_mass_matrix(&a(&q), &mut mm);
+                    mass.copy_from_slice(&mm);
                 }
             }
             let want = rnea(&m, &mut data, &q, &qd, &qdd).clone();
@@ -96,6 +103,13 @@ fn generated_rust_equals_fk_and_rnea() {
                     tau[j],
                     want[j]
                 );
+            }
+            let mm = kinodyn::dynamics::lagrange::mass_matrix(&m, &mut data, &q).clone();
+            let n = m.dof();
+            for r in 0..n {
+                for c in 0..n {
+                    assert!(close(mass[r * n + c], mm[(r, c)]), "{robot} M[{r}][{c}]");
+                }
             }
             let t = fk(&m, &mut data, &q);
             for i in 0..3 {

@@ -5,7 +5,8 @@
 //! angle combination are formed once per call and shared by every output,
 //! each from a shorter combination by the angle-addition formulas (one
 //! `sin_cos` per joint in all), and each output is factored by them
-//! (`c3 * (...) + s3 * (...) + (...)`).
+//! (`c3 * (...) + s3 * (...) + (...)`); an output equal to an earlier one
+//! (the symmetric half of M) is copied, not computed again.
 
 use super::expr::{Expr, Freq, Monomial, Trig, Var};
 use std::collections::BTreeMap;
@@ -379,6 +380,16 @@ fn function(lang: Language, sig: &Signature, f: &Function) -> String {
     };
     let freqs = trig_prelude(lang, sig, &freqs, &used, &mut body);
     for (o, e) in f.outputs.iter().enumerate() {
+        // an output equal to an earlier one (M's symmetric half) is copied
+        if let Some(first) = f.outputs[..o].iter().position(|x| x == e && !x.is_zero()) {
+            let _ = writeln!(
+                body,
+                "{ind}{} = {}{end}",
+                lang.index("out", o),
+                lang.index("out", first)
+            );
+            continue;
+        }
         // factored by the trig factors: the polynomial part of each
         let mut groups: BTreeMap<(u8, usize), CodeTerms> = BTreeMap::new();
         for (t, c) in e.terms() {
