@@ -12,15 +12,39 @@ pub struct Q {
     den: i128,
 }
 
-fn gcd(mut a: i128, mut b: i128) -> i128 {
-    a = a.abs();
-    b = b.abs();
-    while b != 0 {
-        let t = a % b;
-        a = b;
-        b = t;
+/// `gcd(|a|, |b|)` by Stein's binary algorithm (no division: 128-bit
+/// division is a slow library call), in 64 bits when both fit.
+fn gcd(a: i128, b: i128) -> i128 {
+    let (a, b) = (a.unsigned_abs(), b.unsigned_abs());
+    if a == 0 || b == 0 {
+        return (a | b) as i128;
     }
-    a
+    if let (Ok(a), Ok(b)) = (u64::try_from(a), u64::try_from(b)) {
+        return binary_gcd_u64(a, b) as i128;
+    }
+    let shift = (a | b).trailing_zeros();
+    let (mut a, mut b) = (a >> a.trailing_zeros(), b);
+    while b != 0 {
+        b >>= b.trailing_zeros();
+        if a > b {
+            std::mem::swap(&mut a, &mut b);
+        }
+        b -= a;
+    }
+    (a << shift) as i128
+}
+
+fn binary_gcd_u64(a: u64, b: u64) -> u64 {
+    let shift = (a | b).trailing_zeros();
+    let (mut a, mut b) = (a >> a.trailing_zeros(), b);
+    while b != 0 {
+        b >>= b.trailing_zeros();
+        if a > b {
+            std::mem::swap(&mut a, &mut b);
+        }
+        b -= a;
+    }
+    a << shift
 }
 
 impl Q {
@@ -98,6 +122,12 @@ impl Q {
         if self.den == 0 || o.den == 0 {
             return Q::OVERFLOW;
         }
+        if self.den == 1 && o.den == 1 {
+            return match self.num.checked_add(o.num) {
+                Some(n) if n != i128::MIN => Q { num: n, den: 1 },
+                _ => Q::OVERFLOW,
+            };
+        }
         let g = gcd(self.den, o.den);
         let (da, db) = (self.den / g, o.den / g);
         let num = self
@@ -119,12 +149,19 @@ impl Q {
         if self.den == 0 || o.den == 0 {
             return Q::OVERFLOW;
         }
+        if self.den == 1 && o.den == 1 {
+            return match self.num.checked_mul(o.num) {
+                Some(n) if n != i128::MIN => Q { num: n, den: 1 },
+                _ => Q::OVERFLOW,
+            };
+        }
         let g1 = gcd(self.num, o.den).max(1);
         let g2 = gcd(o.num, self.den).max(1);
         let num = (self.num / g1).checked_mul(o.num / g2);
         let den = (self.den / g2).checked_mul(o.den / g1);
+        // both in lowest terms, cross-reduced: the product is too
         match (num, den) {
-            (Some(n), Some(d)) => Q::new(n, d),
+            (Some(n), Some(d)) if n != i128::MIN => Q { num: n, den: d },
             _ => Q::OVERFLOW,
         }
     }
@@ -265,6 +302,30 @@ mod tests {
         assert!(big.mul(Q::int(3)).is_overflow());
         assert!(big.mul(Q::int(3)).add(Q::ONE).is_overflow());
         assert!(Q::ONE.div(Q::ZERO).is_overflow());
+    }
+
+    /// The binary gcd agrees with Euclid's, in 64 and 128 bits.
+    #[test]
+    fn gcd_agrees_with_euclid() {
+        fn euclid(mut a: i128, mut b: i128) -> i128 {
+            a = a.abs();
+            b = b.abs();
+            while b != 0 {
+                (a, b) = (b, a % b);
+            }
+            a
+        }
+        let mut x = 0x9e37_79b9_7f4a_7c15_u64;
+        for _ in 0..20_000 {
+            x ^= x << 13;
+            x ^= x >> 7;
+            x ^= x << 17;
+            let a = (x as i128) * ((x >> 40) as i128) * if x & 1 == 0 { 1 } else { -1 };
+            let b = ((x >> 3) as i128) * 6 * ((x >> 50) as i128 + 1);
+            for (a, b) in [(a, b), (a as i64 as i128, b as i64 as i128), (a, 0), (0, b)] {
+                assert_eq!(super::gcd(a, b), euclid(a, b), "{a} {b}");
+            }
+        }
     }
 
     #[test]
