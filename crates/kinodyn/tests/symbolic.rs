@@ -66,15 +66,20 @@ fn scara_fk_is_the_reports_closed_form() {
 /// constant angle doubles the terms of the expanded closed form (a 7-joint
 /// chain with 14 of them has 1.3 million terms in its position), and
 /// `sqrt(2)`, `sqrt(3)` from multiples of 15 degrees double them again.
+/// `revolute`: every joint revolute (else about 30% are prismatic).
 fn random_exact_robot(
     rng: &mut impl Rng,
     n: usize,
     convention: DhConvention,
     step: Option<f64>,
+    revolute: bool,
 ) -> Model {
     let mut table = random_dh_table(rng, n, convention);
     let round = |x: f64| (x * 1e4).round() / 1e4;
     for row in &mut table.rows {
+        if revolute {
+            row.kind = kinodyn::JointKind::Revolute;
+        }
         row.a = round(row.a);
         row.d = round(row.d);
         if let Some(deg) = step {
@@ -116,7 +121,7 @@ fn closed_form_fk_equals_numeric_fk_on_random_robots() {
     let mut rng = rng(808);
     for n in 2..=7 {
         for convention in [DhConvention::Standard, DhConvention::Modified] {
-            let m = random_exact_robot(&mut rng, n, convention, (n > 5).then_some(15.0));
+            let m = random_exact_robot(&mut rng, n, convention, (n > 5).then_some(15.0), false);
             let chain = sym_chain(&m, &mut Symbols::numeric()).unwrap();
             assert_fk_matches(
                 &m,
@@ -215,16 +220,17 @@ fn closed_form_dynamics_and_jacobian_equal_the_numeric_ones() {
             )
         })
         .collect();
-    // any twist up to 3 joints, multiples of 15 deg at 4, of 90 deg at 5
-    // and 6 (as on real arms); 7 joints: see the note in ARCHITECTURE.md
-    for n in 2..=6 {
+    // any twist up to 3 joints, multiples of 15 deg at 4, of 90 deg from 5
+    // (as on real arms: arbitrary constant angles double the expanded terms
+    // each); the 7-joint arms all revolute, the largest closed forms
+    for n in 2..=7 {
         for convention in [DhConvention::Standard, DhConvention::Modified] {
             let step = match n {
                 2 | 3 => None,
                 4 => Some(15.0),
                 _ => Some(90.0),
             };
-            let m = random_exact_robot(&mut rng, n, convention, step);
+            let m = random_exact_robot(&mut rng, n, convention, step, n == 7);
             cases.push((format!("random {n} {convention:?}"), m, true));
         }
     }

@@ -10,7 +10,7 @@
 //! `2577/10000 m`), an angle that is a multiple of 15 degrees as its exact
 //! sine and cosine (`cos 90 deg = 0`, `sin 45 deg = sqrt(2)/2`).
 
-use super::expr::{Expr, Freq, MAX_ANGLES, Var};
+use super::expr::{Expr, Freq, MAX_ANGLES, Sum, Var};
 use super::rational::Q;
 use crate::error::{Error, Result};
 use crate::math::{Mat3, Vec3};
@@ -39,11 +39,20 @@ impl SymTransform {
     pub fn mul(&self, o: &SymTransform) -> SymTransform {
         let r = std::array::from_fn(|i| {
             std::array::from_fn(|j| {
-                (0..3).fold(Expr::zero(), |s, k| s.add(&self.r[i][k].mul(&o.r[k][j])))
+                let mut s = Sum::new();
+                for k in 0..3 {
+                    s.add_product(&self.r[i][k], &o.r[k][j]);
+                }
+                s.finish()
             })
         });
         let p = std::array::from_fn(|i| {
-            (0..3).fold(self.p[i].clone(), |s, k| s.add(&self.r[i][k].mul(&o.p[k])))
+            let mut s = Sum::new();
+            s.add(&self.p[i]);
+            for k in 0..3 {
+                s.add_product(&self.r[i][k], &o.p[k]);
+            }
+            s.finish()
         });
         SymTransform { r, p }
     }
@@ -263,9 +272,30 @@ pub fn unit_freq(j: usize, sign: i8) -> Freq {
     k
 }
 
+/// One D-H row split around its joint: `step = pre * joint * post`, where
+/// `joint` is the joint's own motion (`Rz(theta) Tz(d)`) and `pre`,
+/// `post` are constant (standard: `post = Tx(a) Rx(alpha)`; modified:
+/// `pre = Rx(alpha) Tx(a)`). In the frame after `joint` the joint's axis is
+/// `z` through the origin, whatever the convention.
+#[derive(Clone, Debug)]
+pub struct DhStep {
+    /// The constant transform before the joint.
+    pub pre: SymTransform,
+    /// The joint's motion.
+    pub joint: SymTransform,
+    /// The constant transform after the joint.
+    pub post: SymTransform,
+    /// A revolute joint (else prismatic).
+    pub revolute: bool,
+    /// `+1`, or `-1` for a joint that turns or slides against its axis.
+    pub sign: i8,
+}
+
 /// The chain's transforms in closed form.
 #[derive(Clone, Debug)]
 pub struct SymChain {
+    /// Each D-H row's transform split around its joint, base to tip.
+    pub steps: Vec<DhStep>,
     /// `T_world_i` for every joint's link frame {i} (the D-H frame at the
     /// distal end of link i), base to tip.
     pub t_world_link: Vec<SymTransform>,
@@ -300,6 +330,7 @@ pub fn sym_chain(model: &Model, symbols: &mut Symbols) -> Result<SymChain> {
     };
     let mut t = exact_transform(model.t_world_base(), "the base transform")?;
     let mut t_world_link = Vec::with_capacity(table.rows.len());
+    let mut steps = Vec::with_capacity(table.rows.len());
     for (j, row) in table.rows.iter().enumerate() {
         let sign: i8 = if row.flip { -1 } else { 1 };
         let (c_theta, s_theta, d) = match row.kind {
@@ -323,12 +354,20 @@ pub fn sym_chain(model: &Model, symbols: &mut Symbols) -> Result<SymChain> {
         let tz = SymTransform::along(2, &d);
         let tx = SymTransform::along(0, &a);
         let rx = SymTransform::rot_x(&c_alpha, &s_alpha);
-        let step = match table.convention {
-            DhConvention::Standard => rz.mul(&tz).mul(&tx).mul(&rx),
-            DhConvention::Modified => rx.mul(&tx).mul(&rz).mul(&tz),
+        let joint = rz.mul(&tz);
+        let (pre, post) = match table.convention {
+            DhConvention::Standard => (SymTransform::identity(), tx.mul(&rx)),
+            DhConvention::Modified => (rx.mul(&tx), SymTransform::identity()),
         };
-        t = t.mul(&step);
+        t = t.mul(&pre.mul(&joint).mul(&post));
         t_world_link.push(t.clone());
+        steps.push(DhStep {
+            pre,
+            joint,
+            post,
+            revolute: row.kind == JointKind::Revolute,
+            sign,
+        });
     }
     let t_world_tool = t.mul(&exact_transform(
         model.t_flange_tool(),
@@ -340,6 +379,7 @@ pub fn sym_chain(model: &Model, symbols: &mut Symbols) -> Result<SymChain> {
         ));
     }
     Ok(SymChain {
+        steps,
         t_world_link,
         t_world_tool,
         angles,

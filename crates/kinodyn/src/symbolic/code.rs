@@ -52,7 +52,7 @@ fn uses(outputs: &[Expr]) -> (bool, bool, bool) {
     let (mut qd, mut qdd, mut p) = (false, false, false);
     for e in outputs {
         for (t, _) in e.terms() {
-            for (v, _) in &t.mono.0 {
+            for (v, _) in t.mono.vars() {
                 match v {
                     Var::Qd(_) | Var::SignQd(_) => qd = true,
                     Var::Qdd(_) => qdd = true,
@@ -147,7 +147,7 @@ fn angle_code(lang: Language, sig: &Signature, k: &Freq) -> String {
 fn monomial_code(lang: Language, m: &Monomial) -> (Vec<String>, f64) {
     let mut factors = Vec::new();
     let mut k = 1.0;
-    for &(v, e) in &m.0 {
+    for &(v, e) in m.vars() {
         let x = match v {
             Var::Q(j) => lang.index("q", j as usize),
             Var::Qd(j) => lang.index("qd", j as usize),

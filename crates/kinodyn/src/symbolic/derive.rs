@@ -4,12 +4,16 @@
 //! *Robot Modeling and Control*, ch. 7: eqs 7.47–7.56 for `M` from the link
 //! Jacobians, 7.69–7.71 for `C` by Christoffel symbols).
 //!
-//! Linear velocity columns are exact derivatives of positions; angular
-//! velocity columns are read off `dR/dq_j R^T = [w_j]x`, which the
-//! canonical form reduces to the joint axis exactly.
+//! The tool Jacobian's linear columns are exact derivatives of the tool's
+//! position; its angular columns are read off `dR/dq_j R^T = [w_j]x`, which
+//! the canonical form reduces to the joint axis exactly. `M` sums each
+//! link's `m v_i . v_j + w_i^T I w_j` with the velocity columns in the
+//! link's own frame, built from the frame just after each joint (its axis
+//! `z`): they hold only the joints between, not the ones nearer the base
+//! that `M` does not depend on, so the expansion stays small.
 
 use super::chain::{SymChain, Symbols, exact};
-use super::expr::{Expr, Freq, Trig, Var};
+use super::expr::{Expr, Freq, Sum, Trig, Var};
 use super::rational::Q;
 use crate::error::{Error, Result};
 use crate::model::{Model, TaskCoord};
@@ -19,43 +23,46 @@ pub type Vec3E = [Expr; 3];
 
 /// `a . b`.
 fn dot(a: &Vec3E, b: &Vec3E) -> Expr {
-    (0..3).fold(Expr::zero(), |s, k| s.add(&a[k].mul(&b[k])))
+    let mut s = Sum::new();
+    for k in 0..3 {
+        s.add_product(&a[k], &b[k]);
+    }
+    s.finish()
 }
 
 /// `a x b`.
 fn cross(a: &Vec3E, b: &Vec3E) -> Vec3E {
-    [
-        a[1].mul(&b[2]).sub(&a[2].mul(&b[1])),
-        a[2].mul(&b[0]).sub(&a[0].mul(&b[2])),
-        a[0].mul(&b[1]).sub(&a[1].mul(&b[0])),
-    ]
+    std::array::from_fn(|i| {
+        let (j, k) = ((i + 1) % 3, (i + 2) % 3);
+        let mut s = Sum::new();
+        s.add_product(&a[j], &b[k]);
+        s.add_product_scaled(&a[k], &b[j], Q::int(-1));
+        s.finish()
+    })
 }
 
 /// `R v`, or `R^T v` when `transpose`.
 fn rotate(r: &[[Expr; 3]; 3], v: &Vec3E, transpose: bool) -> Vec3E {
     std::array::from_fn(|i| {
-        (0..3).fold(Expr::zero(), |s, k| {
-            let rik = if transpose { &r[k][i] } else { &r[i][k] };
-            s.add(&rik.mul(&v[k]))
-        })
+        let mut s = Sum::new();
+        for k in 0..3 {
+            s.add_product(if transpose { &r[k][i] } else { &r[i][k] }, &v[k]);
+        }
+        s.finish()
     })
 }
 
 /// The angular velocity per unit rate of joint `j` of a frame with rotation
-/// `r`: in world axes `vee(dR/dq_j R^T)`, in the frame's own axes (`body`)
-/// `vee(R^T dR/dq_j)`.
-fn angular_column(r: &[[Expr; 3]; 3], j: usize, body: bool) -> Vec3E {
+/// `r`, in world axes: `vee(dR/dq_j R^T)`.
+fn angular_column(r: &[[Expr; 3]; 3], j: usize) -> Vec3E {
     let dr: [[Expr; 3]; 3] = std::array::from_fn(|a| std::array::from_fn(|b| r[a][b].diff_q(j)));
     // entry (a, b) of the skew matrix
     let s = |a: usize, b: usize| -> Expr {
-        (0..3).fold(Expr::zero(), |acc, k| {
-            let term = if body {
-                r[k][a].mul(&dr[k][b])
-            } else {
-                dr[a][k].mul(&r[b][k])
-            };
-            acc.add(&term)
-        })
+        let mut s = Sum::new();
+        for k in 0..3 {
+            s.add_product(&dr[a][k], &r[b][k]);
+        }
+        s.finish()
     };
     [s(2, 1), s(0, 2), s(1, 0)]
 }
@@ -67,7 +74,7 @@ pub fn geometric_jacobian(chain: &SymChain, n: usize) -> Vec<Vec<Expr>> {
     let t = &chain.t_world_tool;
     let mut rows: Vec<Vec<Expr>> = (0..6).map(|_| Vec::with_capacity(n)).collect();
     for j in 0..n {
-        let w = angular_column(&t.r, j, false);
+        let w = angular_column(&t.r, j);
         for i in 0..3 {
             rows[i].push(t.p[i].diff_q(j));
         }
@@ -98,7 +105,7 @@ fn angle_sum(y: &Expr, x: &Expr, joints: usize) -> Option<Expr> {
     let single = |e: &Expr| -> Option<(Trig, Q)> {
         let mut it = e.terms();
         let (t, c) = it.next()?;
-        (it.next().is_none() && t.mono.0.is_empty()).then_some((t.trig, *c))
+        (it.next().is_none() && t.mono.is_one()).then_some((t.trig, *c))
     };
     let (ty, cy) = single(y)?;
     let (tx, cx) = single(x)?;
@@ -156,7 +163,7 @@ pub fn task_space(model: &Model, chain: &SymChain) -> Result<Vec<(String, TaskVa
                 };
                 // its rate is axis . w
                 let row = (0..n)
-                    .map(|j| dot(&axis, &angular_column(&t.r, j, false)))
+                    .map(|j| dot(&axis, &angular_column(&t.r, j)))
                     .collect();
                 out.push((e.name.clone(), value, row));
             }
@@ -214,26 +221,42 @@ pub fn dynamics(model: &Model, chain: &SymChain, symbols: &mut Symbols) -> Resul
                 inertia[b][a] = e;
             }
         }
-        // the centre of mass in the world, and the link's velocities
-        let p_com = add3(&frame.p, &rotate(&frame.r, &com, false));
-        let jv: Vec<Vec3E> = (0..n)
-            .map(|j| std::array::from_fn(|a| p_com[a].diff_q(j)))
-            .collect();
-        let jw: Vec<Vec3E> = (0..n).map(|j| angular_column(&frame.r, j, true)).collect();
-        let iw: Vec<Vec3E> = jw
-            .iter()
-            .map(|w| {
-                std::array::from_fn(|a| {
-                    (0..3).fold(Expr::zero(), |s, b| s.add(&inertia[a][b].mul(&w[b])))
-                })
-            })
-            .collect();
-        for r in 0..n {
-            for col in r..n {
-                let e = dot(&jv[r], &jv[col]).mul(&mass).add(&dot(&jw[r], &iw[col]));
-                m[r][col] = m[r][col].add(&e);
+        // the link's velocity per unit rate of each joint j <= i, in its
+        // own frame {i}, from `t` = T_(F_j, i): F_j is the frame just after
+        // joint j's motion, where the joint's axis is z through the origin
+        // (so each column involves only the joints between j and i, and
+        // nothing nearer the base, which M does not depend on)
+        let mut columns: Vec<(Vec3E, Vec3E)> = vec![Default::default(); i + 1];
+        let mut t = chain.steps[i].post.clone();
+        for j in (0..=i).rev() {
+            let step = &chain.steps[j];
+            let sign = Q::int(step.sign as i128);
+            // the joint's axis z in {i}: the third row of t's rotation
+            let axis: Vec3E = std::array::from_fn(|a| t.r[2][a].scale(sign));
+            columns[j] = if step.revolute {
+                // v = z x p_com with p_com in F_j, then in {i}: R^T v
+                let p = add3(&t.p, &rotate(&t.r, &com, false));
+                let v = [p[1].neg(), p[0].clone(), Expr::zero()];
+                (rotate(&t.r, &v, true).map(|e| e.scale(sign)), axis)
+            } else {
+                (axis, Default::default())
+            };
+            if j > 0 {
+                let before = &chain.steps[j - 1];
+                t = before.post.mul(&step.pre).mul(&step.joint).mul(&t);
             }
         }
+        for r in 0..=i {
+            let (v_r, w_r) = &columns[r];
+            for (col, (v_c, w_c)) in columns.iter().enumerate().skip(r) {
+                let mut e = Sum::new();
+                e.add(&m[r][col]);
+                e.add_product(&dot(v_r, v_c), &mass);
+                e.add(&dot(w_r, &rotate(&inertia, w_c, false)));
+                m[r][col] = e.finish();
+            }
+        }
+        let p_com = add3(&frame.p, &rotate(&frame.r, &com, false));
         potential = potential.sub(&mass.mul(&dot(&g, &p_com)));
     }
     for r in 0..n {
@@ -265,23 +288,28 @@ pub fn dynamics(model: &Model, chain: &SymChain, symbols: &mut Symbols) -> Resul
         .map(|k| {
             (0..n)
                 .map(|j| {
-                    (0..n).fold(Expr::zero(), |s, i| {
-                        let gamma = dm[i][k][j].add(&dm[j][k][i]).sub(&dm[k][i][j]).scale(half);
-                        s.add(&gamma.mul(&Expr::var(Var::Qd(i as u8))))
-                    })
+                    let mut s = Sum::new();
+                    for i in 0..n {
+                        let qd = Expr::var(Var::Qd(i as u8));
+                        s.add_product_scaled(&dm[i][k][j], &qd, half);
+                        s.add_product_scaled(&dm[j][k][i], &qd, half);
+                        s.add_product_scaled(&dm[k][i][j], &qd, -half);
+                    }
+                    s.finish()
                 })
                 .collect()
         })
         .collect();
     let tau = (0..n)
         .map(|k| {
-            let mut t = gravity[k].add(&friction[k]);
+            let mut t = Sum::new();
+            t.add(&gravity[k]);
+            t.add(&friction[k]);
             for j in 0..n {
-                t = t
-                    .add(&m[k][j].mul(&Expr::var(Var::Qdd(j as u8))))
-                    .add(&coriolis[k][j].mul(&Expr::var(Var::Qd(j as u8))));
+                t.add_product(&m[k][j], &Expr::var(Var::Qdd(j as u8)));
+                t.add_product(&coriolis[k][j], &Expr::var(Var::Qd(j as u8)));
             }
-            t
+            t.finish()
         })
         .collect::<Vec<Expr>>();
     let all = m

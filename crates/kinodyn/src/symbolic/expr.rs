@@ -16,11 +16,17 @@
 //! `{cos(k . theta), sin(k . theta)}`).
 
 use super::rational::Q;
-use std::collections::BTreeMap;
+use std::cmp::Ordering;
+use std::collections::HashMap;
+use std::hash::{BuildHasherDefault, Hash, Hasher};
 
 /// Most angles an expression can hold: the joints' and the constant angles
 /// (D-H offsets and twists that are not multiples of 15 degrees) after them.
 pub const MAX_ANGLES: usize = 32;
+
+/// Most distinct variables in one monomial. A product that would hold more
+/// makes its coefficient the overflow state ([`Expr::overflowed`]).
+pub const MAX_MONOMIAL_VARS: usize = 12;
 
 /// A polynomial variable, ordered constants first (as they print).
 #[derive(Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, Debug)]
@@ -42,6 +48,22 @@ pub enum Var {
     SignQd(u8),
 }
 
+impl Var {
+    /// A number unique to the variable, for hashing.
+    fn code(self) -> u64 {
+        let (kind, i) = match self {
+            Var::Param(i) => (0, i as u64),
+            Var::Sqrt2 => (1, 0),
+            Var::Sqrt3 => (2, 0),
+            Var::Q(j) => (3, j as u64),
+            Var::Qd(j) => (4, j as u64),
+            Var::Qdd(j) => (5, j as u64),
+            Var::SignQd(j) => (6, j as u64),
+        };
+        (kind << 16) | i
+    }
+}
+
 /// Integer multiples of the angles: the joints' (0 for prismatic) at their
 /// indices, then the constant angles.
 pub type Freq = [i8; MAX_ANGLES];
@@ -57,12 +79,50 @@ pub enum Trig {
     Sin(Freq),
 }
 
-/// A product of powers of variables, sorted by variable, exponents > 0.
-#[derive(Clone, PartialEq, Eq, PartialOrd, Ord, Hash, Debug, Default)]
-pub struct Monomial(pub Vec<(Var, u8)>);
+/// A product of powers of variables, sorted by variable, exponents > 0,
+/// held inline (no allocation per term).
+#[derive(Clone, Copy, Debug)]
+pub struct Monomial {
+    len: u8,
+    vars: [(Var, u8); MAX_MONOMIAL_VARS],
+}
+
+impl Default for Monomial {
+    fn default() -> Self {
+        Monomial {
+            len: 0,
+            vars: [(Var::Param(0), 0); MAX_MONOMIAL_VARS],
+        }
+    }
+}
+
+impl PartialEq for Monomial {
+    fn eq(&self, o: &Self) -> bool {
+        self.vars() == o.vars()
+    }
+}
+impl Eq for Monomial {}
+impl PartialOrd for Monomial {
+    fn partial_cmp(&self, o: &Self) -> Option<Ordering> {
+        Some(self.cmp(o))
+    }
+}
+impl Ord for Monomial {
+    /// Lexicographic in the sorted `(variable, exponent)` list.
+    fn cmp(&self, o: &Self) -> Ordering {
+        self.vars().cmp(o.vars())
+    }
+}
+impl Hash for Monomial {
+    fn hash<H: Hasher>(&self, h: &mut H) {
+        for &(v, e) in self.vars() {
+            h.write_u64((v.code() << 8) | e as u64);
+        }
+    }
+}
 
 /// One term's variable part.
-#[derive(Clone, PartialEq, Eq, PartialOrd, Ord, Hash, Debug)]
+#[derive(Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Debug)]
 pub struct Term {
     /// The trigonometric factor.
     pub trig: Trig,
@@ -70,10 +130,49 @@ pub struct Term {
     pub mono: Monomial,
 }
 
-/// A sum of terms with non-zero coefficients, in canonical form.
+impl Hash for Term {
+    fn hash<H: Hasher>(&self, h: &mut H) {
+        let (tag, k) = match &self.trig {
+            Trig::One => (0u64, None),
+            Trig::Cos(k) => (1, Some(k)),
+            Trig::Sin(k) => (2, Some(k)),
+        };
+        h.write_u64(tag);
+        if let Some(k) = k {
+            for w in k.chunks_exact(8) {
+                let b: [u8; 8] = std::array::from_fn(|i| w[i] as u8);
+                h.write_u64(u64::from_le_bytes(b));
+            }
+        }
+        self.mono.hash(h);
+    }
+}
+
+/// A multiply-rotate hash of the 64-bit words [`Term`] feeds it: the terms
+/// are no adversary's input, so no keyed hash is needed.
+#[derive(Default, Clone, Copy)]
+struct TermHasher(u64);
+
+impl Hasher for TermHasher {
+    fn finish(&self) -> u64 {
+        let h = self.0;
+        (h ^ (h >> 31)).wrapping_mul(0x94d0_49bb_1331_11eb)
+    }
+    fn write(&mut self, bytes: &[u8]) {
+        for b in bytes {
+            self.write_u64(*b as u64);
+        }
+    }
+    fn write_u64(&mut self, x: u64) {
+        self.0 = (self.0.rotate_left(23) ^ x).wrapping_mul(0x9e37_79b9_7f4a_7c15);
+    }
+}
+
+/// A sum of terms with non-zero coefficients, in canonical form: sorted by
+/// term, each term once.
 #[derive(Clone, PartialEq, Eq, Debug, Default)]
 pub struct Expr {
-    terms: BTreeMap<Term, Q>,
+    terms: Vec<(Term, Q)>,
 }
 
 /// `k` with its first non-zero entry positive, and the sign that took.
@@ -110,86 +209,137 @@ fn trig_of(cos: bool, k: Freq) -> (Trig, i32) {
     }
 }
 
-/// The product of two trig factors as a sum: `(trig, coefficient)` pairs.
-fn trig_product(a: Trig, b: Trig) -> [(Trig, Q); 2] {
-    let half = Q::new(1, 2);
-    let none = (Trig::One, Q::ZERO);
-    let pair = |cos: bool, k: Freq, c: Q| {
-        let (t, s) = trig_of(cos, k);
-        (t, c * Q::int(s as i128))
+/// The product of two trig factors as a sum of at most two `(trig, sign)`
+/// pairs, each to be multiplied by `1/2` when `halved`; sign 0: no term.
+fn trig_product(a: Trig, b: Trig) -> (bool, [(Trig, i32); 2]) {
+    let none = (Trig::One, 0);
+    let pair = |cos: bool, k: Freq, s: i32| {
+        let (t, t_sign) = trig_of(cos, k);
+        (t, s * t_sign)
     };
     match (a, b) {
-        (Trig::One, t) | (t, Trig::One) => [(t, Q::ONE), none],
-        (Trig::Cos(x), Trig::Cos(y)) => [
-            pair(true, add_freq(&x, &y, -1), half),
-            pair(true, add_freq(&x, &y, 1), half),
-        ],
-        (Trig::Sin(x), Trig::Sin(y)) => [
-            pair(true, add_freq(&x, &y, -1), half),
-            pair(true, add_freq(&x, &y, 1), -half),
-        ],
-        (Trig::Sin(x), Trig::Cos(y)) => [
-            pair(false, add_freq(&x, &y, 1), half),
-            pair(false, add_freq(&x, &y, -1), half),
-        ],
-        (Trig::Cos(x), Trig::Sin(y)) => [
-            pair(false, add_freq(&x, &y, 1), half),
-            pair(false, add_freq(&x, &y, -1), -half),
-        ],
+        (Trig::One, t) | (t, Trig::One) => (false, [(t, 1), none]),
+        (Trig::Cos(x), Trig::Cos(y)) => (
+            true,
+            [
+                pair(true, add_freq(&x, &y, -1), 1),
+                pair(true, add_freq(&x, &y, 1), 1),
+            ],
+        ),
+        (Trig::Sin(x), Trig::Sin(y)) => (
+            true,
+            [
+                pair(true, add_freq(&x, &y, -1), 1),
+                pair(true, add_freq(&x, &y, 1), -1),
+            ],
+        ),
+        (Trig::Sin(x), Trig::Cos(y)) => (
+            true,
+            [
+                pair(false, add_freq(&x, &y, 1), 1),
+                pair(false, add_freq(&x, &y, -1), 1),
+            ],
+        ),
+        (Trig::Cos(x), Trig::Sin(y)) => (
+            true,
+            [
+                pair(false, add_freq(&x, &y, 1), 1),
+                pair(false, add_freq(&x, &y, -1), -1),
+            ],
+        ),
     }
 }
 
 impl Monomial {
+    /// The variable `v`.
+    pub fn var(v: Var) -> Monomial {
+        let mut m = Monomial::default();
+        m.push(v, 1);
+        m
+    }
+    /// The `(variable, exponent)` pairs, sorted by variable.
+    pub fn vars(&self) -> &[(Var, u8)] {
+        &self.vars[..self.len as usize]
+    }
+    /// `true` for the monomial 1.
+    pub fn is_one(&self) -> bool {
+        self.len == 0
+    }
+    /// Appends `v^e` (`v` after every variable held; there must be room).
+    fn push(&mut self, v: Var, e: u8) {
+        self.vars[self.len as usize] = (v, e);
+        self.len += 1;
+    }
+    /// The variables `keep` holds and the others, each a monomial.
+    pub fn split(&self, keep: impl Fn(Var) -> bool) -> (Monomial, Monomial) {
+        let (mut a, mut b) = (Monomial::default(), Monomial::default());
+        for &(v, e) in self.vars() {
+            if keep(v) { a.push(v, e) } else { b.push(v, e) }
+        }
+        (a, b)
+    }
     /// `self * other`, with `sqrt(2)^2 = 2` and `sqrt(3)^2 = 3` reduced:
-    /// the product and the integer that reduction gave.
-    fn times(&self, other: &Monomial) -> (Monomial, i128) {
-        let (a, b) = (&self.0, &other.0);
-        let mut out = Vec::with_capacity(a.len() + b.len());
+    /// the product and the integer that reduction gave; `None` when the
+    /// product holds more than [`MAX_MONOMIAL_VARS`] variables or an
+    /// exponent passes 255.
+    fn times(&self, other: &Monomial) -> Option<(Monomial, i128)> {
+        let (a, b) = (self.vars(), other.vars());
+        if b.is_empty() {
+            return Some((*self, 1));
+        }
+        if a.is_empty() {
+            return Some((*other, 1));
+        }
+        let mut out = Monomial::default();
+        let mut factor = 1i128;
         let (mut i, mut j) = (0, 0);
         while i < a.len() || j < b.len() {
-            if j == b.len() || (i < a.len() && a[i].0 < b[j].0) {
-                out.push(a[i]);
+            let (v, e) = if j == b.len() || (i < a.len() && a[i].0 < b[j].0) {
                 i += 1;
+                a[i - 1]
             } else if i == a.len() || b[j].0 < a[i].0 {
-                out.push(b[j]);
                 j += 1;
+                b[j - 1]
             } else {
-                out.push((a[i].0, a[i].1 + b[j].1));
                 i += 1;
                 j += 1;
+                (a[i - 1].0, a[i - 1].1.checked_add(b[j - 1].1)?)
+            };
+            let (v, e) = match v {
+                Var::Sqrt2 | Var::Sqrt3 => {
+                    let base: i128 = if v == Var::Sqrt2 { 2 } else { 3 };
+                    factor = factor.checked_mul(base.checked_pow(e as u32 / 2)?)?;
+                    (v, e % 2)
+                }
+                _ => (v, e),
+            };
+            if e > 0 {
+                if out.len as usize == MAX_MONOMIAL_VARS {
+                    return None;
+                }
+                out.push(v, e);
             }
         }
-        let mut factor = 1i128;
-        out.retain_mut(|(v, e)| {
-            let base = match v {
-                Var::Sqrt2 => 2,
-                Var::Sqrt3 => 3,
-                _ => return true,
-            };
-            while *e >= 2 {
-                *e -= 2;
-                factor *= base;
-            }
-            *e > 0
-        });
-        (Monomial(out), factor)
+        Some((out, factor))
     }
     /// The exponent of `v`.
     pub fn exponent(&self, v: Var) -> u8 {
-        self.0.iter().find(|(w, _)| *w == v).map_or(0, |(_, e)| *e)
+        self.vars()
+            .iter()
+            .find(|(w, _)| *w == v)
+            .map_or(0, |(_, e)| *e)
     }
     /// `self` with the exponent of `v` lowered by one (it must be > 0).
     fn without_one(&self, v: Var) -> Monomial {
-        Monomial(
-            self.0
-                .iter()
-                .filter_map(|&(w, e)| match (w == v, e) {
-                    (true, 1) => None,
-                    (true, e) => Some((w, e - 1)),
-                    (false, e) => Some((w, e)),
-                })
-                .collect(),
-        )
+        let mut m = Monomial::default();
+        for &(w, e) in self.vars() {
+            match (w == v, e) {
+                (true, 1) => {}
+                (true, e) => m.push(w, e - 1),
+                (false, e) => m.push(w, e),
+            }
+        }
+        m
     }
 }
 
@@ -208,6 +358,89 @@ pub struct Values<'a> {
     pub angles: &'a [f64],
 }
 
+/// A sum being built: terms gathered in a hash map, sorted once by
+/// [`Sum::finish`]. Products and sums of many expressions go through it.
+#[derive(Clone, Debug, Default)]
+pub struct Sum {
+    terms: HashMap<Term, Q, BuildHasherDefault<TermHasher>>,
+}
+
+impl Sum {
+    /// 0.
+    pub fn new() -> Sum {
+        Sum::default()
+    }
+    fn add_term(&mut self, t: Term, c: Q) {
+        if c.is_zero() {
+            return;
+        }
+        match self.terms.entry(t) {
+            std::collections::hash_map::Entry::Vacant(v) => {
+                v.insert(c);
+            }
+            std::collections::hash_map::Entry::Occupied(mut o) => {
+                let s = *o.get() + c;
+                if s.is_zero() {
+                    o.remove();
+                } else {
+                    *o.get_mut() = s;
+                }
+            }
+        }
+    }
+    /// `+= e`.
+    pub fn add(&mut self, e: &Expr) {
+        self.add_scaled(e, Q::ONE);
+    }
+    /// `+= c e`.
+    pub fn add_scaled(&mut self, e: &Expr, c: Q) {
+        self.terms.reserve(e.terms.len());
+        for (t, k) in &e.terms {
+            self.add_term(*t, *k * c);
+        }
+    }
+    /// `+= a b`.
+    pub fn add_product(&mut self, a: &Expr, b: &Expr) {
+        self.add_product_scaled(a, b, Q::ONE);
+    }
+    /// `+= c a b`.
+    pub fn add_product_scaled(&mut self, a: &Expr, b: &Expr, c: Q) {
+        let half = Q::new(1, 2);
+        for (ta, ca) in &a.terms {
+            let ca = *ca * c;
+            for (tb, cb) in &b.terms {
+                let (mono, f) = match ta.mono.times(&tb.mono) {
+                    Some(m) => m,
+                    None => (ta.mono, 0),
+                };
+                let mut k = ca * *cb;
+                if f == 0 {
+                    k = Q::OVERFLOW;
+                } else if f != 1 {
+                    k = k * Q::int(f);
+                }
+                let (halved, pairs) = trig_product(ta.trig, tb.trig);
+                if halved {
+                    k = k * half;
+                }
+                for (trig, s) in pairs {
+                    match s {
+                        0 => {}
+                        1 => self.add_term(Term { trig, mono }, k),
+                        _ => self.add_term(Term { trig, mono }, -k),
+                    }
+                }
+            }
+        }
+    }
+    /// The canonical expression.
+    pub fn finish(self) -> Expr {
+        let mut terms: Vec<(Term, Q)> = self.terms.into_iter().collect();
+        terms.sort_unstable_by_key(|t| t.0);
+        Expr { terms }
+    }
+}
+
 impl Expr {
     /// 0.
     pub fn zero() -> Expr {
@@ -223,7 +456,7 @@ impl Expr {
     }
     /// The variable `v`.
     pub fn var(v: Var) -> Expr {
-        Expr::term(Q::ONE, Trig::One, Monomial(vec![(v, 1)]))
+        Expr::term(Q::ONE, Trig::One, Monomial::var(v))
     }
     /// `cos(k . theta)`.
     pub fn cos(k: Freq) -> Expr {
@@ -237,32 +470,30 @@ impl Expr {
     }
     /// `c * mono * trig`.
     pub fn term(c: Q, trig: Trig, mono: Monomial) -> Expr {
-        let mut e = Expr::zero();
-        e.add_term(Term { trig, mono }, c);
-        e
-    }
-    fn add_term(&mut self, t: Term, c: Q) {
         if c.is_zero() {
-            return;
+            return Expr::zero();
         }
-        match self.terms.entry(t) {
-            std::collections::btree_map::Entry::Vacant(v) => {
-                v.insert(c);
-            }
-            std::collections::btree_map::Entry::Occupied(mut o) => {
-                let s = *o.get() + c;
-                if s.is_zero() {
-                    o.remove();
-                } else {
-                    *o.get_mut() = s;
-                }
+        Expr {
+            terms: vec![(Term { trig, mono }, c)],
+        }
+    }
+    /// The canonical sum of `terms`, which may repeat and be in any order.
+    fn from_terms(mut terms: Vec<(Term, Q)>) -> Expr {
+        terms.sort_unstable_by_key(|t| t.0);
+        let mut out: Vec<(Term, Q)> = Vec::with_capacity(terms.len());
+        for (t, c) in terms {
+            match out.last_mut() {
+                Some((last, k)) if *last == t => *k = *k + c,
+                _ => out.push((t, c)),
             }
         }
+        out.retain(|(_, c)| !c.is_zero());
+        Expr { terms: out }
     }
 
     /// The terms and their coefficients, in canonical order.
     pub fn terms(&self) -> impl Iterator<Item = (&Term, &Q)> {
-        self.terms.iter()
+        self.terms.iter().map(|(t, c)| (t, c))
     }
     /// Number of terms (0 for the expression 0).
     #[allow(clippy::len_without_is_empty)]
@@ -275,37 +506,55 @@ impl Expr {
     }
     /// The constant this is, if it has no variable part.
     pub fn as_constant(&self) -> Option<Q> {
-        match self.terms.len() {
-            0 => Some(Q::ZERO),
-            1 => self
-                .terms
-                .iter()
-                .next()
-                .filter(|(t, _)| t.trig == Trig::One && t.mono.0.is_empty())
-                .map(|(_, c)| *c),
+        match self.terms.as_slice() {
+            [] => Some(Q::ZERO),
+            [(t, c)] if t.trig == Trig::One && t.mono.is_one() => Some(*c),
             _ => None,
         }
     }
-    /// `true` when a coefficient overflowed `i128` on the way here.
+    /// `true` when a coefficient overflowed `i128` on the way here, or a
+    /// product held more than [`MAX_MONOMIAL_VARS`] variables.
     pub fn overflowed(&self) -> bool {
-        self.terms.values().any(Q::is_overflow)
+        self.terms.iter().any(|(_, c)| c.is_overflow())
     }
 
+    /// `self + s o` by merging the sorted term lists.
+    fn merge(&self, o: &Expr, negate: bool) -> Expr {
+        let (a, b) = (&self.terms, &o.terms);
+        let mut out = Vec::with_capacity(a.len() + b.len());
+        let (mut i, mut j) = (0, 0);
+        let sign = |c: Q| if negate { -c } else { c };
+        while i < a.len() && j < b.len() {
+            match a[i].0.cmp(&b[j].0) {
+                Ordering::Less => {
+                    out.push(a[i]);
+                    i += 1;
+                }
+                Ordering::Greater => {
+                    out.push((b[j].0, sign(b[j].1)));
+                    j += 1;
+                }
+                Ordering::Equal => {
+                    let c = a[i].1 + sign(b[j].1);
+                    if !c.is_zero() {
+                        out.push((a[i].0, c));
+                    }
+                    i += 1;
+                    j += 1;
+                }
+            }
+        }
+        out.extend_from_slice(&a[i..]);
+        out.extend(b[j..].iter().map(|(t, c)| (*t, sign(*c))));
+        Expr { terms: out }
+    }
     /// `self + o`.
     pub fn add(&self, o: &Expr) -> Expr {
-        let mut e = self.clone();
-        for (t, c) in &o.terms {
-            e.add_term(t.clone(), *c);
-        }
-        e
+        self.merge(o, false)
     }
     /// `self - o`.
     pub fn sub(&self, o: &Expr) -> Expr {
-        let mut e = self.clone();
-        for (t, c) in &o.terms {
-            e.add_term(t.clone(), -*c);
-        }
-        e
+        self.merge(o, true)
     }
     /// `c * self`.
     pub fn scale(&self, c: Q) -> Expr {
@@ -313,11 +562,7 @@ impl Expr {
             return Expr::zero();
         }
         Expr {
-            terms: self
-                .terms
-                .iter()
-                .map(|(t, k)| (t.clone(), *k * c))
-                .collect(),
+            terms: self.terms.iter().map(|(t, k)| (*t, *k * c)).collect(),
         }
     }
     /// `-self`.
@@ -326,31 +571,15 @@ impl Expr {
     }
     /// `self * o`.
     pub fn mul(&self, o: &Expr) -> Expr {
-        let mut e = Expr::zero();
-        for (ta, ca) in &self.terms {
-            for (tb, cb) in &o.terms {
-                let (mono, f) = ta.mono.times(&tb.mono);
-                let c = *ca * *cb * Q::int(f);
-                for (trig, k) in trig_product(ta.trig, tb.trig) {
-                    if !k.is_zero() {
-                        e.add_term(
-                            Term {
-                                trig,
-                                mono: mono.clone(),
-                            },
-                            c * k,
-                        );
-                    }
-                }
-            }
-        }
-        e
+        let mut s = Sum::new();
+        s.add_product(self, o);
+        s.finish()
     }
 
     /// `d self / d q_j`: through the angles of a revolute joint `j` in the
     /// trig factors and through `Var::Q(j)` in the monomials.
     pub fn diff_q(&self, j: usize) -> Expr {
-        let mut e = Expr::zero();
+        let mut out = Vec::new();
         let v = Var::Q(j as u8);
         for (t, c) in &self.terms {
             let kj = match t.trig {
@@ -364,43 +593,28 @@ impl Expr {
                     Trig::Sin(k) => (Trig::Cos(k), 1),
                     Trig::One => (Trig::One, 0),
                 };
-                e.add_term(
-                    Term {
-                        trig,
-                        mono: t.mono.clone(),
-                    },
+                out.push((
+                    Term { trig, mono: t.mono },
                     *c * Q::int((s * kj as i32) as i128),
-                );
+                ));
             }
-            e.add_diff_mono(t, *c, v);
+            diff_mono(&mut out, t, *c, v);
         }
-        e
+        Expr::from_terms(out)
     }
     /// `d self / d v` for a polynomial variable `v` (a rate, an
     /// acceleration, a parameter).
     pub fn diff_var(&self, v: Var) -> Expr {
-        let mut e = Expr::zero();
+        let mut out = Vec::new();
         for (t, c) in &self.terms {
-            e.add_diff_mono(t, *c, v);
+            diff_mono(&mut out, t, *c, v);
         }
-        e
-    }
-    fn add_diff_mono(&mut self, t: &Term, c: Q, v: Var) {
-        let p = t.mono.exponent(v);
-        if p > 0 {
-            self.add_term(
-                Term {
-                    trig: t.trig,
-                    mono: t.mono.without_one(v),
-                },
-                c * Q::int(p as i128),
-            );
-        }
+        Expr::from_terms(out)
     }
 
     /// The value at `x` (angles of revolute joints in `x.q`).
     pub fn eval(&self, x: &Values<'_>) -> f64 {
-        let var = |v: &Var| match *v {
+        let var = |v: Var| match v {
             Var::Q(j) => x.q[j as usize],
             Var::Qd(j) => x.qd[j as usize],
             Var::Qdd(j) => x.qdd[j as usize],
@@ -418,37 +632,49 @@ impl Expr {
             Var::Sqrt2 => std::f64::consts::SQRT_2,
             Var::Sqrt3 => 3f64.sqrt(),
         };
+        // every angle by index: the joints', then the constant ones
+        let theta: [f64; MAX_ANGLES] = std::array::from_fn(|i| {
+            if i < x.q.len() {
+                x.q[i]
+            } else {
+                x.angles.get(i - x.q.len()).copied().unwrap_or(f64::NAN)
+            }
+        });
         let angle = |k: &Freq| -> f64 {
             k.iter()
-                .enumerate()
-                .filter(|(_, k)| **k != 0)
-                .map(|(j, k)| {
-                    let v = if j < x.q.len() {
-                        x.q[j]
-                    } else {
-                        x.angles.get(j - x.q.len()).copied().unwrap_or(f64::NAN)
-                    };
-                    *k as f64 * v
-                })
+                .zip(&theta)
+                .filter(|(k, _)| **k != 0)
+                .map(|(k, t)| *k as f64 * t)
                 .sum()
         };
         self.terms
             .iter()
             .map(|(t, c)| {
-                let m: f64 = t
-                    .mono
-                    .0
-                    .iter()
-                    .map(|(v, e)| var(v).powi(*e as i32))
-                    .product();
-                let g = match &t.trig {
-                    Trig::One => 1.0,
-                    Trig::Cos(k) => angle(k).cos(),
-                    Trig::Sin(k) => angle(k).sin(),
-                };
-                c.to_f64() * m * g
+                let mut m = c.to_f64();
+                for &(v, e) in t.mono.vars() {
+                    m *= var(v).powi(e as i32);
+                }
+                match &t.trig {
+                    Trig::One => m,
+                    Trig::Cos(k) => m * angle(k).cos(),
+                    Trig::Sin(k) => m * angle(k).sin(),
+                }
             })
             .sum()
+    }
+}
+
+/// Pushes `d (c t) / d v` through `t`'s monomial.
+fn diff_mono(out: &mut Vec<(Term, Q)>, t: &Term, c: Q, v: Var) {
+    let p = t.mono.exponent(v);
+    if p > 0 {
+        out.push((
+            Term {
+                trig: t.trig,
+                mono: t.mono.without_one(v),
+            },
+            c * Q::int(p as i128),
+        ));
     }
 }
 

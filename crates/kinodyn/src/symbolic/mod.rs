@@ -16,6 +16,6 @@ pub mod rational;
 
 pub use chain::{ConstAngles, SymChain, SymTransform, Symbols, sym_chain};
 pub use derive::{SymDynamics, TaskValue, dynamics, geometric_jacobian, task_space};
-pub use expr::{Expr, Freq, MAX_ANGLES, Monomial, Term, Trig, Values, Var};
+pub use expr::{Expr, Freq, MAX_ANGLES, MAX_MONOMIAL_VARS, Monomial, Sum, Term, Trig, Values, Var};
 pub use print::{Names, length_unit_scale, text, text_scaled};
 pub use rational::Q;

@@ -117,7 +117,8 @@ impl Names {
         s
     }
     fn monomial(&self, m: &Monomial) -> String {
-        m.0.iter()
+        m.vars()
+            .iter()
             .map(|&(v, e)| {
                 if e == 1 {
                     self.var(v)
@@ -156,13 +157,7 @@ fn print_key(t: &Term) -> (u8, Vec<(usize, i8)>, u8, bool, Monomial) {
             .map(|(j, c)| (j, *c))
             .collect()
     });
-    (
-        joints.len() as u8,
-        joints,
-        kind,
-        t.mono.0.is_empty(),
-        t.mono.clone(),
-    )
+    (joints.len() as u8, joints, kind, t.mono.is_one(), t.mono)
 }
 
 /// `e` as text with `names`; each coefficient multiplied by `scale(term)`
@@ -173,18 +168,16 @@ pub fn text_scaled(e: &Expr, names: &Names, scale: &dyn Fn(&Term) -> Q) -> Strin
     let mut groups: Vec<(Term, Vec<(Q, Monomial)>)> = Vec::new();
     for (t, c) in e.terms() {
         let c = *c * scale(t);
-        let (params, rest): (Vec<_>, Vec<_>) = t
+        let (params, rest) = t
             .mono
-            .0
-            .iter()
-            .partition(|(v, _)| matches!(v, Var::Param(_) | Var::Sqrt2 | Var::Sqrt3));
+            .split(|v| matches!(v, Var::Param(_) | Var::Sqrt2 | Var::Sqrt3));
         let key = Term {
             trig: t.trig,
-            mono: Monomial(rest),
+            mono: rest,
         };
         match groups.iter_mut().find(|(k, _)| *k == key) {
-            Some((_, members)) => members.push((c, Monomial(params))),
-            None => groups.push((key, vec![(c, Monomial(params))])),
+            Some((_, members)) => members.push((c, params)),
+            None => groups.push((key, vec![(c, params)])),
         }
     }
     groups.sort_by_key(|(k, _)| print_key(k));
@@ -192,7 +185,7 @@ pub fn text_scaled(e: &Expr, names: &Names, scale: &dyn Fn(&Term) -> Q) -> Strin
     let sep = if names.latex { " \\, " } else { " " };
     for (key, members) in groups {
         let rest: Vec<String> = [
-            (!key.mono.0.is_empty()).then(|| names.monomial(&key.mono)),
+            (!key.mono.is_one()).then(|| names.monomial(&key.mono)),
             names.trig(&key.trig),
         ]
         .into_iter()
@@ -201,7 +194,7 @@ pub fn text_scaled(e: &Expr, names: &Names, scale: &dyn Fn(&Term) -> Q) -> Strin
         let (negative, body) = if members.len() == 1 {
             let (c, params) = &members[0];
             let mut factors: Vec<String> = Vec::new();
-            if !params.0.is_empty() {
+            if !params.is_one() {
                 factors.push(names.monomial(params));
             }
             factors.extend(rest);
@@ -213,7 +206,7 @@ pub fn text_scaled(e: &Expr, names: &Names, scale: &dyn Fn(&Term) -> Q) -> Strin
                 .iter()
                 .map(|(c, params)| (if flip { -*c } else { *c }, params))
                 .map(|(c, params)| {
-                    let factors = if params.0.is_empty() {
+                    let factors = if params.is_one() {
                         Vec::new()
                     } else {
                         vec![names.monomial(params)]
@@ -274,7 +267,7 @@ pub fn length_unit_scale(
     move |t: &Term| {
         let carried: i32 = t
             .mono
-            .0
+            .vars()
             .iter()
             .filter(|(v, _)| is_length(*v))
             .map(|(_, e)| *e as i32)

@@ -34,6 +34,19 @@ fn gcd(a: i128, b: i128) -> i128 {
     (a << shift) as i128
 }
 
+/// `a / g` for `g > 0` dividing `a`: no division for 1, 64-bit division
+/// when both fit (128-bit division is a slow library call).
+#[inline]
+fn exact_div(a: i128, g: i128) -> i128 {
+    if g == 1 {
+        return a;
+    }
+    if let (Ok(a), Ok(g)) = (i64::try_from(a), i64::try_from(g)) {
+        return (a / g) as i128;
+    }
+    a / g
+}
+
 fn binary_gcd_u64(a: u64, b: u64) -> u64 {
     let shift = (a | b).trailing_zeros();
     let (mut a, mut b) = (a >> a.trailing_zeros(), b);
@@ -63,8 +76,8 @@ impl Q {
         let g = gcd(num, den).max(1);
         let s = if den < 0 { -1 } else { 1 };
         Q {
-            num: s * num / g,
-            den: s * den / g,
+            num: s * exact_div(num, g),
+            den: s * exact_div(den, g),
         }
     }
     /// The integer `n`.
@@ -129,7 +142,7 @@ impl Q {
             };
         }
         let g = gcd(self.den, o.den);
-        let (da, db) = (self.den / g, o.den / g);
+        let (da, db) = (exact_div(self.den, g), exact_div(o.den, g));
         let num = self
             .num
             .checked_mul(db)
@@ -157,8 +170,8 @@ impl Q {
         }
         let g1 = gcd(self.num, o.den).max(1);
         let g2 = gcd(o.num, self.den).max(1);
-        let num = (self.num / g1).checked_mul(o.num / g2);
-        let den = (self.den / g2).checked_mul(o.den / g1);
+        let num = exact_div(self.num, g1).checked_mul(exact_div(o.num, g2));
+        let den = exact_div(self.den, g2).checked_mul(exact_div(o.den, g1));
         // both in lowest terms, cross-reduced: the product is too
         match (num, den) {
             (Some(n), Some(d)) if n != i128::MIN => Q { num: n, den: d },
