@@ -197,100 +197,111 @@ fn closed_form_fk_of_the_built_in_arms() {
     }
 }
 
-/// The closed-form dynamics (M, C by Christoffel, g, tau) and Jacobian
-/// equal the numeric ones (Euler–Lagrange, RNEA, the tool Jacobian) at
-/// random states: the built-in arms with their constants substituted
-/// exactly, random D-H robots (both conventions) with every constant a
-/// named parameter.
+/// The closed-form dynamics (M, C by Christoffel, g, tau) and Jacobian of
+/// the built-in arms, their constants substituted exactly, equal the
+/// numeric ones at random states.
 #[test]
-fn closed_form_dynamics_and_jacobian_equal_the_numeric_ones() {
-    use kinodyn::ReferenceFrame;
-    use kinodyn::dynamics::lagrange::{coriolis_matrix, gravity_vector, mass_matrix};
-    use kinodyn::dynamics::rnea;
-    use kinodyn::kinematics::tool_jacobian;
-    use kinodyn::symbolic::{dynamics, geometric_jacobian};
+fn closed_form_dynamics_of_the_built_in_arms() {
     let mut rng = rng(810);
-    let mut cases: Vec<(String, Model, bool)> = ["scara", "puma560", "stanford", "ur5", "planar2r"]
-        .iter()
-        .map(|name| {
-            (
-                name.to_string(),
-                kinodyn::model::library::builtin(name).unwrap(),
-                false,
-            )
-        })
-        .collect();
-    // any twist up to 3 joints, multiples of 15 deg at 4, of 90 deg from 5
-    // (as on real arms: arbitrary constant angles double the expanded terms
-    // each); the 7-joint arms all revolute, the largest closed forms
-    for n in 2..=7 {
+    for name in ["scara", "puma560", "stanford", "ur5", "planar2r"] {
+        let m = kinodyn::model::library::builtin(name).unwrap();
+        assert_dynamics_match(name, &m, Symbols::numeric(), &mut rng);
+    }
+}
+
+/// The same for random D-H robots of 2 to 6 joints, both conventions, every
+/// constant a named parameter: any twist up to 3 joints, multiples of 15
+/// deg at 4, of 90 deg from 5 (as on real arms: arbitrary constant angles
+/// double the expanded terms each).
+#[test]
+fn closed_form_dynamics_of_random_robots() {
+    let mut rng = rng(811);
+    for n in 2..=6 {
         for convention in [DhConvention::Standard, DhConvention::Modified] {
             let step = match n {
                 2 | 3 => None,
                 4 => Some(15.0),
                 _ => Some(90.0),
             };
-            let m = random_exact_robot(&mut rng, n, convention, step, n == 7);
-            cases.push((format!("random {n} {convention:?}"), m, true));
+            let m = random_exact_robot(&mut rng, n, convention, step, false);
+            let what = format!("random {n} {convention:?}");
+            assert_dynamics_match(&what, &m, Symbols::symbolic(), &mut rng);
         }
     }
-    for (what, m, symbolic) in &cases {
-        let n = m.dof();
-        let mut symbols = if *symbolic {
-            Symbols::symbolic()
-        } else {
-            Symbols::numeric()
+}
+
+/// The same for random 7-joint arms, all revolute (the largest closed
+/// forms: about 270 k terms in C), both conventions, every constant a
+/// parameter.
+#[test]
+fn closed_form_dynamics_of_random_seven_joint_arms() {
+    let mut rng = rng(812);
+    for convention in [DhConvention::Standard, DhConvention::Modified] {
+        let m = random_exact_robot(&mut rng, 7, convention, Some(90.0), true);
+        let what = format!("random 7R {convention:?}");
+        assert_dynamics_match(&what, &m, Symbols::symbolic(), &mut rng);
+    }
+}
+
+/// M, C, g, tau (with the drives' armature and friction) and the tool
+/// Jacobian in closed form equal Euler–Lagrange, RNEA and the numeric
+/// Jacobian at 100 random states, to 1e-10 relative.
+fn assert_dynamics_match(what: &str, m: &Model, mut symbols: Symbols, rng: &mut impl Rng) {
+    use kinodyn::ReferenceFrame;
+    use kinodyn::dynamics::lagrange::{coriolis_matrix, gravity_vector, mass_matrix};
+    use kinodyn::dynamics::rnea;
+    use kinodyn::kinematics::tool_jacobian;
+    use kinodyn::symbolic::{dynamics, geometric_jacobian};
+    let n = m.dof();
+    let chain = sym_chain(m, &mut symbols).unwrap();
+    let dy = dynamics(m, &chain, &mut symbols).unwrap();
+    let jac = geometric_jacobian(&chain, n);
+    let mut data = Data::new(m);
+    for _ in 0..100 {
+        let q = random_q(rng, m);
+        let qd: Vec<f64> = (0..n).map(|_| rng.random_range(-2.0..2.0)).collect();
+        let qdd: Vec<f64> = (0..n).map(|_| rng.random_range(-2.0..2.0)).collect();
+        let at = Values {
+            q: &q,
+            qd: &qd,
+            qdd: &qdd,
+            params: &symbols.values,
+            angles: &chain.angles.values,
         };
-        let chain = sym_chain(m, &mut symbols).unwrap();
-        let dy = dynamics(m, &chain, &mut symbols).unwrap();
-        let jac = geometric_jacobian(&chain, n);
-        let mut data = Data::new(m);
-        for _ in 0..100 {
-            let q = random_q(&mut rng, m);
-            let qd: Vec<f64> = (0..n).map(|_| rng.random_range(-2.0..2.0)).collect();
-            let qdd: Vec<f64> = (0..n).map(|_| rng.random_range(-2.0..2.0)).collect();
-            let at = Values {
-                q: &q,
-                qd: &qd,
-                qdd: &qdd,
-                params: &symbols.values,
-                angles: &chain.angles.values,
-            };
-            let close = |a: f64, b: f64| (a - b).abs() <= 1e-10 * b.abs().max(1.0);
-            let mm = mass_matrix(m, &mut data, &q).clone();
-            let cc = coriolis_matrix(m, &mut data, &q, &qd).clone();
-            let gg = gravity_vector(m, &mut data, &q).clone();
-            let tau = rnea(m, &mut data, &q, &qd, &qdd).clone();
-            let jj = tool_jacobian(m, &mut data, &q, ReferenceFrame::World).clone();
-            for r in 0..n {
-                for c in 0..n {
-                    let v = dy.mass_matrix[r][c].eval(&at);
-                    assert!(
-                        close(v, mm[(r, c)]),
-                        "{what}: M[{r}][{c}] {v} vs {}",
-                        mm[(r, c)]
-                    );
-                    let v = dy.coriolis[r][c].eval(&at);
-                    assert!(
-                        close(v, cc[(r, c)]),
-                        "{what}: C[{r}][{c}] {v} vs {}",
-                        cc[(r, c)]
-                    );
-                }
-                let v = dy.gravity[r].eval(&at);
-                assert!(close(v, gg[r]), "{what}: g[{r}] {v} vs {}", gg[r]);
-                let v = dy.tau[r].eval(&at);
-                assert!(close(v, tau[r]), "{what}: tau[{r}] {v} vs {}", tau[r]);
+        let close = |a: f64, b: f64| (a - b).abs() <= 1e-10 * b.abs().max(1.0);
+        let mm = mass_matrix(m, &mut data, &q).clone();
+        let cc = coriolis_matrix(m, &mut data, &q, &qd).clone();
+        let gg = gravity_vector(m, &mut data, &q).clone();
+        let tau = rnea(m, &mut data, &q, &qd, &qdd).clone();
+        let jj = tool_jacobian(m, &mut data, &q, ReferenceFrame::World).clone();
+        for r in 0..n {
+            for c in 0..n {
+                let v = dy.mass_matrix[r][c].eval(&at);
+                assert!(
+                    close(v, mm[(r, c)]),
+                    "{what}: M[{r}][{c}] {v} vs {}",
+                    mm[(r, c)]
+                );
+                let v = dy.coriolis[r][c].eval(&at);
+                assert!(
+                    close(v, cc[(r, c)]),
+                    "{what}: C[{r}][{c}] {v} vs {}",
+                    cc[(r, c)]
+                );
             }
-            for r in 0..6 {
-                for c in 0..n {
-                    let v = jac[r][c].eval(&at);
-                    assert!(
-                        close(v, jj[(r, c)]),
-                        "{what}: J[{r}][{c}] {v} vs {}",
-                        jj[(r, c)]
-                    );
-                }
+            let v = dy.gravity[r].eval(&at);
+            assert!(close(v, gg[r]), "{what}: g[{r}] {v} vs {}", gg[r]);
+            let v = dy.tau[r].eval(&at);
+            assert!(close(v, tau[r]), "{what}: tau[{r}] {v} vs {}", tau[r]);
+        }
+        for r in 0..6 {
+            for c in 0..n {
+                let v = jac[r][c].eval(&at);
+                assert!(
+                    close(v, jj[(r, c)]),
+                    "{what}: J[{r}][{c}] {v} vs {}",
+                    jj[(r, c)]
+                );
             }
         }
     }

@@ -647,20 +647,29 @@ impl Expr {
                 .map(|(k, t)| *k as f64 * t)
                 .sum()
         };
-        self.terms
-            .iter()
-            .map(|(t, c)| {
-                let mut m = c.to_f64();
-                for &(v, e) in t.mono.vars() {
-                    m *= var(v).powi(e as i32);
+        // terms sharing a trig factor are adjacent (it sorts first)
+        let mut last: Option<(&Trig, f64)> = None;
+        let mut sum = 0.0;
+        for (t, c) in &self.terms {
+            let mut m = c.to_f64();
+            for &(v, e) in t.mono.vars() {
+                m *= var(v).powi(e as i32);
+            }
+            let g = match last {
+                Some((trig, g)) if *trig == t.trig => g,
+                _ => {
+                    let g = match &t.trig {
+                        Trig::One => 1.0,
+                        Trig::Cos(k) => angle(k).cos(),
+                        Trig::Sin(k) => angle(k).sin(),
+                    };
+                    last = Some((&t.trig, g));
+                    g
                 }
-                match &t.trig {
-                    Trig::One => m,
-                    Trig::Cos(k) => m * angle(k).cos(),
-                    Trig::Sin(k) => m * angle(k).sin(),
-                }
-            })
-            .sum()
+            };
+            sum += m * g;
+        }
+        sum
     }
 }
 

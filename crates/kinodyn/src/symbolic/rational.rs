@@ -112,6 +112,10 @@ impl Q {
     pub fn to_f64(&self) -> f64 {
         if self.den == 0 {
             f64::NAN
+        } else if let (Ok(n), Ok(d)) = (i64::try_from(self.num), i64::try_from(self.den)) {
+            // the same value: both convert exactly below 2^53, and i64 to
+            // f64 rounds as i128 to f64 does; the 64-bit path is native
+            n as f64 / d as f64
         } else {
             self.num as f64 / self.den as f64
         }
