@@ -128,7 +128,7 @@ fn generated_rust_equals_fk_and_rnea() {
 /// The generated C compiles (`gcc -std=c99 -Wall -Werror`) and the generated
 /// Python runs, and both give RNEA's forces at a state.
 #[test]
-fn generated_c_and_python_equal_rnea() {
+fn generated_c_python_and_matlab_equal_rnea() {
     let m = kinodyn::model::library::builtin("puma560").unwrap();
     let q = [0.3, -0.7, 1.1, 0.2, -0.4, 0.9];
     let qd = [0.5, -0.2, 0.1, 0.7, -1.1, 0.3];
@@ -209,6 +209,51 @@ fn generated_c_and_python_equal_rnea() {
         Ok(o) if o.status.success() => check(parse(&o.stdout), "Python"),
         Ok(o) => panic!("python failed: {}", String::from_utf8_lossy(&o.stderr)),
         Err(e) => eprintln!("no python3 ({e}): the Python check is skipped"),
+    }
+    // MATLAB: the file's first function is the entry, named as the file
+    let ml = generate(
+        &m,
+        Language::Matlab,
+        &[Quantities::Dynamics],
+        &mut Symbols::numeric(),
+    )
+    .unwrap();
+    let functions: Vec<&str> = ml.lines().filter(|l| l.starts_with("function ")).collect();
+    assert_eq!(
+        functions[0],
+        "function [mass_matrix, coriolis, gravity, inverse_dynamics] = puma560_dynamics(q, qd, qdd)"
+    );
+    assert_eq!(functions.len(), 5);
+    assert_eq!(ml.lines().filter(|l| *l == "end").count(), 5);
+    std::fs::write(dir.join("puma560_dynamics.m"), ml).unwrap();
+    let mm = kinodyn::dynamics::lagrange::mass_matrix(&m, &mut Data::new(&m), &q).clone();
+    let eval = format!(
+        "[M, C, g, tau] = puma560_dynamics([{}], [{}], [{}]); printf('%.17g\\n', tau, M(2, 3), M(3, 2), M(1, 6));",
+        list(&q),
+        list(&qd),
+        list(&qdd)
+    );
+    match std::process::Command::new("octave-cli")
+        .args(["--no-gui", "--quiet", "--no-init-file", "--eval", &eval])
+        .current_dir(&dir)
+        .output()
+    {
+        Ok(o) if o.status.success() => {
+            let got = parse(&o.stdout);
+            assert_eq!(got.len(), 9, "Octave printed {got:?}");
+            check(got[..6].to_vec(), "MATLAB (Octave)");
+            for (v, want) in got[6..].iter().zip([mm[(1, 2)], mm[(2, 1)], mm[(0, 5)]]) {
+                assert!(
+                    (v - want).abs() <= 1e-10 * want.abs().max(1.0),
+                    "M: {v} vs {want}"
+                );
+            }
+        }
+        Ok(o) => panic!("octave failed: {}", String::from_utf8_lossy(&o.stderr)),
+        Err(e) if std::env::var_os("KINODYN_REQUIRE_OCTAVE").is_some() => {
+            panic!("KINODYN_REQUIRE_OCTAVE is set but octave-cli does not run: {e}")
+        }
+        Err(e) => eprintln!("no octave-cli ({e}): the MATLAB check is skipped"),
     }
     std::fs::remove_dir_all(&dir).unwrap();
 }

@@ -24,9 +24,10 @@ struct Line {
 pub fn run(args: &SymbolicArgs) -> anyhow::Result<()> {
     let model = load_robot(&args.robot)?;
     if args.what == SymbolicWhat::Dynamics && model.dof() >= 7 {
-        // the expanded sums swell with the joints: the Panda's take 80 s
+        // the expanded sums swell with the joints: the Panda's C holds
+        // 364 k terms
         crate::output::warn(&format!(
-            "the closed-form dynamics of a {}-joint chain take a minute or more to derive (the Panda: about 80 s)",
+            "the closed-form dynamics of a {}-joint chain are large (the Panda's: 3 s and 40 MB of text, 26 MB of code)",
             model.dof()
         ));
     }
@@ -53,6 +54,14 @@ pub fn run(args: &SymbolicArgs) -> anyhow::Result<()> {
             SymbolicWhat::Jacobian => Quantities::Jacobian,
             SymbolicWhat::Dynamics => Quantities::Dynamics,
         };
+        if let (Language::Matlab, Some(out)) = (lang, &args.out) {
+            let entry = kinodyn::symbolic::code::entry_name(model.name(), &[quantities]);
+            if out.file_stem().and_then(|s| s.to_str()) != Some(entry.as_str()) {
+                crate::output::warn(&format!(
+                    "MATLAB calls a function file by its name: this one's function is `{entry}`, so save it as {entry}.m to call it"
+                ));
+            }
+        }
         generate(&model, lang, &[quantities], &mut symbols)?
     } else {
         let chain = sym_chain(&model, &mut symbols)?;

@@ -30,10 +30,16 @@ pub enum Language {
 pub struct Function {
     /// Function name (an identifier).
     pub name: String,
+    /// What it returns, as a variable name (`mass_matrix`): MATLAB's entry
+    /// function names its outputs so.
+    pub output: String,
     /// One line on what it computes and its output layout.
     pub doc: String,
     /// The output values, in the order of the output array.
     pub outputs: Vec<Expr>,
+    /// The outputs as a matrix of this many rows, row-major (1 column: a
+    /// vector); MATLAB's entry function reshapes them so.
+    pub rows: usize,
 }
 
 /// What the generated functions read.
@@ -65,6 +71,23 @@ fn uses(outputs: &[Expr]) -> (bool, bool, bool) {
     (qd, qdd, p)
 }
 
+/// The inputs a function with `outputs` reads, with their lengths: `q`,
+/// then `qd`, `qdd`, `p` where used.
+fn inputs(outputs: &[Expr], sig: &Signature) -> Vec<(&'static str, usize)> {
+    let (qd, qdd, p) = uses(outputs);
+    let mut args = vec![("q", sig.joints)];
+    if qd {
+        args.push(("qd", sig.joints));
+    }
+    if qdd {
+        args.push(("qdd", sig.joints));
+    }
+    if p {
+        args.push(("p", sig.params));
+    }
+    args
+}
+
 /// A float literal that reads back to `x` exactly.
 fn literal(x: f64) -> String {
     let s = format!("{x:?}");
@@ -91,8 +114,17 @@ impl Language {
     }
 }
 
-/// Emits `functions` in `lang`, with a header comment `title`.
-pub fn emit(lang: Language, title: &str, sig: &Signature, functions: &[Function]) -> String {
+/// Emits `functions` in `lang`, with a header comment `title`. MATLAB
+/// calls only a file's first function from outside, so there `entry` (the
+/// file's name) comes first: it returns every function's outputs, shaped,
+/// and the others follow as its local functions.
+pub fn emit(
+    lang: Language,
+    title: &str,
+    entry: &str,
+    sig: &Signature,
+    functions: &[Function],
+) -> String {
     let mut out = String::new();
     let c = lang.comment();
     let _ = writeln!(out, "{c} {title}");
@@ -110,7 +142,14 @@ pub fn emit(lang: Language, title: &str, sig: &Signature, functions: &[Function]
         Language::Python => {
             out += "\nimport math\n\n\ndef _sign0(x):\n    return (x > 0) - (x < 0)\n";
         }
-        Language::Matlab => {}
+        Language::Matlab => {
+            let _ = writeln!(
+                out,
+                "{c} Save as {entry}.m; the functions after the first are its local functions."
+            );
+            out += "\n";
+            out += &matlab_entry(entry, sig, functions);
+        }
     }
     for f in functions {
         out += "\n";
@@ -349,9 +388,35 @@ fn sum_code(terms: &[(f64, Vec<String>)]) -> String {
     if s.is_empty() { "0.0".into() } else { s }
 }
 
+/// MATLAB's entry function: `[a, b, ...] = entry(q, qd, qdd, p)`, one
+/// output per function, each reshaped to its rows.
+fn matlab_entry(entry: &str, sig: &Signature, functions: &[Function]) -> String {
+    let all: Vec<Expr> = functions
+        .iter()
+        .flat_map(|f| f.outputs.iter().cloned())
+        .collect();
+    let list: Vec<&str> = inputs(&all, sig).iter().map(|(a, _)| *a).collect();
+    let names: Vec<&str> = functions.iter().map(|f| f.output.as_str()).collect();
+    let mut s = format!(
+        "function [{}] = {entry}({})\n",
+        names.join(", "),
+        list.join(", ")
+    );
+    for (f, out) in functions.iter().zip(&names) {
+        let args: Vec<&str> = inputs(&f.outputs, sig).iter().map(|(a, _)| *a).collect();
+        let call = format!("{}({})", f.name, args.join(", "));
+        let cols = f.outputs.len() / f.rows.max(1);
+        let _ = if cols > 1 {
+            writeln!(s, "    {out} = reshape({call}, {cols}, {}).';", f.rows)
+        } else {
+            writeln!(s, "    {out} = {call};")
+        };
+    }
+    s += "end\n";
+    s
+}
+
 fn function(lang: Language, sig: &Signature, f: &Function) -> String {
-    let (qd, qdd, p) = uses(&f.outputs);
-    let n = sig.joints;
     let m = f.outputs.len();
     // the distinct angle combinations, numbered
     let mut freqs: BTreeMap<Freq, usize> = BTreeMap::new();
@@ -433,16 +498,7 @@ fn function(lang: Language, sig: &Signature, f: &Function) -> String {
         };
         let _ = writeln!(body, "{ind}{} = {value}{end}", lang.index("out", o));
     }
-    let mut args = vec![("q", n)];
-    if qd {
-        args.push(("qd", n));
-    }
-    if qdd {
-        args.push(("qdd", n));
-    }
-    if p {
-        args.push(("p", sig.params));
-    }
+    let args = inputs(&f.outputs, sig);
     let mut s = String::new();
     let name = &f.name;
     match lang {
@@ -514,6 +570,8 @@ pub fn functions(
         outputs.extend(t.r.iter().flatten().cloned());
         out.push(Function {
             name: format!("{prefix}fk"),
+            output: "fk".into(),
+            rows: 12,
             doc: "Tool pose: out = [x, y, z, R00, R01, R02, R10, ..., R22] (m).".into(),
             outputs,
         });
@@ -521,6 +579,8 @@ pub fn functions(
     if let Some((j, task)) = jacobian {
         out.push(Function {
             name: format!("{prefix}jacobian"),
+            output: "jacobian".into(),
+            rows: 6,
             doc: "Geometric Jacobian of the tool, base axes, rows vx vy vz wx wy wz, row-major."
                 .into(),
             outputs: j.iter().flatten().cloned().collect(),
@@ -528,6 +588,8 @@ pub fn functions(
         if let Some(task) = task {
             out.push(Function {
                 name: format!("{prefix}task_jacobian"),
+                output: "task_jacobian".into(),
+                rows: task.len(),
                 doc: "Task Jacobian, one row per task coordinate, row-major.".into(),
                 outputs: task.iter().flatten().cloned().collect(),
             });
@@ -536,21 +598,29 @@ pub fn functions(
     if let Some(d) = dynamics {
         out.push(Function {
             name: format!("{prefix}mass_matrix"),
+            output: "mass_matrix".into(),
+            rows: d.mass_matrix.len(),
             doc: "M(q), row-major.".into(),
             outputs: d.mass_matrix.iter().flatten().cloned().collect(),
         });
         out.push(Function {
             name: format!("{prefix}coriolis"),
+            output: "coriolis".into(),
+            rows: d.coriolis.len(),
             doc: "C(q, qd) by Christoffel symbols, row-major.".into(),
             outputs: d.coriolis.iter().flatten().cloned().collect(),
         });
         out.push(Function {
             name: format!("{prefix}gravity"),
+            output: "gravity".into(),
+            rows: d.gravity.len(),
             doc: "g(q), N or N m per joint.".into(),
             outputs: d.gravity.clone(),
         });
         out.push(Function {
             name: format!("{prefix}inverse_dynamics"),
+            output: "inverse_dynamics".into(),
+            rows: d.tau.len(),
             doc: "tau = M qdd + C qd + g + friction, N or N m per joint.".into(),
             outputs: d.tau.clone(),
         });
@@ -585,6 +655,20 @@ pub fn identifier(name: &str) -> String {
         s = format!("robot_{s}");
     }
     s
+}
+
+/// The name of the entry function (and file) MATLAB code of `what` for
+/// the robot `name` gets: `scara_dynamics`, `ur5_fk_jacobians`.
+pub fn entry_name(name: &str, what: &[Quantities]) -> String {
+    let what: Vec<&str> = what
+        .iter()
+        .map(|w| match w {
+            Quantities::Fk => "fk",
+            Quantities::Jacobian => "jacobians",
+            Quantities::Dynamics => "dynamics",
+        })
+        .collect();
+    format!("{}_{}", identifier(name), what.join("_"))
 }
 
 /// The source file of `what` for `model` in `lang`: its functions named
@@ -625,6 +709,7 @@ pub fn generate(
         params: symbols.names.len(),
         angles: chain.angles.values.clone(),
     };
+    let what_given = what;
     let what: Vec<&str> = what
         .iter()
         .map(|w| match w {
@@ -643,5 +728,11 @@ pub fn generate(
     for (i, (name, value)) in symbols.names.iter().zip(&symbols.values).enumerate() {
         title += &format!("\n{c} p[{i}] = {name} = {value:?}");
     }
-    Ok(emit(lang, &title, &sig, &fs))
+    Ok(emit(
+        lang,
+        &title,
+        &entry_name(model.name(), what_given),
+        &sig,
+        &fs,
+    ))
 }

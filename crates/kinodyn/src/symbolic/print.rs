@@ -166,6 +166,7 @@ fn print_key(t: &Term) -> (u8, Vec<(usize, i8)>, u8, bool, Monomial) {
 pub fn text_scaled(e: &Expr, names: &Names, scale: &dyn Fn(&Term) -> Q) -> String {
     // group by the trig factor and the joint variables; parameters inside
     let mut groups: Vec<(Term, Vec<(Q, Monomial)>)> = Vec::new();
+    let mut index: std::collections::HashMap<Term, usize> = std::collections::HashMap::new();
     for (t, c) in e.terms() {
         let c = *c * scale(t);
         let (params, rest) = t
@@ -175,12 +176,15 @@ pub fn text_scaled(e: &Expr, names: &Names, scale: &dyn Fn(&Term) -> Q) -> Strin
             trig: t.trig,
             mono: rest,
         };
-        match groups.iter_mut().find(|(k, _)| *k == key) {
-            Some((_, members)) => members.push((c, params)),
-            None => groups.push((key, vec![(c, params)])),
+        match index.entry(key) {
+            std::collections::hash_map::Entry::Occupied(i) => groups[*i.get()].1.push((c, params)),
+            std::collections::hash_map::Entry::Vacant(v) => {
+                v.insert(groups.len());
+                groups.push((key, vec![(c, params)]));
+            }
         }
     }
-    groups.sort_by_key(|(k, _)| print_key(k));
+    groups.sort_by_cached_key(|(k, _)| print_key(k));
     let mut out = String::new();
     let sep = if names.latex { " \\, " } else { " " };
     for (key, members) in groups {
@@ -233,12 +237,16 @@ pub fn text_scaled(e: &Expr, names: &Names, scale: &dyn Fn(&Term) -> Q) -> Strin
 
 /// `acc + t` or `acc - t` (`-t` when `acc` is empty).
 fn signed(acc: String, negative: bool, t: &str) -> String {
-    match (acc.is_empty(), negative) {
-        (true, false) => t.to_string(),
-        (true, true) => format!("-{t}"),
-        (false, false) => format!("{acc} + {t}"),
-        (false, true) => format!("{acc} - {t}"),
-    }
+    // appended in place: a sum of 10^5 terms must not be copied per term
+    let mut acc = acc;
+    acc += match (acc.is_empty(), negative) {
+        (true, false) => "",
+        (true, true) => "-",
+        (false, false) => " + ",
+        (false, true) => " - ",
+    };
+    acc += t;
+    acc
 }
 
 /// `mag factors...`, the magnitude omitted when 1 and factors follow.
