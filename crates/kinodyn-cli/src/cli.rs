@@ -558,7 +558,8 @@ pub enum SymbolicFormat {
     C,
     /// Python functions.
     Python,
-    /// MATLAB/Octave functions.
+    /// A MATLAB/Octave function file: its entry function (`scara_dynamics`,
+    /// save as `scara_dynamics.m`) returns every quantity, shaped.
     Matlab,
 }
 
