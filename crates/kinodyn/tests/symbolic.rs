@@ -80,6 +80,14 @@ fn random_exact_robot(
         if revolute {
             row.kind = kinodyn::JointKind::Revolute;
         }
+        if rng.random_bool(0.5) {
+            row.drive = kinodyn::Drive {
+                rotor_inertia: round(rng.random_range(0.0..0.01)),
+                gear_ratio: 1.0,
+                viscous: round(rng.random_range(0.0..2.0)),
+                coulomb: round(rng.random_range(0.0..1.0)),
+            };
+        }
         row.a = round(row.a);
         row.d = round(row.d);
         if let Some(deg) = step {
@@ -382,5 +390,58 @@ fn scara_task_space_and_dynamics_in_closed_form() {
     assert_eq!(g, ["0", "0", "0", "-1.4715"]); // m4 g = 0.15 kg * 9.81 m/s^2, exactly
     for e in d.mass_matrix.iter().flatten().chain(&d.tau) {
         assert!(!e.overflowed());
+    }
+}
+
+/// The Newton–Euler recursion traced into a graph (the body of the
+/// generated inverse dynamics) equals RNEA on random D-H robots of 1 to 7
+/// joints, both conventions, any twist, prismatic and flipped joints,
+/// drives with armature and friction, constants numeric and symbolic.
+#[test]
+fn traced_newton_euler_equals_rnea_on_random_robots() {
+    use kinodyn::dynamics::rnea;
+    use kinodyn::symbolic::graph::{Graph, Input};
+    use kinodyn::symbolic::nea::newton_euler;
+    let mut rng = rng(813);
+    for n in 1..=7 {
+        for convention in [DhConvention::Standard, DhConvention::Modified] {
+            for symbolic in [false, true] {
+                let m = random_exact_robot(&mut rng, n, convention, None, false);
+                let mut symbols = if symbolic {
+                    Symbols::symbolic()
+                } else {
+                    Symbols::numeric()
+                };
+                let chain = kinodyn::symbolic::sym_steps(&m, &mut symbols).unwrap();
+                let mut g = Graph::new();
+                let tau = newton_euler(&m, &chain, &mut symbols, &mut g).unwrap();
+                let mut data = Data::new(&m);
+                for _ in 0..50 {
+                    let q = random_q(&mut rng, &m);
+                    let qd: Vec<f64> = (0..n).map(|_| rng.random_range(-2.0..2.0)).collect();
+                    let qdd: Vec<f64> = (0..n).map(|_| rng.random_range(-2.0..2.0)).collect();
+                    let got = g.eval(&tau, |i| match i {
+                        Input::Q(j) => q[j as usize],
+                        Input::Qd(j) => qd[j as usize],
+                        Input::Qdd(j) => qdd[j as usize],
+                        Input::Param(k) => symbols.values[k as usize],
+                        Input::SinQ(j) => q[j as usize].sin(),
+                        Input::CosQ(j) => q[j as usize].cos(),
+                        Input::SignQd(j) => {
+                            qd[j as usize].signum() * (qd[j as usize] != 0.0) as u8 as f64
+                        }
+                    });
+                    let want = rnea(&m, &mut data, &q, &qd, &qdd).clone();
+                    for j in 0..n {
+                        assert!(
+                            (got[j] - want[j]).abs() <= 1e-10 * want[j].abs().max(1.0),
+                            "n {n} {convention:?} symbolic {symbolic}: tau{j} {} vs {}",
+                            got[j],
+                            want[j]
+                        );
+                    }
+                }
+            }
+        }
     }
 }

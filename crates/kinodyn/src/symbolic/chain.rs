@@ -151,6 +151,12 @@ impl Symbols {
                 return Ok(Expr::constant(q));
             }
         }
+        // the same constant named again (a second derivation): one parameter
+        if let Some(i) = self.names.iter().position(|n| n == name) {
+            if self.values[i] == value {
+                return Ok(Expr::var(Var::Param(i as u16)));
+            }
+        }
         if self.names.len() >= u16::MAX as usize {
             return Err(Error::Unsupported("too many parameters".into()));
         }
@@ -294,6 +300,8 @@ pub struct DhStep {
 /// The chain's transforms in closed form.
 #[derive(Clone, Debug)]
 pub struct SymChain {
+    /// `T_world_base`, exact.
+    pub t_world_base: SymTransform,
     /// Each D-H row's transform split around its joint, base to tip.
     pub steps: Vec<DhStep>,
     /// `T_world_i` for every joint's link frame {i} (the D-H frame at the
@@ -305,11 +313,22 @@ pub struct SymChain {
     pub angles: ConstAngles,
 }
 
-/// The D-H model's forward kinematics in closed form, its lengths `a_i`,
-/// `d_i` from `symbols` (numbers, or parameters `a2`, `d1`, ...). Errors for
-/// a model without a D-H table, with more than half of [`MAX_ANGLES`]
-/// joints, or with a constant that has no exact form.
-pub fn sym_chain(model: &Model, symbols: &mut Symbols) -> Result<SymChain> {
+/// A D-H chain's rows in closed form, split around their joints, without
+/// the products [`sym_chain`] forms (what a recursion such as
+/// [`newton_euler`](super::nea::newton_euler) needs).
+#[derive(Clone, Debug)]
+pub struct SymSteps {
+    /// `T_world_base`, exact.
+    pub t_world_base: SymTransform,
+    /// Each row split around its joint, base to tip.
+    pub steps: Vec<DhStep>,
+    /// The constant angles the steps hold.
+    pub angles: ConstAngles,
+}
+
+/// The rows of `model`'s D-H table in closed form, lengths from `symbols`;
+/// errors as [`sym_chain`].
+pub fn sym_steps(model: &Model, symbols: &mut Symbols) -> Result<SymSteps> {
     let table = model.dh_table().ok_or_else(|| {
         Error::Unsupported(format!(
             "model `{}` is not a D-H chain: closed forms need a D-H table",
@@ -328,8 +347,7 @@ pub fn sym_chain(model: &Model, symbols: &mut Symbols) -> Result<SymChain> {
         joints: table.rows.len(),
         values: Vec::new(),
     };
-    let mut t = exact_transform(model.t_world_base(), "the base transform")?;
-    let mut t_world_link = Vec::with_capacity(table.rows.len());
+    let t_world_base = exact_transform(model.t_world_base(), "the base transform")?;
     let mut steps = Vec::with_capacity(table.rows.len());
     for (j, row) in table.rows.iter().enumerate() {
         let sign: i8 = if row.flip { -1 } else { 1 };
@@ -359,8 +377,6 @@ pub fn sym_chain(model: &Model, symbols: &mut Symbols) -> Result<SymChain> {
             DhConvention::Standard => (SymTransform::identity(), tx.mul(&rx)),
             DhConvention::Modified => (rx.mul(&tx), SymTransform::identity()),
         };
-        t = t.mul(&pre.mul(&joint).mul(&post));
-        t_world_link.push(t.clone());
         steps.push(DhStep {
             pre,
             joint,
@@ -368,6 +384,29 @@ pub fn sym_chain(model: &Model, symbols: &mut Symbols) -> Result<SymChain> {
             revolute: row.kind == JointKind::Revolute,
             sign,
         });
+    }
+    Ok(SymSteps {
+        t_world_base,
+        steps,
+        angles,
+    })
+}
+
+/// The D-H model's forward kinematics in closed form, its lengths `a_i`,
+/// `d_i` from `symbols` (numbers, or parameters `a2`, `d1`, ...). Errors for
+/// a model without a D-H table, with more than half of [`MAX_ANGLES`]
+/// joints, or with a constant that has no exact form.
+pub fn sym_chain(model: &Model, symbols: &mut Symbols) -> Result<SymChain> {
+    let SymSteps {
+        t_world_base,
+        steps,
+        angles,
+    } = sym_steps(model, symbols)?;
+    let mut t = t_world_base.clone();
+    let mut t_world_link = Vec::with_capacity(steps.len());
+    for step in &steps {
+        t = t.mul(&step.pre.mul(&step.joint).mul(&step.post));
+        t_world_link.push(t.clone());
     }
     let t_world_tool = t.mul(&exact_transform(
         model.t_flange_tool(),
@@ -379,6 +418,7 @@ pub fn sym_chain(model: &Model, symbols: &mut Symbols) -> Result<SymChain> {
         ));
     }
     Ok(SymChain {
+        t_world_base,
         steps,
         t_world_link,
         t_world_tool,

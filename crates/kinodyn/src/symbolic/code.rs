@@ -9,6 +9,7 @@
 //! (the symmetric half of M) is copied, not computed again.
 
 use super::expr::{Expr, Freq, Monomial, Trig, Var};
+use super::graph::{Graph, Id, Input, Node};
 use std::collections::BTreeMap;
 use std::fmt::Write as _;
 
@@ -37,6 +38,9 @@ pub struct Function {
     pub doc: String,
     /// The output values, in the order of the output array.
     pub outputs: Vec<Expr>,
+    /// Straight-line code for the outputs (a traced recursion), used as the
+    /// body instead of the expanded sums when given.
+    pub graph: Option<(Graph, Vec<Id>)>,
     /// The outputs as a matrix of this many rows, row-major (1 column: a
     /// vector); MATLAB's entry function reshapes them so.
     pub rows: usize,
@@ -84,6 +88,42 @@ fn inputs(outputs: &[Expr], sig: &Signature) -> Vec<(&'static str, usize)> {
     }
     if p {
         args.push(("p", sig.params));
+    }
+    args
+}
+
+/// About how many multiplications and additions the expanded sums of
+/// `outputs` take: per term its coefficient, each variable factor, its
+/// sine or cosine and the addition.
+fn expanded_operations(outputs: &[Expr]) -> usize {
+    outputs
+        .iter()
+        .flat_map(|e| e.terms())
+        .map(|(t, _)| {
+            let degree: usize = t.mono.vars().iter().map(|(_, e)| *e as usize).sum();
+            2 + degree + (t.trig != Trig::One) as usize
+        })
+        .sum()
+}
+
+/// The inputs `f` reads: its outputs' variables, and its graph's inputs
+/// when it has one.
+fn function_inputs(f: &Function, sig: &Signature) -> Vec<(&'static str, usize)> {
+    let mut args = inputs(&f.outputs, sig);
+    if let Some((g, ids)) = &f.graph {
+        for i in g.inputs(ids) {
+            let a = match i {
+                Input::Qd(_) | Input::SignQd(_) => ("qd", sig.joints),
+                Input::Qdd(_) => ("qdd", sig.joints),
+                Input::Param(_) => ("p", sig.params),
+                _ => continue,
+            };
+            if !args.contains(&a) {
+                args.push(a);
+            }
+        }
+        let order = |a: &str| ["q", "qd", "qdd", "p"].iter().position(|x| *x == a);
+        args.sort_by_key(|(a, _)| order(a));
     }
     args
 }
@@ -391,11 +431,15 @@ fn sum_code(terms: &[(f64, Vec<String>)]) -> String {
 /// MATLAB's entry function: `[a, b, ...] = entry(q, qd, qdd, p)`, one
 /// output per function, each reshaped to its rows.
 fn matlab_entry(entry: &str, sig: &Signature, functions: &[Function]) -> String {
-    let all: Vec<Expr> = functions
-        .iter()
-        .flat_map(|f| f.outputs.iter().cloned())
-        .collect();
-    let list: Vec<&str> = inputs(&all, sig).iter().map(|(a, _)| *a).collect();
+    let mut list: Vec<&str> = Vec::new();
+    for a in ["q", "qd", "qdd", "p"] {
+        if functions
+            .iter()
+            .any(|f| function_inputs(f, sig).iter().any(|(x, _)| *x == a))
+        {
+            list.push(a);
+        }
+    }
     let names: Vec<&str> = functions.iter().map(|f| f.output.as_str()).collect();
     let mut s = format!(
         "function [{}] = {entry}({})\n",
@@ -403,7 +447,7 @@ fn matlab_entry(entry: &str, sig: &Signature, functions: &[Function]) -> String 
         list.join(", ")
     );
     for (f, out) in functions.iter().zip(&names) {
-        let args: Vec<&str> = inputs(&f.outputs, sig).iter().map(|(a, _)| *a).collect();
+        let args: Vec<&str> = function_inputs(f, sig).iter().map(|(a, _)| *a).collect();
         let call = format!("{}({})", f.name, args.join(", "));
         let cols = f.outputs.len() / f.rows.max(1);
         let _ = if cols > 1 {
@@ -417,7 +461,101 @@ fn matlab_entry(entry: &str, sig: &Signature, functions: &[Function]) -> String 
 }
 
 fn function(lang: Language, sig: &Signature, f: &Function) -> String {
-    let m = f.outputs.len();
+    let body = match &f.graph {
+        Some((g, ids)) => graph_body(lang, g, ids),
+        None => sums_body(lang, sig, f),
+    };
+    wrap(lang, sig, f, &body)
+}
+
+/// The statements of a graph-bodied function: the joints' sines and
+/// cosines, one temporary per operation node, the outputs.
+fn graph_body(lang: Language, g: &Graph, outs: &[Id]) -> String {
+    let ind = "    ";
+    let end = match lang {
+        Language::Python => "",
+        _ => ";",
+    };
+    let decl = |name: &str, value: &str| -> String {
+        match lang {
+            Language::Rust => format!("{ind}let {name} = {value};\n"),
+            Language::C => format!("{ind}const double {name} = {value};\n"),
+            Language::Python => format!("{ind}{name} = {value}\n"),
+            Language::Matlab => format!("{ind}{name} = {value};\n"),
+        }
+    };
+    let mut body = String::new();
+    let inputs = g.inputs(outs);
+    for i in &inputs {
+        let (j, sin) = match *i {
+            Input::SinQ(j) => (j, true),
+            Input::CosQ(j) => (j, false),
+            _ => continue,
+        };
+        let q = lang.index("q", j as usize);
+        let (name, call) = match (lang, sin) {
+            (Language::Rust, true) => (format!("s{j}"), format!("{q}.sin()")),
+            (Language::Rust, false) => (format!("c{j}"), format!("{q}.cos()")),
+            (Language::Python, true) => (format!("s{j}"), format!("math.sin({q})")),
+            (Language::Python, false) => (format!("c{j}"), format!("math.cos({q})")),
+            (_, true) => (format!("s{j}"), format!("sin({q})")),
+            (_, false) => (format!("c{j}"), format!("cos({q})")),
+        };
+        body += &decl(&name, &call);
+    }
+    let operand = |id: Id| -> String {
+        match g.node(id) {
+            Node::Const(b) => {
+                let x = f64::from_bits(b);
+                if x < 0.0 {
+                    format!("({})", literal(x))
+                } else {
+                    literal(x)
+                }
+            }
+            Node::Input(i) => match i {
+                Input::Q(j) => lang.index("q", j as usize),
+                Input::Qd(j) => lang.index("qd", j as usize),
+                Input::Qdd(j) => lang.index("qdd", j as usize),
+                Input::Param(k) => lang.index("p", k as usize),
+                Input::SinQ(j) => format!("s{j}"),
+                Input::CosQ(j) => format!("c{j}"),
+                Input::SignQd(j) => {
+                    let qd = lang.index("qd", j as usize);
+                    match lang {
+                        Language::Python => format!("_sign0({qd})"),
+                        Language::Matlab => format!("sign({qd})"),
+                        _ => format!("sign0({qd})"),
+                    }
+                }
+            },
+            _ => format!("t{}", id.index()),
+        }
+    };
+    let (order, _) = g.live(outs);
+    for id in order {
+        let value = match g.node(id) {
+            Node::Add(a, b) => format!("{} + {}", operand(a), operand(b)),
+            Node::Sub(a, b) => format!("{} - {}", operand(a), operand(b)),
+            Node::Mul(a, b) => format!("{} * {}", operand(a), operand(b)),
+            Node::Neg(a) => format!("-{}", operand(a)),
+            Node::Const(_) | Node::Input(_) => continue,
+        };
+        body += &decl(&format!("t{}", id.index()), &value);
+    }
+    for (o, id) in outs.iter().enumerate() {
+        let _ = writeln!(
+            body,
+            "{ind}{} = {}{end}",
+            lang.index("out", o),
+            operand(*id)
+        );
+    }
+    body
+}
+
+/// The statements of a function of expanded sums.
+fn sums_body(lang: Language, sig: &Signature, f: &Function) -> String {
     // the distinct angle combinations, numbered
     let mut freqs: BTreeMap<Freq, usize> = BTreeMap::new();
     // whether each one's sine and cosine are used
@@ -498,7 +636,13 @@ fn function(lang: Language, sig: &Signature, f: &Function) -> String {
         };
         let _ = writeln!(body, "{ind}{} = {value}{end}", lang.index("out", o));
     }
-    let args = inputs(&f.outputs, sig);
+    body
+}
+
+/// `f` with `body` as a function of `lang`.
+fn wrap(lang: Language, sig: &Signature, f: &Function, body: &str) -> String {
+    let m = f.outputs.len();
+    let args = function_inputs(f, sig);
     let mut s = String::new();
     let name = &f.name;
     match lang {
@@ -513,7 +657,7 @@ fn function(lang: Language, sig: &Signature, f: &Function) -> String {
                 "#[allow(clippy::all, unused_variables, non_snake_case)]\n#[inline]\npub fn {name}({}, out: &mut [f64; {m}]) {{",
                 list.join(", ")
             );
-            s += &body;
+            s += body;
             s += "}\n";
         }
         Language::C => {
@@ -523,7 +667,7 @@ fn function(lang: Language, sig: &Signature, f: &Function) -> String {
                 .map(|(a, k)| format!("const double {a}[{k}]"))
                 .collect();
             let _ = writeln!(s, "void {name}({}, double out[{m}]) {{", list.join(", "));
-            s += &body;
+            s += body;
             s += "}\n";
         }
         Language::Python => {
@@ -535,7 +679,7 @@ fn function(lang: Language, sig: &Signature, f: &Function) -> String {
                 f.doc
             );
             let _ = writeln!(s, "    out = [0.0] * {m}");
-            s += &body;
+            s += body;
             s += "    return out\n";
         }
         Language::Matlab => {
@@ -547,7 +691,7 @@ fn function(lang: Language, sig: &Signature, f: &Function) -> String {
                 f.doc
             );
             let _ = writeln!(s, "    out = zeros({m}, 1);");
-            s += &body;
+            s += body;
             s += "end\n";
         }
     }
@@ -571,6 +715,7 @@ pub fn functions(
         out.push(Function {
             name: format!("{prefix}fk"),
             output: "fk".into(),
+            graph: None,
             rows: 12,
             doc: "Tool pose: out = [x, y, z, R00, R01, R02, R10, ..., R22] (m).".into(),
             outputs,
@@ -580,6 +725,7 @@ pub fn functions(
         out.push(Function {
             name: format!("{prefix}jacobian"),
             output: "jacobian".into(),
+            graph: None,
             rows: 6,
             doc: "Geometric Jacobian of the tool, base axes, rows vx vy vz wx wy wz, row-major."
                 .into(),
@@ -589,6 +735,7 @@ pub fn functions(
             out.push(Function {
                 name: format!("{prefix}task_jacobian"),
                 output: "task_jacobian".into(),
+                graph: None,
                 rows: task.len(),
                 doc: "Task Jacobian, one row per task coordinate, row-major.".into(),
                 outputs: task.iter().flatten().cloned().collect(),
@@ -599,6 +746,7 @@ pub fn functions(
         out.push(Function {
             name: format!("{prefix}mass_matrix"),
             output: "mass_matrix".into(),
+            graph: None,
             rows: d.mass_matrix.len(),
             doc: "M(q), row-major.".into(),
             outputs: d.mass_matrix.iter().flatten().cloned().collect(),
@@ -606,6 +754,7 @@ pub fn functions(
         out.push(Function {
             name: format!("{prefix}coriolis"),
             output: "coriolis".into(),
+            graph: None,
             rows: d.coriolis.len(),
             doc: "C(q, qd) by Christoffel symbols, row-major.".into(),
             outputs: d.coriolis.iter().flatten().cloned().collect(),
@@ -613,6 +762,7 @@ pub fn functions(
         out.push(Function {
             name: format!("{prefix}gravity"),
             output: "gravity".into(),
+            graph: None,
             rows: d.gravity.len(),
             doc: "g(q), N or N m per joint.".into(),
             outputs: d.gravity.clone(),
@@ -620,6 +770,7 @@ pub fn functions(
         out.push(Function {
             name: format!("{prefix}inverse_dynamics"),
             output: "inverse_dynamics".into(),
+            graph: None,
             rows: d.tau.len(),
             doc: "tau = M qdd + C qd + g + friction, N or N m per joint.".into(),
             outputs: d.tau.clone(),
@@ -698,12 +849,35 @@ pub fn generate(
         true => Some(super::dynamics(model, &chain, symbols)?),
         false => None,
     };
-    let fs = functions(
+    let mut fs = functions(
         &format!("{}_", identifier(model.name())),
         has(Quantities::Fk).then_some(&chain.t_world_tool),
         jac.as_deref().map(|j| (j, task_rows.as_deref())),
         dy.as_ref(),
     );
+    // the inverse dynamics as the traced Newton–Euler recursion where that
+    // takes fewer operations than the expanded sums
+    if let Some(f) = fs.iter_mut().find(|f| f.output == "inverse_dynamics") {
+        let steps = super::SymSteps {
+            t_world_base: chain.t_world_base.clone(),
+            steps: chain.steps.clone(),
+            angles: chain.angles.clone(),
+        };
+        let mut g = Graph::new();
+        let tau = super::nea::newton_euler(model, &steps, symbols, &mut g)?;
+        let recursion = g.live(&tau).0.len();
+        let expanded = expanded_operations(&f.outputs);
+        if recursion < expanded {
+            f.doc += &format!(
+                " Newton–Euler traced for this robot: {recursion} operations (the expanded closed form: about {expanded})."
+            );
+            f.graph = Some((g, tau));
+        } else {
+            f.doc += &format!(
+                " The expanded closed form: about {expanded} operations (Newton–Euler traced: {recursion})."
+            );
+        }
+    }
     let sig = Signature {
         joints: n,
         params: symbols.names.len(),

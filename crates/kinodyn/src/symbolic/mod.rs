@@ -11,10 +11,14 @@ pub mod chain;
 pub mod code;
 pub mod derive;
 pub mod expr;
+pub mod graph;
+pub mod nea;
 pub mod print;
 pub mod rational;
 
-pub use chain::{ConstAngles, SymChain, SymTransform, Symbols, sym_chain};
+pub use chain::{
+    ConstAngles, DhStep, SymChain, SymSteps, SymTransform, Symbols, sym_chain, sym_steps,
+};
 pub use derive::{SymDynamics, TaskValue, dynamics, geometric_jacobian, task_space};
 pub use expr::{Expr, Freq, MAX_ANGLES, MAX_MONOMIAL_VARS, Monomial, Sum, Term, Trig, Values, Var};
 pub use print::{Names, length_unit_scale, text, text_scaled};
