@@ -393,15 +393,16 @@ fn scara_task_space_and_dynamics_in_closed_form() {
     }
 }
 
-/// The Newton–Euler recursion traced into a graph (the body of the
-/// generated inverse dynamics) equals RNEA on random D-H robots of 1 to 7
+/// The Newton–Euler recursion and the transform products traced into a
+/// graph (the bodies of the generated inverse dynamics and FK) equal RNEA
+/// and `fk` on random D-H robots of 1 to 7
 /// joints, both conventions, any twist, prismatic and flipped joints,
 /// drives with armature and friction, constants numeric and symbolic.
 #[test]
-fn traced_newton_euler_equals_rnea_on_random_robots() {
+fn traced_code_equals_rnea_and_fk_on_random_robots() {
     use kinodyn::dynamics::rnea;
     use kinodyn::symbolic::graph::{Graph, Input};
-    use kinodyn::symbolic::nea::newton_euler;
+    use kinodyn::symbolic::nea::{forward_kinematics, newton_euler};
     let mut rng = rng(813);
     for n in 1..=7 {
         for convention in [DhConvention::Standard, DhConvention::Modified] {
@@ -415,12 +416,13 @@ fn traced_newton_euler_equals_rnea_on_random_robots() {
                 let chain = kinodyn::symbolic::sym_steps(&m, &mut symbols).unwrap();
                 let mut g = Graph::new();
                 let tau = newton_euler(&m, &chain, &mut symbols, &mut g).unwrap();
+                let pose = forward_kinematics(&chain, &mut g);
                 let mut data = Data::new(&m);
-                for _ in 0..50 {
+                for _ in 0..100 {
                     let q = random_q(&mut rng, &m);
                     let qd: Vec<f64> = (0..n).map(|_| rng.random_range(-2.0..2.0)).collect();
                     let qdd: Vec<f64> = (0..n).map(|_| rng.random_range(-2.0..2.0)).collect();
-                    let got = g.eval(&tau, |i| match i {
+                    let input = |i| match i {
                         Input::Q(j) => q[j as usize],
                         Input::Qd(j) => qd[j as usize],
                         Input::Qdd(j) => qdd[j as usize],
@@ -430,7 +432,21 @@ fn traced_newton_euler_equals_rnea_on_random_robots() {
                         Input::SignQd(j) => {
                             qd[j as usize].signum() * (qd[j as usize] != 0.0) as u8 as f64
                         }
-                    });
+                    };
+                    let got = g.eval(&tau, input);
+                    let t = *fk(&m, &mut data, &q);
+                    let want_pose: Vec<f64> = t
+                        .translation
+                        .iter()
+                        .copied()
+                        .chain((0..3).flat_map(|i| (0..3).map(move |j| t.rotation[(i, j)])))
+                        .collect();
+                    for (k, (a, b)) in g.eval(&pose, input).iter().zip(&want_pose).enumerate() {
+                        assert!(
+                            (a - b).abs() <= 1e-10,
+                            "n {n} {convention:?}: pose[{k}] {a} vs {b}"
+                        );
+                    }
                     let want = rnea(&m, &mut data, &q, &qd, &qdd).clone();
                     for j in 0..n {
                         assert!(

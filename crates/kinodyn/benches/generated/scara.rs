@@ -13,25 +13,42 @@ fn sign0(x: f64) -> f64 {
     if x > 0.0 { 1.0 } else if x < 0.0 { -1.0 } else { 0.0 }
 }
 
-/// Tool pose: out = [x, y, z, R00, R01, R02, R10, ..., R22] (m).
+/// Tool pose: out = [x, y, z, R00, R01, R02, R10, ..., R22] (m). Code: the transforms multiplied out for this robot, 17 operations (the expanded closed form: about 34).
 #[allow(clippy::all, unused_variables, non_snake_case)]
 #[inline]
 pub fn scara_fk(q: &[f64; 4], out: &mut [f64; 12]) {
-    let (s0, c0) = q[1].sin_cos();
-    let (s1, c1) = q[2].sin_cos();
-    let c2 = c1 * c0 - s1 * s0;
-    let s2 = s1 * c0 + c1 * s0;
-    out[0] = 0.4 * c0 + 0.25 * c2;
-    out[1] = -0.2577 + q[3];
-    out[2] = q[0] + 0.4 * s0 + 0.25 * s2;
-    out[3] = c2;
-    out[4] = s2;
+    let s1 = q[1].sin();
+    let s2 = q[2].sin();
+    let c1 = q[1].cos();
+    let c2 = q[2].cos();
+    let t10 = c1 * 0.4;
+    let t11 = s1 * 0.4;
+    let t12 = q[0] + t11;
+    let t16 = c1 * c2;
+    let t17 = s1 * s2;
+    let t19 = t16 - t17;
+    let t20 = c1 * s2;
+    let t21 = -t20;
+    let t22 = s1 * c2;
+    let t25 = t20 + t22;
+    let t27 = t19 * 0.25;
+    let t28 = t25 * 0.25;
+    let t29 = t10 + t27;
+    let t30 = t12 + t28;
+    let t33 = (-0.2577) + q[3];
+    let t34 = t22 - t21;
+    let t35 = t17 - t16;
+    out[0] = t29;
+    out[1] = t33;
+    out[2] = t30;
+    out[3] = t19;
+    out[4] = t34;
     out[5] = 0.0;
     out[6] = 0.0;
     out[7] = 0.0;
     out[8] = 1.0;
-    out[9] = out[4];
-    out[10] = -c2;
+    out[9] = t25;
+    out[10] = t35;
     out[11] = 0.0;
 }
 
@@ -95,7 +112,7 @@ pub fn scara_gravity(q: &[f64; 4], out: &mut [f64; 4]) {
     out[3] = -1.4715;
 }
 
-/// tau = M qdd + C qd + g + friction, N or N m per joint. Newton–Euler traced for this robot: 66 operations (the expanded closed form: about 91).
+/// tau = M qdd + C qd + g + friction, N or N m per joint. Code: Newton–Euler traced for this robot, 66 operations (the expanded closed form: about 91).
 #[allow(clippy::all, unused_variables, non_snake_case)]
 #[inline]
 pub fn scara_inverse_dynamics(q: &[f64; 4], qd: &[f64; 4], qdd: &[f64; 4], out: &mut [f64; 4]) {

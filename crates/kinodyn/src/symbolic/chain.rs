@@ -304,6 +304,8 @@ pub struct SymChain {
     pub t_world_base: SymTransform,
     /// Each D-H row's transform split around its joint, base to tip.
     pub steps: Vec<DhStep>,
+    /// `T_flange_tool`, exact.
+    pub t_flange_tool: SymTransform,
     /// `T_world_i` for every joint's link frame {i} (the D-H frame at the
     /// distal end of link i), base to tip.
     pub t_world_link: Vec<SymTransform>,
@@ -322,6 +324,8 @@ pub struct SymSteps {
     pub t_world_base: SymTransform,
     /// Each row split around its joint, base to tip.
     pub steps: Vec<DhStep>,
+    /// `T_flange_tool`, exact.
+    pub t_flange_tool: SymTransform,
     /// The constant angles the steps hold.
     pub angles: ConstAngles,
 }
@@ -385,11 +389,25 @@ pub fn sym_steps(model: &Model, symbols: &mut Symbols) -> Result<SymSteps> {
             sign,
         });
     }
+    let t_flange_tool = exact_transform(model.t_flange_tool(), "the tool transform")?;
     Ok(SymSteps {
         t_world_base,
         steps,
+        t_flange_tool,
         angles,
     })
+}
+
+impl SymChain {
+    /// The rows and constant transforms alone.
+    pub fn steps(&self) -> SymSteps {
+        SymSteps {
+            t_world_base: self.t_world_base.clone(),
+            steps: self.steps.clone(),
+            t_flange_tool: self.t_flange_tool.clone(),
+            angles: self.angles.clone(),
+        }
+    }
 }
 
 /// The D-H model's forward kinematics in closed form, its lengths `a_i`,
@@ -400,6 +418,7 @@ pub fn sym_chain(model: &Model, symbols: &mut Symbols) -> Result<SymChain> {
     let SymSteps {
         t_world_base,
         steps,
+        t_flange_tool,
         angles,
     } = sym_steps(model, symbols)?;
     let mut t = t_world_base.clone();
@@ -408,10 +427,7 @@ pub fn sym_chain(model: &Model, symbols: &mut Symbols) -> Result<SymChain> {
         t = t.mul(&step.pre.mul(&step.joint).mul(&step.post));
         t_world_link.push(t.clone());
     }
-    let t_world_tool = t.mul(&exact_transform(
-        model.t_flange_tool(),
-        "the tool transform",
-    )?);
+    let t_world_tool = t.mul(&t_flange_tool);
     if t_world_tool.overflowed() {
         return Err(Error::Unsupported(
             "a coefficient of the closed form passed 38 digits; give the model's lengths with fewer digits".into(),
@@ -420,6 +436,7 @@ pub fn sym_chain(model: &Model, symbols: &mut Symbols) -> Result<SymChain> {
     Ok(SymChain {
         t_world_base,
         steps,
+        t_flange_tool,
         t_world_link,
         t_world_tool,
         angles,

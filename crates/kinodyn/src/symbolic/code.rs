@@ -855,26 +855,33 @@ pub fn generate(
         jac.as_deref().map(|j| (j, task_rows.as_deref())),
         dy.as_ref(),
     );
-    // the inverse dynamics as the traced Newton–Euler recursion where that
-    // takes fewer operations than the expanded sums
-    if let Some(f) = fs.iter_mut().find(|f| f.output == "inverse_dynamics") {
-        let steps = super::SymSteps {
-            t_world_base: chain.t_world_base.clone(),
-            steps: chain.steps.clone(),
-            angles: chain.angles.clone(),
-        };
+    // the FK and the inverse dynamics as the traced transform products and
+    // Newton–Euler recursion where those take fewer operations than the
+    // expanded sums
+    let steps = chain.steps();
+    for f in fs.iter_mut() {
         let mut g = Graph::new();
-        let tau = super::nea::newton_euler(model, &steps, symbols, &mut g)?;
-        let recursion = g.live(&tau).0.len();
+        let (outs, how) = match f.output.as_str() {
+            "fk" => (
+                super::nea::forward_kinematics(&steps, &mut g),
+                "the transforms multiplied out",
+            ),
+            "inverse_dynamics" => (
+                super::nea::newton_euler(model, &steps, symbols, &mut g)?,
+                "Newton–Euler traced",
+            ),
+            _ => continue,
+        };
+        let traced = g.live(&outs).0.len();
         let expanded = expanded_operations(&f.outputs);
-        if recursion < expanded {
+        if traced < expanded {
             f.doc += &format!(
-                " Newton–Euler traced for this robot: {recursion} operations (the expanded closed form: about {expanded})."
+                " Code: {how} for this robot, {traced} operations (the expanded closed form: about {expanded})."
             );
-            f.graph = Some((g, tau));
+            f.graph = Some((g, outs));
         } else {
             f.doc += &format!(
-                " The expanded closed form: about {expanded} operations (Newton–Euler traced: {recursion})."
+                " Code: the expanded closed form, about {expanded} operations ({how}: {traced})."
             );
         }
     }

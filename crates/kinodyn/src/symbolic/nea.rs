@@ -33,6 +33,43 @@ struct Frame {
     p: V3,
 }
 
+impl Frame {
+    /// `self * o`.
+    fn mul(&self, g: &mut Graph, o: &Frame) -> Frame {
+        let mut r = self.r;
+        for (i, row) in r.iter_mut().enumerate() {
+            for (j, x) in row.iter_mut().enumerate() {
+                let col = [o.r[0][j], o.r[1][j], o.r[2][j]];
+                *x = g.dot(&self.r[i], &col);
+            }
+        }
+        let rp = g.rotate(&self.r, &o.p, false);
+        Frame {
+            r,
+            p: g.add3(&self.p, &rp),
+        }
+    }
+}
+
+/// The tool pose `[x, y, z, R00, R01, ..., R22]` as nodes of `g`: the
+/// chain's transforms multiplied out through the graph, so the constant
+/// parts fold and each product is formed once.
+pub fn forward_kinematics(chain: &SymSteps, g: &mut Graph) -> Vec<Id> {
+    let (joints, angles) = (chain.angles.joints, chain.angles.values.clone());
+    let mut t = frame(g, &chain.t_world_base, joints, &angles);
+    for step in &chain.steps {
+        for part in [&step.pre, &step.joint, &step.post] {
+            let f = frame(g, part, joints, &angles);
+            t = t.mul(g, &f);
+        }
+    }
+    let tool = frame(g, &chain.t_flange_tool, joints, &angles);
+    t = t.mul(g, &tool);
+    let mut out = t.p.to_vec();
+    out.extend(t.r.iter().flatten());
+    out
+}
+
 fn frame(g: &mut Graph, t: &SymTransform, joints: usize, angles: &[f64]) -> Frame {
     let mut r = [[g.constant(0.0); 3]; 3];
     for (i, row) in r.iter_mut().enumerate() {
