@@ -145,6 +145,24 @@ impl Language {
             _ => format!("{array}[{i}]"),
         }
     }
+    /// `sign(x)`, 0 at 0 (the helper each file defines, or MATLAB's own).
+    fn sign(self, x: &str) -> String {
+        match self {
+            Language::Python => format!("_sign0({x})"),
+            Language::Matlab => format!("sign({x})"),
+            _ => format!("sign0({x})"),
+        }
+    }
+    /// The statement declaring the local `name = value`.
+    fn decl(self, name: &str, value: &str) -> String {
+        let ind = "    ";
+        match self {
+            Language::Rust => format!("{ind}let {name} = {value};\n"),
+            Language::C => format!("{ind}const double {name} = {value};\n"),
+            Language::Python => format!("{ind}{name} = {value}\n"),
+            Language::Matlab => format!("{ind}{name} = {value};\n"),
+        }
+    }
     fn comment(self) -> &'static str {
         match self {
             Language::Rust | Language::C => "//",
@@ -233,12 +251,7 @@ fn monomial_code(lang: Language, m: &Monomial) -> (Vec<String>, f64) {
             Var::Qdd(j) => lang.index("qdd", j as usize),
             Var::Param(i) => lang.index("p", i as usize),
             Var::SignQd(j) => {
-                let qd = lang.index("qd", j as usize);
-                match lang {
-                    Language::Python => format!("_sign0({qd})"),
-                    Language::Matlab => format!("sign({qd})"),
-                    _ => format!("sign0({qd})"),
-                }
+                lang.sign(&lang.index("qd", j as usize))
             }
             Var::Sqrt2 => {
                 k *= std::f64::consts::SQRT_2.powi(e as i32);
@@ -333,14 +346,7 @@ fn trig_prelude(
         }
     }
     let ind = "    ";
-    let decl = |name: String, value: String| -> String {
-        match lang {
-            Language::Rust => format!("{ind}let {name} = {value};\n"),
-            Language::C => format!("{ind}const double {name} = {value};\n"),
-            Language::Python => format!("{ind}{name} = {value}\n"),
-            Language::Matlab => format!("{ind}{name} = {value};\n"),
-        }
-    };
+    let decl = |name: String, value: String| lang.decl(&name, &value);
     let (sin, cos) = match lang {
         Language::Rust => ("", ""),
         Language::C | Language::Matlab => ("sin", "cos"),
@@ -476,14 +482,7 @@ fn graph_body(lang: Language, g: &Graph, outs: &[Id]) -> String {
         Language::Python => "",
         _ => ";",
     };
-    let decl = |name: &str, value: &str| -> String {
-        match lang {
-            Language::Rust => format!("{ind}let {name} = {value};\n"),
-            Language::C => format!("{ind}const double {name} = {value};\n"),
-            Language::Python => format!("{ind}{name} = {value}\n"),
-            Language::Matlab => format!("{ind}{name} = {value};\n"),
-        }
-    };
+    let decl = |name: &str, value: &str| lang.decl(name, value);
     let mut body = String::new();
     let inputs = g.inputs(outs);
     for i in &inputs {
@@ -521,12 +520,7 @@ fn graph_body(lang: Language, g: &Graph, outs: &[Id]) -> String {
                 Input::SinQ(j) => format!("s{j}"),
                 Input::CosQ(j) => format!("c{j}"),
                 Input::SignQd(j) => {
-                    let qd = lang.index("qd", j as usize);
-                    match lang {
-                        Language::Python => format!("_sign0({qd})"),
-                        Language::Matlab => format!("sign({qd})"),
-                        _ => format!("sign0({qd})"),
-                    }
+                    lang.sign(&lang.index("qd", j as usize))
                 }
             },
             _ => format!("t{}", id.index()),
