@@ -1584,4 +1584,27 @@ fn symbolic_prints_the_reports_closed_forms() {
     assert!(c.contains("void scara_inverse_dynamics(const double q[4], const double qd[4], const double qdd[4], double out[4])"), "{c}");
     let latex = stdout(&kinodyn(&["symbolic", "--format", "latex"]));
     assert!(latex.contains("\\mathrm{x} &= 400 \\, \\cos(\\theta_{2}) + 250 \\, \\cos(\\theta_{2} + \\theta_{3}) \\\\"), "{latex}");
+    // MATLAB: a file named otherwise than its entry function is named so
+    let matlab = [
+        "symbolic", "--what", "dynamics", "--format", "matlab", "--out",
+    ];
+    let o = kinodyn_in(&dir, &[&matlab[..], &["dyn.m"]].concat());
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("save it as scara_dynamics.m"),
+        "{}",
+        stderr(&o)
+    );
+    let o = kinodyn_in(&dir, &[&matlab[..], &["scara_dynamics.m"]].concat());
+    assert!(
+        o.status.success() && stderr(&o).is_empty(),
+        "{}",
+        stderr(&o)
+    );
+    let m = std::fs::read_to_string(dir.join("scara_dynamics.m")).unwrap();
+    let first = m.lines().find(|l| l.starts_with("function ")).unwrap();
+    assert_eq!(
+        first,
+        "function [mass_matrix, coriolis, gravity, inverse_dynamics] = scara_dynamics(q, qd, qdd)"
+    );
 }

@@ -210,6 +210,25 @@ fn generated_c_python_and_matlab_equal_rnea() {
         Ok(o) => panic!("python failed: {}", String::from_utf8_lossy(&o.stderr)),
         Err(e) => eprintln!("no python3 ({e}): the Python check is skipped"),
     }
+    // with symbolic parameters, their values passed as p
+    let mut symbols = Symbols::symbolic();
+    let py = generate(&m, Language::Python, &[Quantities::Dynamics], &mut symbols).unwrap();
+    let script = format!(
+        "{py}\nprint(*puma560_inverse_dynamics([{}], [{}], [{}], [{}]))\n",
+        list(&q),
+        list(&qd),
+        list(&qdd),
+        list(&symbols.values)
+    );
+    std::fs::write(dir.join("dyn_p.py"), script).unwrap();
+    match std::process::Command::new("python3")
+        .arg(dir.join("dyn_p.py"))
+        .output()
+    {
+        Ok(o) if o.status.success() => check(parse(&o.stdout), "Python, parameters"),
+        Ok(o) => panic!("python failed: {}", String::from_utf8_lossy(&o.stderr)),
+        Err(e) => eprintln!("no python3 ({e}): the Python check is skipped"),
+    }
     // MATLAB: the file's first function is the entry, named as the file
     let ml = generate(
         &m,

@@ -250,9 +250,7 @@ fn monomial_code(lang: Language, m: &Monomial) -> (Vec<String>, f64) {
             Var::Qd(j) => lang.index("qd", j as usize),
             Var::Qdd(j) => lang.index("qdd", j as usize),
             Var::Param(i) => lang.index("p", i as usize),
-            Var::SignQd(j) => {
-                lang.sign(&lang.index("qd", j as usize))
-            }
+            Var::SignQd(j) => lang.sign(&lang.index("qd", j as usize)),
             Var::Sqrt2 => {
                 k *= std::f64::consts::SQRT_2.powi(e as i32);
                 continue;
@@ -519,9 +517,7 @@ fn graph_body(lang: Language, g: &Graph, outs: &[Id]) -> String {
                 Input::Param(k) => lang.index("p", k as usize),
                 Input::SinQ(j) => format!("s{j}"),
                 Input::CosQ(j) => format!("c{j}"),
-                Input::SignQd(j) => {
-                    lang.sign(&lang.index("qd", j as usize))
-                }
+                Input::SignQd(j) => lang.sign(&lang.index("qd", j as usize)),
             },
             _ => format!("t{}", id.index()),
         }

@@ -319,7 +319,7 @@ pub fn dynamics(model: &Model, chain: &SymChain, symbols: &mut Symbols) -> Resul
         .chain(&tau);
     if all.clone().any(Expr::overflowed) {
         return Err(Error::Unsupported(
-            "a coefficient of the closed-form dynamics passed 38 digits; derive with symbolic parameters".into(),
+            "a coefficient of the closed-form dynamics passed 38 digits, or a term held more than 12 variables; derive with symbolic parameters".into(),
         ));
     }
     Ok(SymDynamics {
