@@ -24,18 +24,19 @@ fi
 out=$repo/target/latex-check
 mkdir -p "$out"
 cargo build -q -p kinodyn-cli || die "cannot build kinodyn"
-kinodyn=$repo/target/debug/kinodyn
+# wherever the build goes (CARGO_TARGET_DIR)
+kinodyn() { cargo run -q -p kinodyn-cli -- "$@"; }
 sed '0,/alpha = "0 deg"/s//alpha = "37.5 deg"/' models/scara.toml > "$out/twisted.toml"
 files=()
 for what in fk jacobian dynamics; do
-    "$kinodyn" symbolic --robot scara --what "$what" --format latex --out "$out/scara-$what.tex" --force >/dev/null
+    kinodyn symbolic --robot scara --what "$what" --format latex --out "$out/scara-$what.tex" --force >/dev/null
     files+=("$out/scara-$what.tex")
 done
-"$kinodyn" symbolic --robot puma560 --what dynamics --symbolic-params --format latex \
+kinodyn symbolic --robot puma560 --what dynamics --symbolic-params --format latex \
     --out "$out/puma560-dynamics.tex" --force >/dev/null
 files+=("$out/puma560-dynamics.tex")
-"$kinodyn" symbolic --robot stanford --what jacobian --format latex --out "$out/stanford-jacobian.tex" --force >/dev/null
+kinodyn symbolic --robot stanford --what jacobian --format latex --out "$out/stanford-jacobian.tex" --force >/dev/null
 files+=("$out/stanford-jacobian.tex")
-"$kinodyn" symbolic --robot "$out/twisted.toml" --what fk --format latex --out "$out/twisted-fk.tex" --force >/dev/null
+kinodyn symbolic --robot "$out/twisted.toml" --what fk --format latex --out "$out/twisted-fk.tex" --force >/dev/null
 files+=("$out/twisted-fk.tex")
 node scripts/latex-check.js "$cache" "${files[@]}" || exit 1
