@@ -461,3 +461,57 @@ fn traced_code_equals_rnea_and_fk_on_random_robots() {
         }
     }
 }
+
+/// The exact identities of the closed-form dynamics, term by term (no
+/// tolerance): M is symmetric, and `dM/dt - 2 C` is skew-symmetric for C
+/// by Christoffel symbols (Spong et al., property 7.2), on the built-in
+/// arms and random robots of 2 to 5 joints with symbolic parameters.
+#[test]
+fn closed_form_dynamics_hold_their_identities_exactly() {
+    use kinodyn::symbolic::{Sum, dynamics};
+    let mut rng = rng(814);
+    let mut cases: Vec<(String, Model, Symbols)> = ["scara", "puma560", "stanford", "ur5"]
+        .iter()
+        .map(|n| {
+            (
+                n.to_string(),
+                kinodyn::model::library::builtin(n).unwrap(),
+                Symbols::numeric(),
+            )
+        })
+        .collect();
+    for n in 2..=5 {
+        for convention in [DhConvention::Standard, DhConvention::Modified] {
+            let m = random_exact_robot(&mut rng, n, convention, Some(90.0), false);
+            cases.push((format!("random {n} {convention:?}"), m, Symbols::symbolic()));
+        }
+    }
+    for (what, m, mut symbols) in cases {
+        let n = m.dof();
+        let chain = sym_chain(&m, &mut symbols).unwrap();
+        let d = dynamics(&m, &chain, &mut symbols).unwrap();
+        // dM/dt = sum_k dM/dq_k qd_k
+        let mdot = |r: usize, c: usize| {
+            let mut s = Sum::new();
+            for k in 0..n {
+                s.add_product(&d.mass_matrix[r][c].diff_q(k), &Expr::var(Var::Qd(k as u8)));
+            }
+            s.finish()
+        };
+        let two = Q::int(2);
+        for r in 0..n {
+            for c in 0..n {
+                assert_eq!(
+                    d.mass_matrix[r][c], d.mass_matrix[c][r],
+                    "{what}: M[{r}][{c}]"
+                );
+                let nrc = mdot(r, c).sub(&d.coriolis[r][c].scale(two));
+                let ncr = mdot(c, r).sub(&d.coriolis[c][r].scale(two));
+                assert!(
+                    nrc.add(&ncr).is_zero(),
+                    "{what}: N[{r}][{c}] + N[{c}][{r}] != 0"
+                );
+            }
+        }
+    }
+}
