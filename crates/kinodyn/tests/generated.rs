@@ -73,6 +73,7 @@ fn generated_rust_equals_fk_and_rnea() {
             let qdd: Vec<f64> = (0..m.dof()).map(|_| rng.random_range(-2.0..2.0)).collect();
             let (mut pose, mut tau) = ([0.0; 12], vec![0.0; m.dof()]);
             let mut mass = vec![0.0; m.dof() * m.dof()];
+            let mut grav = vec![0.0; m.dof()];
             match robot {
                 "scara" => {
                     let a = |v: &[f64]| -> [f64; 4] { v.try_into().unwrap() };
@@ -83,6 +84,8 @@ fn generated_rust_equals_fk_and_rnea() {
                     let mut mm = [0.0; 16];
                     scara_closed::scara_mass_matrix(&a(&q), &mut mm);
                     mass.copy_from_slice(&mm);
+                    scara_closed::scara_gravity(&a(&q), &mut t);
+                    grav.copy_from_slice(&t);
                 }
                 _ => {
                     let a = |v: &[f64]| -> [f64; 6] { v.try_into().unwrap() };
@@ -93,6 +96,8 @@ fn generated_rust_equals_fk_and_rnea() {
                     let mut mm = [0.0; 36];
                     puma560_closed::puma560_mass_matrix(&a(&q), &mut mm);
                     mass.copy_from_slice(&mm);
+                    puma560_closed::puma560_gravity(&a(&q), &mut t);
+                    grav.copy_from_slice(&t);
                 }
             }
             let want = rnea(&m, &mut data, &q, &qd, &qdd).clone();
@@ -102,6 +107,15 @@ fn generated_rust_equals_fk_and_rnea() {
                     "{robot} tau{j}: {} vs {}",
                     tau[j],
                     want[j]
+                );
+            }
+            let gg = kinodyn::dynamics::lagrange::gravity_vector(&m, &mut data, &q).clone();
+            for j in 0..m.dof() {
+                assert!(
+                    close(grav[j], gg[j]),
+                    "{robot} g{j}: {} vs {}",
+                    grav[j],
+                    gg[j]
                 );
             }
             let mm = kinodyn::dynamics::lagrange::mass_matrix(&m, &mut data, &q).clone();

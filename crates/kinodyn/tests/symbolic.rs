@@ -394,15 +394,15 @@ fn scara_task_space_and_dynamics_in_closed_form() {
 }
 
 /// The Newton–Euler recursion and the transform products traced into a
-/// graph (the bodies of the generated inverse dynamics and FK) equal RNEA
-/// and `fk` on random D-H robots of 1 to 7
+/// graph (the bodies of the generated inverse dynamics, M, g and FK) equal
+/// RNEA, Euler–Lagrange's M and g, and `fk` on random D-H robots of 1 to 7
 /// joints, both conventions, any twist, prismatic and flipped joints,
 /// drives with armature and friction, constants numeric and symbolic.
 #[test]
-fn traced_code_equals_rnea_and_fk_on_random_robots() {
+fn traced_code_equals_the_numeric_algorithms_on_random_robots() {
     use kinodyn::dynamics::rnea;
     use kinodyn::symbolic::graph::{Graph, Input};
-    use kinodyn::symbolic::nea::{forward_kinematics, newton_euler};
+    use kinodyn::symbolic::nea::{forward_kinematics, gravity_torques, newton_euler};
     let mut rng = rng(813);
     for n in 1..=7 {
         for convention in [DhConvention::Standard, DhConvention::Modified] {
@@ -417,6 +417,9 @@ fn traced_code_equals_rnea_and_fk_on_random_robots() {
                 let mut g = Graph::new();
                 let tau = newton_euler(&m, &chain, &mut symbols, &mut g).unwrap();
                 let pose = forward_kinematics(&chain, &mut g);
+                let mass =
+                    kinodyn::symbolic::nea::mass_matrix(&m, &chain, &mut symbols, &mut g).unwrap();
+                let grav = gravity_torques(&m, &chain, &mut symbols, &mut g).unwrap();
                 let mut data = Data::new(&m);
                 for _ in 0..100 {
                     let q = random_q(&mut rng, &m);
@@ -434,6 +437,22 @@ fn traced_code_equals_rnea_and_fk_on_random_robots() {
                         }
                     };
                     let got = g.eval(&tau, input);
+                    let mm = kinodyn::dynamics::lagrange::mass_matrix(&m, &mut data, &q).clone();
+                    for (k, v) in g.eval(&mass, input).iter().enumerate() {
+                        let want = mm[(k / n, k % n)];
+                        assert!(
+                            (v - want).abs() <= 1e-10 * want.abs().max(1.0),
+                            "n {n}: M[{k}] {v} vs {want}"
+                        );
+                    }
+                    let gg = kinodyn::dynamics::lagrange::gravity_vector(&m, &mut data, &q).clone();
+                    for (k, v) in g.eval(&grav, input).iter().enumerate() {
+                        assert!(
+                            (v - gg[k]).abs() <= 1e-10 * gg[k].abs().max(1.0),
+                            "n {n}: g[{k}] {v} vs {}",
+                            gg[k]
+                        );
+                    }
                     let t = *fk(&m, &mut data, &q);
                     let want_pose: Vec<f64> = t
                         .translation

@@ -52,7 +52,7 @@ pub fn scara_fk(q: &[f64; 4], out: &mut [f64; 12]) {
     out[11] = 0.0;
 }
 
-/// M(q), row-major.
+/// M(q), row-major. Code: the expanded closed form, about 39 operations (Newton–Euler per unit acceleration traced: 62).
 #[allow(clippy::all, unused_variables, non_snake_case)]
 #[inline]
 pub fn scara_mass_matrix(q: &[f64; 4], out: &mut [f64; 16]) {
@@ -102,7 +102,7 @@ pub fn scara_coriolis(q: &[f64; 4], qd: &[f64; 4], out: &mut [f64; 16]) {
     out[15] = 0.0;
 }
 
-/// g(q), N or N m per joint.
+/// g(q), N or N m per joint. Code: Newton–Euler at rest traced for this robot, 0 operations (the expanded closed form: about 2).
 #[allow(clippy::all, unused_variables, non_snake_case)]
 #[inline]
 pub fn scara_gravity(q: &[f64; 4], out: &mut [f64; 4]) {
@@ -120,74 +120,74 @@ pub fn scara_inverse_dynamics(q: &[f64; 4], qd: &[f64; 4], qdd: &[f64; 4], out: 
     let s2 = q[2].sin();
     let c1 = q[1].cos();
     let c2 = q[2].cos();
-    let t16 = qdd[0] * s1;
-    let t17 = qdd[0] * c1;
-    let t18 = 0.4 * qd[1];
-    let t19 = 0.4 * qdd[1];
-    let t20 = qd[1] * t18;
-    let t22 = t17 + t19;
-    let t23 = t16 - t20;
-    let t30 = qd[1] + qd[2];
-    let t31 = qdd[1] + qdd[2];
-    let t32 = t23 * c2;
-    let t33 = t22 * s2;
-    let t34 = t32 + t33;
-    let t35 = t23 * s2;
-    let t37 = t22 * c2;
-    let t38 = t37 - t35;
-    let t39 = 0.25 * t30;
-    let t40 = 0.25 * t31;
-    let t41 = t30 * t39;
-    let t43 = t38 + t40;
-    let t44 = t34 - t41;
-    let t55 = qdd[3] - 9.81;
-    let t60 = t44 * 0.15;
-    let t61 = t43 * 0.15;
-    let t63 = t55 * 0.15;
-    let t66 = t31 * 7.5e-6;
-    let t84 = t31 * (-0.125);
-    let t85 = t30 * (-0.125);
-    let t86 = t30 * t85;
-    let t88 = t43 + t84;
-    let t89 = t44 - t86;
-    let t90 = 1.2 * t89;
-    let t91 = 1.2 * t88;
-    let t94 = t31 * 0.00625;
-    let t97 = (-0.125) * t91;
-    let t98 = t94 + t97;
-    let t99 = t60 + t90;
-    let t100 = t61 + t91;
-    let t103 = t66 + t98;
-    let t106 = 0.25 * t100;
-    let t108 = t103 + t106;
-    let t110 = c2 * t99;
-    let t111 = s2 * t100;
-    let t113 = t110 - t111;
-    let t114 = s2 * t99;
-    let t115 = c2 * t100;
-    let t116 = t114 + t115;
-    let t127 = qdd[1] * (-0.2);
-    let t128 = qd[1] * (-0.2);
-    let t129 = qd[1] * t128;
-    let t131 = t22 + t127;
-    let t132 = t23 - t129;
-    let t133 = 2.0 * t132;
-    let t134 = 2.0 * t131;
-    let t137 = qdd[1] * 0.02667;
-    let t140 = (-0.2) * t134;
-    let t141 = t137 + t140;
-    let t142 = t113 + t133;
-    let t143 = t116 + t134;
-    let t146 = t108 + t141;
-    let t149 = 0.4 * t143;
-    let t151 = t146 + t149;
-    let t157 = s1 * t142;
-    let t158 = c1 * t143;
-    let t159 = t157 + t158;
-    let t176 = qdd[0] * 4.0;
-    let t180 = t159 + t176;
-    out[0] = t180;
-    out[1] = t151;
-    out[2] = t108;
-    out[3] = t63;
+    let t24 = qdd[0] * s1;
+    let t25 = qdd[0] * c1;
+    let t26 = qd[1] * 0.4;
+    let t27 = qdd[1] * 0.4;
+    let t28 = qd[1] * t26;
+    let t30 = t25 + t27;
+    let t31 = t24 - t28;
+    let t36 = qd[1] + qd[2];
+    let t37 = qdd[1] + qdd[2];
+    let t38 = t31 * c2;
+    let t39 = t30 * s2;
+    let t40 = t38 + t39;
+    let t41 = t31 * s2;
+    let t43 = t30 * c2;
+    let t44 = t43 - t41;
+    let t45 = 0.25 * t36;
+    let t46 = 0.25 * t37;
+    let t47 = t36 * t45;
+    let t49 = t44 + t46;
+    let t50 = t40 - t47;
+    let t59 = qdd[3] - 9.81;
+    let t64 = t50 * 0.15;
+    let t65 = t49 * 0.15;
+    let t67 = t59 * 0.15;
+    let t70 = t37 * 7.5e-6;
+    let t87 = t37 * (-0.125);
+    let t88 = t36 * (-0.125);
+    let t89 = t36 * t88;
+    let t91 = t49 + t87;
+    let t92 = t50 - t89;
+    let t93 = 1.2 * t92;
+    let t94 = 1.2 * t91;
+    let t97 = t37 * 0.00625;
+    let t100 = (-0.125) * t94;
+    let t101 = t97 + t100;
+    let t102 = t64 + t93;
+    let t103 = t65 + t94;
+    let t106 = t70 + t101;
+    let t109 = 0.25 * t103;
+    let t111 = t106 + t109;
+    let t112 = c2 * t102;
+    let t113 = s2 * t103;
+    let t115 = t112 - t113;
+    let t116 = s2 * t102;
+    let t117 = c2 * t103;
+    let t118 = t116 + t117;
+    let t129 = qdd[1] * (-0.2);
+    let t130 = qd[1] * (-0.2);
+    let t131 = qd[1] * t130;
+    let t133 = t30 + t129;
+    let t134 = t31 - t131;
+    let t135 = 2.0 * t134;
+    let t136 = 2.0 * t133;
+    let t139 = qdd[1] * 0.02667;
+    let t142 = (-0.2) * t136;
+    let t143 = t139 + t142;
+    let t144 = t115 + t135;
+    let t145 = t118 + t136;
+    let t148 = t111 + t143;
+    let t151 = 0.4 * t145;
+    let t153 = t148 + t151;
+    let t158 = s1 * t144;
+    let t159 = c1 * t145;
+    let t160 = t158 + t159;
+    let t177 = qdd[0] * 4.0;
+    let t181 = t160 + t177;
+    out[0] = t181;
+    out[1] = t153;
+    out[2] = t111;
+    out[3] = t67;
 }

@@ -534,12 +534,12 @@ fn graph_body(lang: Language, g: &Graph, outs: &[Id]) -> String {
         body += &decl(&format!("t{}", id.index()), &value);
     }
     for (o, id) in outs.iter().enumerate() {
-        let _ = writeln!(
-            body,
-            "{ind}{} = {}{end}",
-            lang.index("out", o),
-            operand(*id)
-        );
+        // a constant output needs no parentheses
+        let value = match g.as_const(*id) {
+            Some(x) => literal(x),
+            None => operand(*id),
+        };
+        let _ = writeln!(body, "{ind}{} = {value}{end}", lang.index("out", o));
     }
     body
 }
@@ -845,9 +845,8 @@ pub fn generate(
         jac.as_deref().map(|j| (j, task_rows.as_deref())),
         dy.as_ref(),
     );
-    // the FK and the inverse dynamics as the traced transform products and
-    // Newton–Euler recursion where those take fewer operations than the
-    // expanded sums
+    // FK, M, g and tau as the traced transform products and Newton–Euler
+    // recursion where those take fewer operations than the expanded sums
     let steps = chain.steps();
     for f in fs.iter_mut() {
         let mut g = Graph::new();
@@ -859,6 +858,14 @@ pub fn generate(
             "inverse_dynamics" => (
                 super::nea::newton_euler(model, &steps, symbols, &mut g)?,
                 "Newton–Euler traced",
+            ),
+            "gravity" => (
+                super::nea::gravity_torques(model, &steps, symbols, &mut g)?,
+                "Newton–Euler at rest traced",
+            ),
+            "mass_matrix" => (
+                super::nea::mass_matrix(model, &steps, symbols, &mut g)?,
+                "Newton–Euler per unit acceleration traced",
             ),
             _ => continue,
         };

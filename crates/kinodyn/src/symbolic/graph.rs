@@ -9,6 +9,7 @@
 //! tree structure robots", IEEE J. Robotics and Automation, 1987).
 
 use super::expr::{Expr, Freq, Trig, Var};
+use super::rational::Q;
 use std::collections::HashMap;
 
 /// A node of a [`Graph`], by index.
@@ -58,6 +59,9 @@ pub struct Graph {
     index: HashMap<Node, Id>,
     /// `(sin, cos)` of angle combinations made so far.
     trig: HashMap<Freq, (Id, Id)>,
+    /// The exact value of each constant that is a rational: constants
+    /// fold exactly, so a folded constant is the nearest `f64` to its value.
+    exact: HashMap<Id, Q>,
 }
 
 /// A 3-vector of nodes.
@@ -88,7 +92,38 @@ impl Graph {
     /// The constant `x` (`-0.0` is 0).
     pub fn constant(&mut self, x: f64) -> Id {
         let x = if x == 0.0 { 0.0 } else { x };
-        self.intern(Node::Const(x.to_bits()))
+        let id = self.intern(Node::Const(x.to_bits()));
+        // the small integers the recursions use (signs, 2 w x v) are exact
+        if [0.0, 1.0, -1.0, 2.0].contains(&x) {
+            self.exact.insert(id, Q::int(x as i128));
+        }
+        id
+    }
+    /// The exact constant `q`.
+    pub fn rational(&mut self, q: Q) -> Id {
+        if q.is_overflow() {
+            return self.constant(f64::NAN);
+        }
+        let id = self.constant(q.to_f64());
+        self.exact.insert(id, q);
+        id
+    }
+    /// `op` of two constants: exactly when both are exact rationals.
+    fn fold(
+        &mut self,
+        a: Id,
+        b: Id,
+        exact: fn(Q, Q) -> Q,
+        float: fn(f64, f64) -> f64,
+    ) -> Option<Id> {
+        let (x, y) = (self.as_const(a)?, self.as_const(b)?);
+        if let (Some(&p), Some(&q)) = (self.exact.get(&a), self.exact.get(&b)) {
+            let r = exact(p, q);
+            if !r.is_overflow() {
+                return Some(self.rational(r));
+            }
+        }
+        Some(self.constant(float(x, y)))
     }
     /// The input `i`.
     pub fn input(&mut self, i: Input) -> Id {
@@ -103,8 +138,10 @@ impl Graph {
     }
     /// `a + b`.
     pub fn add(&mut self, a: Id, b: Id) -> Id {
+        if let Some(c) = self.fold(a, b, |p, q| p + q, |x, y| x + y) {
+            return c;
+        }
         match (self.as_const(a), self.as_const(b)) {
-            (Some(x), Some(y)) => self.constant(x + y),
             (Some(0.0), _) => b,
             (_, Some(0.0)) => a,
             _ => match (self.node(a), self.node(b)) {
@@ -120,8 +157,10 @@ impl Graph {
         if a == b {
             return self.constant(0.0);
         }
+        if let Some(c) = self.fold(a, b, |p, q| p - q, |x, y| x - y) {
+            return c;
+        }
         match (self.as_const(a), self.as_const(b)) {
-            (Some(x), Some(y)) => self.constant(x - y),
             (Some(0.0), _) => self.neg(b),
             (_, Some(0.0)) => a,
             _ => match self.node(b) {
@@ -132,6 +171,9 @@ impl Graph {
     }
     /// `-a`.
     pub fn neg(&mut self, a: Id) -> Id {
+        if let Some(&q) = self.exact.get(&a) {
+            return self.rational(-q);
+        }
         match self.node(a) {
             Node::Const(b) => self.constant(-f64::from_bits(b)),
             Node::Neg(x) => x,
@@ -141,8 +183,10 @@ impl Graph {
     }
     /// `a * b`.
     pub fn mul(&mut self, a: Id, b: Id) -> Id {
+        if let Some(c) = self.fold(a, b, |p, q| p * q, |x, y| x * y) {
+            return c;
+        }
         match (self.as_const(a), self.as_const(b)) {
-            (Some(x), Some(y)) => self.constant(x * y),
             (Some(0.0), _) | (_, Some(0.0)) => self.constant(0.0),
             (Some(1.0), _) => b,
             (_, Some(1.0)) => a,
@@ -250,7 +294,7 @@ impl Graph {
     pub fn from_expr(&mut self, e: &Expr, joints: usize, angles: &[f64]) -> Id {
         let mut terms = Vec::with_capacity(e.len());
         for (t, c) in e.terms() {
-            let mut x = self.constant(c.to_f64());
+            let mut x = self.rational(*c);
             for &(v, p) in t.mono.vars() {
                 let y = match v {
                     Var::Param(i) => self.input(Input::Param(i)),

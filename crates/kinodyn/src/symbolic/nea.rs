@@ -127,12 +127,91 @@ pub fn newton_euler(
     g: &mut Graph,
 ) -> Result<Vec<Id>> {
     let n = model.dof();
+    let of = |g: &mut Graph, f: fn(u8) -> Input| (0..n).map(|j| g.input(f(j as u8))).collect();
+    let state = State {
+        rates: of(g, Input::Qd),
+        accelerations: of(g, Input::Qdd),
+        signs: of(g, Input::SignQd),
+        gravity: true,
+    };
+    traced(model, chain, symbols, g, &state)
+}
+
+/// `g(q)`: [`newton_euler`] at rest.
+pub fn gravity_torques(
+    model: &Model,
+    chain: &SymSteps,
+    symbols: &mut Symbols,
+    g: &mut Graph,
+) -> Result<Vec<Id>> {
+    let zeros = vec![g.constant(0.0); model.dof()];
+    let state = State {
+        rates: zeros.clone(),
+        accelerations: zeros.clone(),
+        signs: zeros,
+        gravity: true,
+    };
+    traced(model, chain, symbols, g, &state)
+}
+
+/// `M(q)` (with the drives' armature), column `j` as [`newton_euler`] at
+/// rest without gravity and with `qdd = e_j` (Walker & Orin's method 1),
+/// row-major; the entries below the diagonal are those above it.
+pub fn mass_matrix(
+    model: &Model,
+    chain: &SymSteps,
+    symbols: &mut Symbols,
+    g: &mut Graph,
+) -> Result<Vec<Id>> {
+    let n = model.dof();
+    let (zero, one) = (g.constant(0.0), g.constant(1.0));
+    let mut m = vec![zero; n * n];
+    for c in 0..n {
+        let mut accelerations = vec![zero; n];
+        accelerations[c] = one;
+        let state = State {
+            rates: vec![zero; n],
+            accelerations,
+            signs: vec![zero; n],
+            gravity: false,
+        };
+        let column = traced(model, chain, symbols, g, &state)?;
+        for r in 0..=c {
+            m[r * n + c] = column[r];
+            m[c * n + r] = column[r];
+        }
+    }
+    Ok(m)
+}
+
+/// The joint state a trace runs at: rates, accelerations and the signs of
+/// the rates (Coulomb friction) as nodes, and whether gravity acts.
+struct State {
+    rates: Vec<Id>,
+    accelerations: Vec<Id>,
+    signs: Vec<Id>,
+    gravity: bool,
+}
+
+/// The joint forces at `state`.
+fn traced(
+    model: &Model,
+    chain: &SymSteps,
+    symbols: &mut Symbols,
+    g: &mut Graph,
+    state: &State,
+) -> Result<Vec<Id>> {
+    let n = model.dof();
     let joints = chain.angles.joints;
     let angles = chain.angles.values.clone();
     let zero = g.constant(0.0);
     let ez = |x: Id| -> V3 { [zero, zero, x] };
     // gravity as an upward acceleration of the base, base axes
-    let grav = model.gravity();
+    let grav = if state.gravity {
+        model.gravity()
+    } else {
+        crate::math::Vec3::zeros()
+    };
     let mut up = [zero; 3];
     for (i, x) in [grav.x, grav.y, grav.z].into_iter().enumerate() {
         let e = super::chain::exact(-x, "gravity")?;
@@ -159,7 +238,7 @@ pub fn newton_euler(
         let jf = frame(g, joint, joints, &angles);
         let post = frame(g, post, joints, &angles);
         let s = g.constant(*sign as f64);
-        let (qd, qdd) = (g.input(Input::Qd(j as u8)), g.input(Input::Qdd(j as u8)));
+        let (qd, qdd) = (state.rates[j], state.accelerations[j]);
         let (rate, acc) = (g.mul(s, qd), g.mul(s, qdd));
         m = carry(g, &m, &pre, None);
         m = if *revolute {
@@ -235,14 +314,13 @@ pub fn newton_euler(
         let s = g.constant(chain.steps[j].sign as f64);
         let mut t = g.mul(s, along);
         let k = j + 1;
-        for (name, value, input) in [
-            (format!("Ja{k}"), drive.armature(), Input::Qdd(j as u8)),
-            (format!("Fv{k}"), drive.viscous, Input::Qd(j as u8)),
-            (format!("Fc{k}"), drive.coulomb, Input::SignQd(j as u8)),
+        for (name, value, x) in [
+            (format!("Ja{k}"), drive.armature(), state.accelerations[j]),
+            (format!("Fv{k}"), drive.viscous, state.rates[j]),
+            (format!("Fc{k}"), drive.coulomb, state.signs[j]),
         ] {
             let e = symbols.constant(&name, value)?;
             let c = g.from_expr(&e, joints, &angles);
-            let x = g.input(input);
             let term = g.mul(c, x);
             t = g.add(t, term);
         }
