@@ -182,8 +182,8 @@ pub enum Command {
         "(r2x), inertias (I2xx), armatures (Ja2) and friction (Fv2, Fc2) stay named, with their values listed. ",
         "Text and LaTeX show FK and Jacobian lengths in mm unless --si; dynamics and code are SI. ",
         "Joint rates print as b1', accelerations as b1''. ",
-        "Code: M, C, g and the Jacobians are the expanded closed forms, each angle sum's sine and cosine formed once; ",
-        "FK and tau are the robot's own transform products and Newton–Euler recursion as straight-line code ",
+        "Code: C and the Jacobians are the expanded closed forms, each angle sum's sine and cosine formed once; ",
+        "FK, M, g and tau are the robot's own transform products and Newton–Euler recursion as straight-line code ",
         "(zeros and ones folded, common subexpressions shared) where that is shorter, as each function's comment says."))]
     Symbolic(SymbolicArgs),
 }
