@@ -27,7 +27,7 @@ pub fn run(args: &SymbolicArgs) -> anyhow::Result<()> {
         // the expanded sums swell with the joints: the Panda's C holds
         // 364 k terms
         crate::output::warn(&format!(
-            "the closed-form dynamics of a {}-joint chain are large (the Panda's: 3 s and 40 MB of text, 26 MB of code)",
+            "the closed-form dynamics of a {}-joint chain are large (the Panda's: a few seconds, 40 MB of text, 14 MB of code)",
             model.dof()
         ));
     }
