@@ -1,9 +1,11 @@
-//! Inverse dynamics as one robot's straight-line code: the recursive
+//! One robot's dynamics and FK as straight-line code: the recursive
 //! Newton–Euler algorithm (Luh, Walker & Paul 1980; Craig, *Introduction to
 //! Robotics*, sec. 6.5) traced through a [`Graph`] with the chain's exact
 //! constants, so every zero and one of the D-H table folds away and shared
 //! products are computed once: the customised Newton–Euler model of Khalil
-//! & Kleinfinger (1987).
+//! & Kleinfinger (1987). The same trace at rest gives `g(q)`, and per unit
+//! acceleration without gravity the columns of `M(q)` (Walker & Orin 1982,
+//! method 1); [`forward_kinematics`] multiplies the transforms out.
 //!
 //! Each D-H row is walked as `pre * joint * post` ([`DhStep`]): through the
 //! constant parts the velocities and accelerations change frame only;
