@@ -13,7 +13,7 @@ fn sign0(x: f64) -> f64 {
     if x > 0.0 { 1.0 } else if x < 0.0 { -1.0 } else { 0.0 }
 }
 
-/// Tool pose: out = [x, y, z, R00, R01, R02, R10, ..., R22] (m). Code: the transforms multiplied out for this robot, 17 operations (the expanded closed form: about 34).
+/// Tool pose: out = [x, y, z, R00, R01, R02, R10, ..., R22] (m). Code: the transforms multiplied out for this robot, 17 operations (the expanded closed form: about 23).
 #[allow(clippy::all, unused_variables, non_snake_case)]
 #[inline]
 pub fn scara_fk(q: &[f64; 4], out: &mut [f64; 12]) {
@@ -52,7 +52,7 @@ pub fn scara_fk(q: &[f64; 4], out: &mut [f64; 12]) {
     out[11] = 0.0;
 }
 
-/// M(q), row-major. Code: the expanded closed form, about 39 operations (Newton–Euler per unit acceleration traced: 62).
+/// M(q), row-major. Code: the expanded closed form, about 18 operations (Newton–Euler per unit acceleration traced: 62).
 #[allow(clippy::all, unused_variables, non_snake_case)]
 #[inline]
 pub fn scara_mass_matrix(q: &[f64; 4], out: &mut [f64; 16]) {
@@ -102,7 +102,7 @@ pub fn scara_coriolis(q: &[f64; 4], qd: &[f64; 4], out: &mut [f64; 16]) {
     out[15] = 0.0;
 }
 
-/// g(q), N or N m per joint. Code: Newton–Euler at rest traced for this robot, 0 operations (the expanded closed form: about 2).
+/// g(q), N or N m per joint. Code: Newton–Euler at rest traced for this robot, 0 operations (the expanded closed form: about 1).
 #[allow(clippy::all, unused_variables, non_snake_case)]
 #[inline]
 pub fn scara_gravity(q: &[f64; 4], out: &mut [f64; 4]) {
@@ -112,82 +112,16 @@ pub fn scara_gravity(q: &[f64; 4], out: &mut [f64; 4]) {
     out[3] = -1.4715;
 }
 
-/// tau = M qdd + C qd + g + friction, N or N m per joint. Code: Newton–Euler traced for this robot, 66 operations (the expanded closed form: about 91).
+/// tau = M qdd + C qd + g + friction, N or N m per joint. Code: the expanded closed form, about 66 operations (Newton–Euler traced: 66).
 #[allow(clippy::all, unused_variables, non_snake_case)]
 #[inline]
 pub fn scara_inverse_dynamics(q: &[f64; 4], qd: &[f64; 4], qdd: &[f64; 4], out: &mut [f64; 4]) {
-    let s1 = q[1].sin();
-    let s2 = q[2].sin();
-    let c1 = q[1].cos();
-    let c2 = q[2].cos();
-    let t24 = qdd[0] * s1;
-    let t25 = qdd[0] * c1;
-    let t26 = qd[1] * 0.4;
-    let t27 = qdd[1] * 0.4;
-    let t28 = qd[1] * t26;
-    let t30 = t25 + t27;
-    let t31 = t24 - t28;
-    let t36 = qd[1] + qd[2];
-    let t37 = qdd[1] + qdd[2];
-    let t38 = t31 * c2;
-    let t39 = t30 * s2;
-    let t40 = t38 + t39;
-    let t41 = t31 * s2;
-    let t43 = t30 * c2;
-    let t44 = t43 - t41;
-    let t45 = 0.25 * t36;
-    let t46 = 0.25 * t37;
-    let t47 = t36 * t45;
-    let t49 = t44 + t46;
-    let t50 = t40 - t47;
-    let t59 = qdd[3] - 9.81;
-    let t64 = t50 * 0.15;
-    let t65 = t49 * 0.15;
-    let t67 = t59 * 0.15;
-    let t70 = t37 * 7.5e-6;
-    let t87 = t37 * (-0.125);
-    let t88 = t36 * (-0.125);
-    let t89 = t36 * t88;
-    let t91 = t49 + t87;
-    let t92 = t50 - t89;
-    let t93 = 1.2 * t92;
-    let t94 = 1.2 * t91;
-    let t97 = t37 * 0.00625;
-    let t100 = (-0.125) * t94;
-    let t101 = t97 + t100;
-    let t102 = t64 + t93;
-    let t103 = t65 + t94;
-    let t106 = t70 + t101;
-    let t109 = 0.25 * t103;
-    let t111 = t106 + t109;
-    let t112 = c2 * t102;
-    let t113 = s2 * t103;
-    let t115 = t112 - t113;
-    let t116 = s2 * t102;
-    let t117 = c2 * t103;
-    let t118 = t116 + t117;
-    let t129 = qdd[1] * (-0.2);
-    let t130 = qd[1] * (-0.2);
-    let t131 = qd[1] * t130;
-    let t133 = t30 + t129;
-    let t134 = t31 - t131;
-    let t135 = 2.0 * t134;
-    let t136 = 2.0 * t133;
-    let t139 = qdd[1] * 0.02667;
-    let t142 = (-0.2) * t136;
-    let t143 = t139 + t142;
-    let t144 = t115 + t135;
-    let t145 = t118 + t136;
-    let t148 = t111 + t143;
-    let t151 = 0.4 * t145;
-    let t153 = t148 + t151;
-    let t158 = s1 * t144;
-    let t159 = c1 * t145;
-    let t160 = t158 + t159;
-    let t177 = qdd[0] * 4.0;
-    let t181 = t160 + t177;
-    out[0] = t181;
-    out[1] = t153;
-    out[2] = t111;
-    out[3] = t67;
+    let (s0, c0) = q[2].sin_cos();
+    let (s1, c1) = q[1].sin_cos();
+    let c2 = c0 * c1 - s0 * s1;
+    let s2 = s0 * c1 + c0 * s1;
+    out[0] = 7.35 * qdd[0] + 0.94 * c1 * qdd[1] + c2 * (0.1875 * qdd[1] + 0.1875 * qdd[2]) - 0.94 * s1 * qd[1] * qd[1] + s2 * (-0.375 * qd[1] * qd[2] - 0.1875 * qd[1] * qd[1] - 0.1875 * qd[2] * qd[2]);
+    out[1] = 0.3570525 * qdd[1] + 0.0343825 * qdd[2] + c0 * (0.15 * qdd[1] + 0.075 * qdd[2]) + 0.94 * c1 * qdd[0] + 0.1875 * c2 * qdd[0] + s0 * (-0.15 * qd[1] * qd[2] - 0.075 * qd[2] * qd[2]);
+    out[2] = 0.0343825 * qdd[1] + 0.0343825 * qdd[2] + 0.075 * c0 * qdd[1] + 0.1875 * c2 * qdd[0] + 0.075 * s0 * qd[1] * qd[1];
+    out[3] = -1.4715 + 0.15 * qdd[3];
 }

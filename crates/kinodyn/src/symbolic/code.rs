@@ -93,17 +93,32 @@ fn inputs(outputs: &[Expr], sig: &Signature) -> Vec<(&'static str, usize)> {
 }
 
 /// About how many multiplications and additions the expanded sums of
-/// `outputs` take: per term its coefficient, each variable factor, its
-/// sine or cosine and the addition.
+/// `outputs` take as `function` writes them: per term the coefficient
+/// times each variable and the addition, one product per sine or cosine the
+/// terms are grouped by, about 3 per angle sum formed from a shorter one,
+/// and nothing for an output equal to an earlier one (M's lower half).
 fn expanded_operations(outputs: &[Expr]) -> usize {
-    outputs
-        .iter()
-        .flat_map(|e| e.terms())
-        .map(|(t, _)| {
+    let mut sums = std::collections::BTreeSet::new();
+    let mut ops = 0;
+    for (i, e) in outputs.iter().enumerate() {
+        if outputs[..i].contains(e) {
+            continue;
+        }
+        let mut groups = std::collections::BTreeSet::new();
+        for (t, _) in e.terms() {
             let degree: usize = t.mono.vars().iter().map(|(_, e)| *e as usize).sum();
-            2 + degree + (t.trig != Trig::One) as usize
-        })
-        .sum()
+            // the coefficient times each variable, and the addition
+            ops += 1 + degree;
+            if let Trig::Cos(k) | Trig::Sin(k) = t.trig {
+                groups.insert(t.trig);
+                if k.iter().filter(|&&c| c != 0).count() > 1 || k.iter().any(|&c| c.abs() > 1) {
+                    sums.insert(k);
+                }
+            }
+        }
+        ops += groups.len();
+    }
+    ops + 3 * sums.len()
 }
 
 /// The inputs `f` reads: its outputs' variables, and its graph's inputs
