@@ -1,6 +1,8 @@
 //! Ctrl-C, SIGTERM and SIGHUP: no output is left half-written. The handler
 //! removes the temporary files of the outputs being written
-//! ([`kinodyn::io::remove_unfinished_outputs`]) and a study's unfinished
+//! ([`kinodyn::io::remove_unfinished_outputs`], and
+//! [`kinodyn_viz::remove_unfinished_outputs`] for plots and pages) and a
+//! study's unfinished
 //! folder ([`crate::cmd::abandon_on_interrupt`]), so every file the user
 //! had is as it was, says so, and exits with status 130 (128 + SIGINT).
 
@@ -20,6 +22,7 @@ pub fn arm() {
 fn on_interrupt() {
     let study = crate::cmd::abandon_on_interrupt();
     kinodyn::io::remove_unfinished_outputs();
+    kinodyn_viz::remove_unfinished_outputs();
     #[allow(clippy::print_stderr)]
     match study {
         Some(what) => eprintln!("error: interrupted; {what}"),

@@ -44,6 +44,6 @@ pub use raster::{
 };
 pub use viewer::{ViewerJoint, ViewerMesh, ViewerPlot, ViewerScene, viewer_html, write_viewer};
 pub use write::{
-    BitmapPool, DEFAULT_HEIGHT, DEFAULT_WIDTH, render_png, render_svg, write_both,
-    write_both_pooled, write_png, write_svg,
+    BitmapPool, DEFAULT_HEIGHT, DEFAULT_WIDTH, remove_unfinished_outputs, render_png, render_svg,
+    write_both, write_both_pooled, write_png, write_svg,
 };

@@ -334,9 +334,26 @@ fn svg_file(fig: &Figure, prep: &Prepared, path: &Path) -> Result<(), VizError> 
     })
 }
 
+/// The temporary files [`atomic_write`] is writing.
+static UNFINISHED: std::sync::Mutex<Vec<std::path::PathBuf>> = std::sync::Mutex::new(Vec::new());
+
+fn unfinished() -> std::sync::MutexGuard<'static, Vec<std::path::PathBuf>> {
+    UNFINISHED.lock().unwrap_or_else(|e| e.into_inner())
+}
+
+/// Removes the temporary file of every plot or page being written, for a
+/// program about to exit on an interrupt (its destructors do not run
+/// then): the files they would have replaced stay as they were.
+pub fn remove_unfinished_outputs() {
+    for tmp in unfinished().drain(..) {
+        let _ = fs::remove_file(tmp);
+    }
+}
+
 /// Create `path`'s temporary sibling, let `fill` write it, and rename it over
 /// `path`: readers see the old file or the whole new one. (No fsync: a plot
-/// is cheap to redraw, and an fsync costs more than drawing it.)
+/// is cheap to redraw, and an fsync costs more than drawing it.) While it is
+/// written, [`remove_unfinished_outputs`] removes the temporary file.
 pub(crate) fn atomic_write(
     path: &Path,
     fill: impl FnOnce(&mut fs::File) -> Result<(), VizError>,
@@ -355,6 +372,7 @@ pub(crate) fn atomic_write(
     tmp_name.push(name);
     tmp_name.push(format!(".{}.tmp", std::process::id()));
     let tmp = path.with_file_name(tmp_name);
+    unfinished().push(tmp.clone());
     let result = (|| {
         let mut file = fs::File::create(&tmp).map_err(io_err)?;
         fill(&mut file)?;
@@ -364,12 +382,41 @@ pub(crate) fn atomic_write(
     if result.is_err() {
         let _ = fs::remove_file(&tmp);
     }
+    unfinished().retain(|p| *p != tmp);
     result
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// An interrupt while a file is written removes its temporary file, so
+    /// nothing is left beside the old file, which stays as it was. (It
+    /// empties the process-wide registry: no other unit test of this crate
+    /// writes files; the file-writing tests are in `tests/`, each its own
+    /// process.)
+    #[test]
+    fn an_interrupted_write_leaves_the_old_file() {
+        let dir = std::env::temp_dir().join(format!("kinodyn-viz-int-{}", std::process::id()));
+        fs::create_dir_all(&dir).unwrap();
+        let path = dir.join("plot.svg");
+        fs::write(&path, "old").unwrap();
+        let r = atomic_write(&path, |file| {
+            use std::io::Write;
+            let _ = file.write_all(b"half");
+            // the interrupt handler, mid-write
+            remove_unfinished_outputs();
+            Ok(())
+        });
+        assert!(r.is_err(), "the rename of a removed file must fail");
+        assert_eq!(fs::read_to_string(&path).unwrap(), "old");
+        let left: Vec<_> = fs::read_dir(&dir)
+            .unwrap()
+            .map(|e| e.unwrap().file_name())
+            .collect();
+        assert_eq!(left, vec![std::ffi::OsString::from("plot.svg")]);
+        fs::remove_dir_all(&dir).unwrap();
+    }
 
     /// The first implementation (sum the two rows in `u16`, then add the
     /// neighbouring pixels of the sums), kept as the reference.
