@@ -529,3 +529,59 @@ fn ik_rejects_malformed_input() {
         Err(Error::InvalidArgument(_))
     ));
 }
+
+/// The reach bound holds: the tool point is never farther from the first
+/// joint's origin than `reach_bound` (random D-H robots with limits, random
+/// tool and base poses, random states within the limits; the built-ins),
+/// and the numeric solver refuses a target beyond it at once.
+#[test]
+fn the_reach_bound_holds_and_refuses_targets_beyond_it() {
+    use kinodyn::kinematics::ik::reach_bound;
+    let mut rng = rng(4242);
+    let mut models: Vec<Model> = ["scara", "puma560", "stanford", "ur5", "panda", "planar2r"]
+        .iter()
+        .map(|n| kinodyn::model::library::builtin(n).unwrap())
+        .collect();
+    for n in 1..=7 {
+        for convention in [DhConvention::Standard, DhConvention::Modified] {
+            models.push(crate::support::random_full_dh_robot(
+                &mut rng, n, convention,
+            ));
+        }
+    }
+    let mut bounded = 0;
+    for m in &models {
+        let Some((reach, origin)) = reach_bound(m) else {
+            continue;
+        };
+        bounded += 1;
+        let mut data = Data::new(m);
+        for _ in 0..200 {
+            let q: Vec<f64> = m
+                .joints()
+                .iter()
+                .map(|j| match j.limits.position {
+                    Some((lo, hi)) => rng.random_range(lo..=hi),
+                    None => rng.random_range(-PI..PI),
+                })
+                .collect();
+            let d = (fk(m, &mut data, &q).translation - origin).norm();
+            assert!(d <= reach * (1.0 + 1e-12), "{}: {d} > {reach}", m.name());
+        }
+        let far = Se3::new(
+            nalgebra::Matrix3::identity(),
+            origin + kinodyn::math::Vec3::new(reach + 0.01, 0.0, 0.0),
+        );
+        let options = IkOptions {
+            mask: [true, true, true, false, false, false],
+            ..IkOptions::default()
+        };
+        match numeric_ik(m, &IkTarget::Pose(far), &options) {
+            Err(Error::OutOfReach { distance, .. }) => {
+                assert!((distance - 0.01).abs() < 1e-9, "{}: {distance}", m.name());
+            }
+            other => panic!("{}: {other:?}", m.name()),
+        }
+    }
+    assert!(bounded >= 10, "only {bounded} models had a bound");
+}

@@ -23,7 +23,7 @@ mod numeric;
 mod scara;
 mod spherical_wrist;
 
-pub use numeric::numeric_ik;
+pub use numeric::{numeric_ik, reach_bound};
 pub use scara::{scara_applies, scara_ik};
 pub use spherical_wrist::{spherical_wrist_applies, spherical_wrist_ik};
 

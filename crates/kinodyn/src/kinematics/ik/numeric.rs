@@ -94,6 +94,60 @@ const NULL_CORRECTIONS: usize = 5;
 /// Damping of the null-space phase's pseudo-inverse, relative to `sigma_max`.
 const NULL_DAMPING: f64 = 1e-3;
 
+/// The farthest the tool point can be from the first joint's origin, and
+/// that origin (world frame): by the triangle inequality at most the sum of
+/// the lengths of the fixed placements along the tool's chain, each
+/// prismatic joint's largest travel and the tool offset. `None` when a
+/// prismatic joint on the chain has no position limits.
+pub fn reach_bound(model: &Model) -> Option<(f64, crate::math::Vec3)> {
+    let mut chain = Vec::new();
+    let mut j = Some(model.tool_link());
+    while let Some(i) = j {
+        chain.push(i);
+        j = model.kin[i].parent;
+    }
+    let root = *chain.last()?;
+    let mut reach = model.kin_tool.t.translation.norm();
+    for &i in &chain {
+        let k = &model.kin[i];
+        if i != root {
+            reach += k.t_pj.t.translation.norm();
+        }
+        if !k.revolute {
+            let (lo, hi) = model.joints()[i].limits.position?;
+            let theta = |q: f64| (k.sign * q + k.offset).abs();
+            reach += theta(lo).max(theta(hi));
+        }
+    }
+    Some((reach, model.kin[root].t_pj.t.translation))
+}
+
+/// [`Error::OutOfReach`] when the target's position (its masked
+/// components) is farther from the first joint's origin than
+/// [`reach_bound`]: no start could converge, so none is tried.
+fn check_reach(model: &Model, target: &IkTarget, options: &IkOptions) -> Result<()> {
+    let (IkTarget::Pose(t), Some((reach, origin))) = (target, reach_bound(model)) else {
+        return Ok(());
+    };
+    let d = t.translation - origin;
+    let masked: f64 = (0..3)
+        .filter(|&k| options.mask[k])
+        .map(|k| d[k] * d[k])
+        .sum::<f64>()
+        .sqrt();
+    // by more than a micrometre (the message's resolution): a target just
+    // past a stretched arm is left to the solver, which reports it
+    if masked - reach > 1e-6 {
+        return Err(Error::OutOfReach {
+            distance: masked - reach,
+            msg: format!(
+                "the target position is {masked:.6} m from the first joint's origin, and the chain reaches at most {reach:.6} m (the sum of its link lengths and travels)"
+            ),
+        });
+    }
+    Ok(())
+}
+
 /// Numeric IK of `target` by Levenberg–Marquardt (module docs; Sugihara 2011)
 /// from the starts `options.initial` (if given), `model.neutral_q()`, then
 /// seeded random configurations (inside the limits, or angles in
@@ -105,8 +159,10 @@ const NULL_DAMPING: f64 = 1e-3;
 /// stop once that many are found. One [`Data`]
 /// per call; cost O(starts x iterations x n^3).
 ///
-/// Errors: [`Error::IkNotConverged`] with the best residual and
-/// configuration when no start converges; [`Error::InvalidArgument`],
+/// Errors: [`Error::OutOfReach`] when the target's position is beyond
+/// [`reach_bound`] by more than 1 um (no start is tried);
+/// [`Error::IkNotConverged`] with the best residual and configuration when
+/// no start converges; [`Error::InvalidArgument`],
 /// [`Error::Unsupported`] (task target on a model without a task space) for
 /// malformed input.
 pub fn numeric_ik(
@@ -116,6 +172,7 @@ pub fn numeric_ik(
 ) -> Result<Vec<IkSolution>> {
     check_target(model, target)?;
     check_options(model, options)?;
+    check_reach(model, target, options)?;
     let n = model.dof();
     let rows: Vec<usize> = match target {
         IkTarget::Pose(_) => (0..6).filter(|r| options.mask[*r]).collect(),
