@@ -120,77 +120,12 @@ impl Q {
             self.num as f64 / self.den as f64
         }
     }
-    /// `-self`.
-    fn neg_q(self) -> Q {
-        Q {
-            num: -self.num,
-            den: self.den,
-        }
-    }
     /// `|self|`.
     pub fn abs(self) -> Q {
         Q {
             num: self.num.abs(),
             den: self.den,
         }
-    }
-    /// `self + o`.
-    fn add_q(self, o: Q) -> Q {
-        if self.den == 0 || o.den == 0 {
-            return Q::OVERFLOW;
-        }
-        if self.den == 1 && o.den == 1 {
-            return match self.num.checked_add(o.num) {
-                Some(n) if n != i128::MIN => Q { num: n, den: 1 },
-                _ => Q::OVERFLOW,
-            };
-        }
-        let g = gcd(self.den, o.den);
-        let (da, db) = (exact_div(self.den, g), exact_div(o.den, g));
-        let num = self
-            .num
-            .checked_mul(db)
-            .and_then(|a| o.num.checked_mul(da).and_then(|b| a.checked_add(b)));
-        let den = self.den.checked_mul(db);
-        match (num, den) {
-            (Some(n), Some(d)) => Q::new(n, d),
-            _ => Q::OVERFLOW,
-        }
-    }
-    /// `self - o`.
-    fn sub_q(self, o: Q) -> Q {
-        self.add_q(o.neg_q())
-    }
-    /// `self * o`.
-    fn mul_q(self, o: Q) -> Q {
-        if self.den == 0 || o.den == 0 {
-            return Q::OVERFLOW;
-        }
-        if self.den == 1 && o.den == 1 {
-            return match self.num.checked_mul(o.num) {
-                Some(n) if n != i128::MIN => Q { num: n, den: 1 },
-                _ => Q::OVERFLOW,
-            };
-        }
-        let g1 = gcd(self.num, o.den).max(1);
-        let g2 = gcd(o.num, self.den).max(1);
-        let num = exact_div(self.num, g1).checked_mul(exact_div(o.num, g2));
-        let den = exact_div(self.den, g2).checked_mul(exact_div(o.den, g1));
-        // both in lowest terms, cross-reduced: the product is too
-        match (num, den) {
-            (Some(n), Some(d)) if n != i128::MIN => Q { num: n, den: d },
-            _ => Q::OVERFLOW,
-        }
-    }
-    /// `self / o` (overflow when `o` is 0).
-    fn div_q(self, o: Q) -> Q {
-        if o.num == 0 {
-            return Q::OVERFLOW;
-        }
-        self.mul_q(Q {
-            num: o.den * o.num.signum(),
-            den: o.num.abs(),
-        })
     }
 
     /// The decimal a person wrote that became `x`: the shortest decimal of
@@ -237,32 +172,77 @@ impl Q {
 impl std::ops::Neg for Q {
     type Output = Q;
     fn neg(self) -> Q {
-        self.neg_q()
+        Q {
+            num: -self.num,
+            den: self.den,
+        }
     }
 }
 impl std::ops::Add for Q {
     type Output = Q;
     fn add(self, o: Q) -> Q {
-        self.add_q(o)
+        if self.den == 0 || o.den == 0 {
+            return Q::OVERFLOW;
+        }
+        if self.den == 1 && o.den == 1 {
+            return match self.num.checked_add(o.num) {
+                Some(n) if n != i128::MIN => Q { num: n, den: 1 },
+                _ => Q::OVERFLOW,
+            };
+        }
+        let g = gcd(self.den, o.den);
+        let (da, db) = (exact_div(self.den, g), exact_div(o.den, g));
+        let num = self
+            .num
+            .checked_mul(db)
+            .and_then(|a| o.num.checked_mul(da).and_then(|b| a.checked_add(b)));
+        let den = self.den.checked_mul(db);
+        match (num, den) {
+            (Some(n), Some(d)) => Q::new(n, d),
+            _ => Q::OVERFLOW,
+        }
     }
 }
 impl std::ops::Sub for Q {
     type Output = Q;
     fn sub(self, o: Q) -> Q {
-        self.sub_q(o)
+        self + -o
     }
 }
 impl std::ops::Mul for Q {
     type Output = Q;
     fn mul(self, o: Q) -> Q {
-        self.mul_q(o)
+        if self.den == 0 || o.den == 0 {
+            return Q::OVERFLOW;
+        }
+        if self.den == 1 && o.den == 1 {
+            return match self.num.checked_mul(o.num) {
+                Some(n) if n != i128::MIN => Q { num: n, den: 1 },
+                _ => Q::OVERFLOW,
+            };
+        }
+        let g1 = gcd(self.num, o.den).max(1);
+        let g2 = gcd(o.num, self.den).max(1);
+        let num = exact_div(self.num, g1).checked_mul(exact_div(o.num, g2));
+        let den = exact_div(self.den, g2).checked_mul(exact_div(o.den, g1));
+        // both in lowest terms, cross-reduced: the product is too
+        match (num, den) {
+            (Some(n), Some(d)) if n != i128::MIN => Q { num: n, den: d },
+            _ => Q::OVERFLOW,
+        }
     }
 }
 impl std::ops::Div for Q {
     type Output = Q;
     /// Overflow (the absorbing state) when `o` is 0.
     fn div(self, o: Q) -> Q {
-        self.div_q(o)
+        if o.num == 0 {
+            return Q::OVERFLOW;
+        }
+        self * Q {
+            num: o.den * o.num.signum(),
+            den: o.num.abs(),
+        }
     }
 }
 
