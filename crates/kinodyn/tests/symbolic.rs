@@ -34,7 +34,7 @@ fn in_mm(m: &Model, dim: i32) -> impl Fn(&Term) -> Q + '_ {
 fn scara_fk_is_the_reports_closed_form() {
     let m = scara();
     let chain = sym_chain(&m, &mut Symbols::numeric()).unwrap();
-    let n = names(&m, &chain.angles.values);
+    let n = names(&m, &chain.dh.angles.values);
     let p = &chain.t_world_tool.p;
     let mm = in_mm(&m, 1);
     let x = text_scaled(&p[0], &n, &mm);
@@ -175,7 +175,7 @@ fn assert_fk_matches(
         let t = fk(m, &mut data, &q);
         let at = Values {
             q: &q,
-            angles: &chain.angles.values,
+            angles: &chain.dh.angles.values,
             ..Values::default()
         };
         let tt = &chain.t_world_tool;
@@ -274,7 +274,7 @@ fn assert_dynamics_match(what: &str, m: &Model, mut symbols: Symbols, rng: &mut 
             qd: &qd,
             qdd: &qdd,
             params: &symbols.values,
-            angles: &chain.angles.values,
+            angles: &chain.dh.angles.values,
         };
         let close = |a: f64, b: f64| (a - b).abs() <= 1e-10 * b.abs().max(1.0);
         let mm = mass_matrix(m, &mut data, &q).clone();
@@ -323,7 +323,7 @@ fn scara_task_space_and_dynamics_in_closed_form() {
     let m = scara();
     let mut symbols = Symbols::numeric();
     let chain = sym_chain(&m, &mut symbols).unwrap();
-    let n = names(&m, &chain.angles.values);
+    let n = names(&m, &chain.dh.angles.values);
     let mm = in_mm(&m, 1);
     let ratio = in_mm(&m, 0);
     let task = task_space(&m, &chain).unwrap();

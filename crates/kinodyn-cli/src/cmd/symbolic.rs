@@ -74,7 +74,7 @@ pub fn run(args: &SymbolicArgs) -> anyhow::Result<()> {
         let names = Names {
             joints: model.joints().iter().map(|j| j.name.clone()).collect(),
             params: symbols.names.clone(),
-            angles: chain.angles.values.clone(),
+            angles: chain.dh.angles.values.clone(),
             latex,
         };
         let metres = args.si || args.what == SymbolicWhat::Dynamics;

@@ -300,19 +300,14 @@ pub struct DhStep {
 /// The chain's transforms in closed form.
 #[derive(Clone, Debug)]
 pub struct SymChain {
-    /// `T_world_base`, exact.
-    pub t_world_base: SymTransform,
-    /// Each D-H row's transform split around its joint, base to tip.
-    pub steps: Vec<DhStep>,
-    /// `T_flange_tool`, exact.
-    pub t_flange_tool: SymTransform,
+    /// The rows split around their joints, the base and tool transforms and
+    /// the constant angles: what the products below are formed from.
+    pub dh: SymSteps,
     /// `T_world_i` for every joint's link frame {i} (the D-H frame at the
     /// distal end of link i), base to tip.
     pub t_world_link: Vec<SymTransform>,
     /// `T_world_tool`.
     pub t_world_tool: SymTransform,
-    /// The constant angles the transforms hold.
-    pub angles: ConstAngles,
 }
 
 /// A D-H chain's rows in closed form, split around their joints, without
@@ -398,47 +393,27 @@ pub fn sym_steps(model: &Model, symbols: &mut Symbols) -> Result<SymSteps> {
     })
 }
 
-impl SymChain {
-    /// The rows and constant transforms alone.
-    pub fn steps(&self) -> SymSteps {
-        SymSteps {
-            t_world_base: self.t_world_base.clone(),
-            steps: self.steps.clone(),
-            t_flange_tool: self.t_flange_tool.clone(),
-            angles: self.angles.clone(),
-        }
-    }
-}
-
 /// The D-H model's forward kinematics in closed form, its lengths `a_i`,
 /// `d_i` from `symbols` (numbers, or parameters `a2`, `d1`, ...). Errors for
 /// a model without a D-H table, with more than half of [`MAX_ANGLES`]
 /// joints, or with a constant that has no exact form.
 pub fn sym_chain(model: &Model, symbols: &mut Symbols) -> Result<SymChain> {
-    let SymSteps {
-        t_world_base,
-        steps,
-        t_flange_tool,
-        angles,
-    } = sym_steps(model, symbols)?;
-    let mut t = t_world_base.clone();
-    let mut t_world_link = Vec::with_capacity(steps.len());
-    for step in &steps {
+    let dh = sym_steps(model, symbols)?;
+    let mut t = dh.t_world_base.clone();
+    let mut t_world_link = Vec::with_capacity(dh.steps.len());
+    for step in &dh.steps {
         t = t.mul(&step.pre.mul(&step.joint).mul(&step.post));
         t_world_link.push(t.clone());
     }
-    let t_world_tool = t.mul(&t_flange_tool);
+    let t_world_tool = t.mul(&dh.t_flange_tool);
     if t_world_tool.overflowed() {
         return Err(Error::Unsupported(
             "a coefficient of the closed form passed 38 digits; give the model's lengths with fewer digits".into(),
         ));
     }
     Ok(SymChain {
-        t_world_base,
-        steps,
-        t_flange_tool,
+        dh,
         t_world_link,
         t_world_tool,
-        angles,
     })
 }

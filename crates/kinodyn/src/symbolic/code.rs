@@ -862,24 +862,24 @@ pub fn generate(
     );
     // FK, M, g and tau as the traced transform products and Newton–Euler
     // recursion where those take fewer operations than the expanded sums
-    let steps = chain.steps();
+    let steps = &chain.dh;
     for f in fs.iter_mut() {
         let mut g = Graph::new();
         let (outs, how) = match f.output.as_str() {
             "fk" => (
-                super::nea::forward_kinematics(&steps, &mut g),
+                super::nea::forward_kinematics(steps, &mut g),
                 "the transforms multiplied out",
             ),
             "inverse_dynamics" => (
-                super::nea::newton_euler(model, &steps, symbols, &mut g)?,
+                super::nea::newton_euler(model, steps, symbols, &mut g)?,
                 "Newton–Euler traced",
             ),
             "gravity" => (
-                super::nea::gravity_torques(model, &steps, symbols, &mut g)?,
+                super::nea::gravity_torques(model, steps, symbols, &mut g)?,
                 "Newton–Euler at rest traced",
             ),
             "mass_matrix" => (
-                super::nea::mass_matrix(model, &steps, symbols, &mut g)?,
+                super::nea::mass_matrix(model, steps, symbols, &mut g)?,
                 "Newton–Euler per unit acceleration traced",
             ),
             _ => continue,
@@ -900,7 +900,7 @@ pub fn generate(
     let sig = Signature {
         joints: n,
         params: symbols.names.len(),
-        angles: chain.angles.values.clone(),
+        angles: chain.dh.angles.values.clone(),
     };
     let what_given = what;
     let what: Vec<&str> = what

@@ -227,9 +227,9 @@ pub fn dynamics(model: &Model, chain: &SymChain, symbols: &mut Symbols) -> Resul
         // (so each column involves only the joints between j and i, and
         // nothing nearer the base, which M does not depend on)
         let mut columns: Vec<(Vec3E, Vec3E)> = vec![Default::default(); i + 1];
-        let mut t = chain.steps[i].post.clone();
+        let mut t = chain.dh.steps[i].post.clone();
         for j in (0..=i).rev() {
-            let step = &chain.steps[j];
+            let step = &chain.dh.steps[j];
             let sign = Q::int(step.sign as i128);
             // the joint's axis z in {i}: the third row of t's rotation
             let axis: Vec3E = std::array::from_fn(|a| t.r[2][a].scale(sign));
@@ -242,7 +242,7 @@ pub fn dynamics(model: &Model, chain: &SymChain, symbols: &mut Symbols) -> Resul
                 (axis, Default::default())
             };
             if j > 0 {
-                let before = &chain.steps[j - 1];
+                let before = &chain.dh.steps[j - 1];
                 t = before.post.mul(&step.pre).mul(&step.joint).mul(&t);
             }
         }
