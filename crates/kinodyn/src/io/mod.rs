@@ -148,13 +148,20 @@ pub(crate) struct AtomicFile {
 
 impl AtomicFile {
     /// Creates the temporary file for `path`. Refuses an existing `path`
-    /// unless `overwrite`; names a missing folder.
+    /// unless `overwrite`, and a folder always; names a missing folder.
     pub(crate) fn create(path: &Path, overwrite: bool) -> Result<Self> {
         let shown = path.display().to_string();
         let io_err = |cause| Error::Io {
             path: shown.clone(),
             cause,
         };
+        // a folder is never replaced by a file, --force or not
+        if path.is_dir() {
+            return Err(io_err(std::io::Error::new(
+                std::io::ErrorKind::InvalidInput,
+                "is a folder, not a file: give the output a file name",
+            )));
+        }
         if !overwrite && path.exists() {
             return Err(io_err(std::io::Error::new(
                 std::io::ErrorKind::AlreadyExists,
