@@ -6,7 +6,9 @@
 //! each from a shorter combination by the angle-addition formulas (one
 //! `sin_cos` per joint in all), and each output is factored by them
 //! (`c3 * (...) + s3 * (...) + (...)`); an output equal to an earlier one
-//! (the symmetric half of M) is copied, not computed again.
+//! (the symmetric half of M) is copied, not computed again. FK, M, g and
+//! tau may instead be straight-line code traced from the recursions
+//! ([`super::nea`], [`super::graph`]), whichever takes fewer operations.
 
 use super::expr::{Expr, Freq, Monomial, Trig, Var};
 use super::graph::{Graph, Id, Input, Node};
@@ -57,41 +59,6 @@ pub struct Signature {
     pub angles: Vec<f64>,
 }
 
-/// Which inputs a function's outputs use.
-fn uses(outputs: &[Expr]) -> (bool, bool, bool) {
-    let (mut qd, mut qdd, mut p) = (false, false, false);
-    for e in outputs {
-        for (t, _) in e.terms() {
-            for (v, _) in t.mono.vars() {
-                match v {
-                    Var::Qd(_) | Var::SignQd(_) => qd = true,
-                    Var::Qdd(_) => qdd = true,
-                    Var::Param(_) => p = true,
-                    _ => {}
-                }
-            }
-        }
-    }
-    (qd, qdd, p)
-}
-
-/// The inputs a function with `outputs` reads, with their lengths: `q`,
-/// then `qd`, `qdd`, `p` where used.
-fn inputs(outputs: &[Expr], sig: &Signature) -> Vec<(&'static str, usize)> {
-    let (qd, qdd, p) = uses(outputs);
-    let mut args = vec![("q", sig.joints)];
-    if qd {
-        args.push(("qd", sig.joints));
-    }
-    if qdd {
-        args.push(("qdd", sig.joints));
-    }
-    if p {
-        args.push(("p", sig.params));
-    }
-    args
-}
-
 /// About how many multiplications and additions the expanded sums of
 /// `outputs` take as `function` writes them: per term the coefficient
 /// times each variable and the addition, one product per sine or cosine the
@@ -121,24 +88,42 @@ fn expanded_operations(outputs: &[Expr]) -> usize {
     ops + 3 * sums.len()
 }
 
-/// The inputs `f` reads: its outputs' variables, and its graph's inputs
-/// when it has one.
+/// The inputs `f` reads, with their lengths: `q`, then `qd`, `qdd`, `p`
+/// where its outputs' variables (or its graph's inputs) use them.
 fn function_inputs(f: &Function, sig: &Signature) -> Vec<(&'static str, usize)> {
-    let mut args = inputs(&f.outputs, sig);
+    let (mut qd, mut qdd, mut p) = (false, false, false);
+    let vars = f
+        .outputs
+        .iter()
+        .flat_map(|e| e.terms())
+        .flat_map(|(t, _)| t.mono.vars().iter().map(|(v, _)| *v));
+    for v in vars {
+        match v {
+            Var::Qd(_) | Var::SignQd(_) => qd = true,
+            Var::Qdd(_) => qdd = true,
+            Var::Param(_) => p = true,
+            _ => {}
+        }
+    }
     if let Some((g, ids)) = &f.graph {
         for i in g.inputs(ids) {
-            let a = match i {
-                Input::Qd(_) | Input::SignQd(_) => ("qd", sig.joints),
-                Input::Qdd(_) => ("qdd", sig.joints),
-                Input::Param(_) => ("p", sig.params),
-                _ => continue,
-            };
-            if !args.contains(&a) {
-                args.push(a);
+            match i {
+                Input::Qd(_) | Input::SignQd(_) => qd = true,
+                Input::Qdd(_) => qdd = true,
+                Input::Param(_) => p = true,
+                _ => {}
             }
         }
-        let order = |a: &str| ["q", "qd", "qdd", "p"].iter().position(|x| *x == a);
-        args.sort_by_key(|(a, _)| order(a));
+    }
+    let mut args = vec![("q", sig.joints)];
+    if qd {
+        args.push(("qd", sig.joints));
+    }
+    if qdd {
+        args.push(("qdd", sig.joints));
+    }
+    if p {
+        args.push(("p", sig.params));
     }
     args
 }
