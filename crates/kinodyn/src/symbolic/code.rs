@@ -522,7 +522,7 @@ fn graph_body(lang: Language, g: &Graph, outs: &[Id]) -> String {
             _ => format!("t{}", id.index()),
         }
     };
-    let (order, _) = g.live(outs);
+    let order = g.live(outs);
     for id in order {
         let value = match g.node(id) {
             Node::Add(a, b) => format!("{} + {}", operand(a), operand(b)),
@@ -869,7 +869,7 @@ pub fn generate(
             ),
             _ => continue,
         };
-        let traced = g.live(&outs).0.len();
+        let traced = g.live(&outs).len();
         let expanded = expanded_operations(&f.outputs);
         if traced < expanded {
             f.doc += &format!(

@@ -343,49 +343,49 @@ impl Graph {
         outputs.iter().map(|id| v[id.0 as usize]).collect()
     }
 
-    /// The operation nodes `outputs` need, in order (constants and inputs
-    /// are not counted), and how many uses each node has among them and
-    /// the outputs.
-    pub fn live(&self, outputs: &[Id]) -> (Vec<Id>, Vec<u32>) {
-        let mut uses = vec![0u32; self.nodes.len()];
+    /// Which nodes `outputs` need: the outputs and, transitively, their
+    /// operands.
+    fn needed(&self, outputs: &[Id]) -> Vec<bool> {
         let mut needed = vec![false; self.nodes.len()];
         for o in outputs {
-            needed[o.0 as usize] = true;
-            uses[o.0 as usize] += 1;
+            needed[o.index()] = true;
         }
+        // operands come before their uses
         for i in (0..self.nodes.len()).rev() {
             if !needed[i] {
                 continue;
             }
-            let mut mark = |id: Id| {
-                needed[id.0 as usize] = true;
-                uses[id.0 as usize] += 1;
-            };
             match self.nodes[i] {
                 Node::Add(a, b) | Node::Sub(a, b) | Node::Mul(a, b) => {
-                    mark(a);
-                    mark(b);
+                    needed[a.index()] = true;
+                    needed[b.index()] = true;
                 }
-                Node::Neg(a) => mark(a),
+                Node::Neg(a) => needed[a.index()] = true,
                 Node::Const(_) | Node::Input(_) => {}
             }
         }
-        let order = (0..self.nodes.len())
-            .filter(|&i| needed[i] && !matches!(self.nodes[i], Node::Const(_) | Node::Input(_)))
-            .map(|i| Id(i as u32))
-            .collect();
-        (order, uses)
+        needed
     }
 
-    /// The inputs `outputs` read.
+    /// The operation nodes `outputs` need, in order (constants and inputs
+    /// are not counted).
+    pub fn live(&self, outputs: &[Id]) -> Vec<Id> {
+        let needed = self.needed(outputs);
+        (0..self.nodes.len())
+            .filter(|&i| needed[i] && !matches!(self.nodes[i], Node::Const(_) | Node::Input(_)))
+            .map(|i| Id(i as u32))
+            .collect()
+    }
+
+    /// The inputs `outputs` read, sorted.
     pub fn inputs(&self, outputs: &[Id]) -> Vec<Input> {
-        let (_, uses) = self.live(outputs);
+        let needed = self.needed(outputs);
         let mut v: Vec<Input> = self
             .nodes
             .iter()
-            .zip(&uses)
-            .filter_map(|(n, &u)| match n {
-                Node::Input(i) if u > 0 => Some(*i),
+            .zip(&needed)
+            .filter_map(|(n, &used)| match n {
+                Node::Input(i) if used => Some(*i),
                 _ => None,
             })
             .collect();
