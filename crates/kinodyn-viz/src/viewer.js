@@ -85,7 +85,7 @@
     const box = el('div'); box.className = 'plot';
     const head = el('div'); const pt = el('span', p.title + ' [' + p.unit + ']'); pt.className = 'ptitle';
     head.appendChild(pt);
-    if (p.second) head.appendChild(el('span', '  \u2014 solid, - - ' + p.second.label));
+    if (p.second) head.appendChild(el('span', '  (dashed: ' + p.second.label + ')'));
     box.appendChild(head);
     const cv = el('canvas'); box.appendChild(cv); $('plots').appendChild(box);
     return { p, cv, base: null, w: 0, h: 0 };

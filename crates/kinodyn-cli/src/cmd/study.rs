@@ -628,7 +628,7 @@ fn write_robot_views(
         .enumerate()
         .map(|(j, joint)| kinodyn_viz::ViewerPlot {
             title: format!(
-                "{} {}: RNEA (solid), Euler–Lagrange (dashed)",
+                "{} {}: RNEA",
                 tau_name(j, joint.kind),
                 joint.name
             ),
