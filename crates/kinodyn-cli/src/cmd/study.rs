@@ -627,11 +627,7 @@ fn write_robot_views(
         .iter()
         .enumerate()
         .map(|(j, joint)| kinodyn_viz::ViewerPlot {
-            title: format!(
-                "{} {}: RNEA",
-                tau_name(j, joint.kind),
-                joint.name
-            ),
+            title: format!("{} {}: RNEA", tau_name(j, joint.kind), joint.name),
             unit: effort_unit(joint.kind).to_string(),
             values: pick(r.rnea(j)),
             second: Some(("Euler–Lagrange".to_string(), pick(r.lagrange(j)))),
