@@ -119,8 +119,8 @@ impl BenchStates {
                 let (lo, hi) = match j.limits.position {
                     Some((lo, hi)) if lo.is_finite() && hi.is_finite() && lo < hi => (lo, hi),
                     _ => match j.kind {
-                        JointKind::Revolute => (-PI, PI),
                         JointKind::Prismatic => (-1.0, 1.0),
+                        _ => (-PI, PI),
                     },
                 };
                 s.q.push(rng.random_range(lo..hi));

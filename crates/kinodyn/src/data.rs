@@ -6,6 +6,7 @@ use crate::math::{DMat, DVec, Mat3, Vec3};
 use crate::model::Model;
 use crate::spatial::Se3;
 use crate::spatial::elementary::{ArticulatedInertia, CompactInertia, Pair, Step};
+use crate::spatial::motion::{M6, V6};
 
 /// Per-state results of the algorithms, sized for one [`Model`]. Algorithms
 /// are free functions that write into the fields named in their docs.
@@ -87,27 +88,45 @@ pub struct Data {
     /// Per joint: `w_j`, `u_j` and the prefix sums along the chain.
     pub(crate) lag_rates: Vec<JointRates>,
     // --- end of branch `lagrange` ---
+    // Scratch of the algorithms over every joint type (per joint, body
+    // axes; empty unless the model uses them): each body's pose in its
+    // parent, motion subspace, bias, velocity, acceleration, force,
+    // composite or articulated inertia, bias force, `U = I^A S`, `D^-1`, `u`.
+    pub(crate) gen_x: Vec<Se3>,
+    pub(crate) gen_s: Vec<M6>,
+    pub(crate) gen_c: Vec<V6>,
+    pub(crate) gen_v: Vec<V6>,
+    pub(crate) gen_a: Vec<V6>,
+    pub(crate) gen_f: Vec<V6>,
+    pub(crate) gen_i: Vec<M6>,
+    pub(crate) gen_pa: Vec<V6>,
+    pub(crate) gen_u: Vec<M6>,
+    pub(crate) gen_dinv: Vec<M6>,
+    pub(crate) gen_uu: Vec<[f64; 6]>,
 }
 
 impl Data {
     /// Buffers sized for `model`.
     pub fn new(model: &Model) -> Self {
-        let n = model.dof();
+        // per joint (body) and per velocity coordinate
+        let n = model.n_joints();
+        let nv = model.nv();
+        let g = if model.general { n } else { 0 };
         let m = model.task_space().map_or(0, |t| t.len());
         Data {
             t_world_body: vec![Se3::identity(); n],
             t_world_link: vec![Se3::identity(); n],
             t_world_tool: Se3::identity(),
             axis_world: vec![Vec3::zeros(); n],
-            jacobian: DMat::zeros(6, n),
+            jacobian: DMat::zeros(6, nv),
             task: DVec::zeros(m),
-            task_jacobian: DMat::zeros(m, n),
-            tau: DVec::zeros(n),
-            tau_lagrange: DVec::zeros(n),
-            qdd: DVec::zeros(n),
-            mass_matrix: DMat::zeros(n, n),
-            coriolis: DMat::zeros(n, n),
-            gravity: DVec::zeros(n),
+            task_jacobian: DMat::zeros(m, nv),
+            tau: DVec::zeros(nv),
+            tau_lagrange: DVec::zeros(nv),
+            qdd: DVec::zeros(nv),
+            mass_matrix: DMat::zeros(nv, nv),
+            coriolis: DMat::zeros(nv, nv),
+            gravity: DVec::zeros(nv),
             t_parent_body: vec![Se3::identity(); n],
             w: vec![Vec3::zeros(); n],
             v: vec![Vec3::zeros(); n],
@@ -127,9 +146,9 @@ impl Data {
             aba_d: vec![0.0; n],
             aba_u: vec![0.0; n],
             aba_a: vec![[Vec3::zeros(); 2]; n],
-            chol: DMat::zeros(n, n),
-            zeros: DVec::zeros(n),
-            rhs: DVec::zeros(n),
+            chol: DMat::zeros(nv, nv),
+            zeros: DVec::zeros(nv),
+            rhs: DVec::zeros(nv),
             lag_jv: vec![vec![Vec3::zeros(); n]; n],
             lag_jw: vec![vec![Vec3::zeros(); n]; n],
             lag_iw: vec![Mat3::zeros(); n],
@@ -142,13 +161,24 @@ impl Data {
             ancestor: ancestors(model),
             // branch `lagrange`
             lag_rates: vec![JointRates::default(); n],
+            gen_x: vec![Se3::identity(); g],
+            gen_s: vec![M6::zeros(); g],
+            gen_c: vec![V6::zeros(); g],
+            gen_v: vec![V6::zeros(); g],
+            gen_a: vec![V6::zeros(); g],
+            gen_f: vec![V6::zeros(); g],
+            gen_i: vec![M6::zeros(); g],
+            gen_pa: vec![V6::zeros(); g],
+            gen_u: vec![M6::zeros(); g],
+            gen_dinv: vec![M6::zeros(); g],
+            gen_uu: vec![[0.0; 6]; g],
         }
     }
 }
 
 /// `a[k * n + j]` is true when joint k is a strict ancestor of joint j.
 fn ancestors(model: &Model) -> Vec<bool> {
-    let n = model.dof();
+    let n = model.n_joints();
     let mut a = vec![false; n * n];
     for j in 0..n {
         let mut cur = model.joints()[j].parent;

@@ -14,6 +14,10 @@ use crate::math::{DVec, Vec3};
 use crate::model::Model;
 use crate::model::kin::{Axis, KinJoint};
 use crate::spatial::elementary::{ArticulatedInertia, Pair, Step, Transport, with_transport};
+use crate::spatial::motion::{
+    M6, V6, ang, cross_force, cross_motion, force_to_parent, inertia_matrix, inertia_to_parent,
+    lin, motion_to_body, v6,
+};
 
 /// `(U, S^T U)` with `U = I S` for joint `k`'s motion subspace `S`: for a
 /// revolute joint `(A s, B^T s)`, for a prismatic one `(B s, C s)`; for a
@@ -57,11 +61,20 @@ fn subspace_force(k: &KinJoint, ia: &ArticulatedInertia) -> (Pair, f64) {
 /// # Panics
 /// If a slice is not of length `model.dof()`.
 pub fn aba<'a>(model: &Model, data: &'a mut Data, q: &[f64], qd: &[f64], tau: &[f64]) -> &'a DVec {
-    let n = model.dof();
     assert!(
-        q.len() == n && qd.len() == n && tau.len() == n,
+        q.len() == model.nq() && qd.len() == model.nv() && tau.len() == model.nv(),
         "aba: q, qd or tau has the wrong length"
     );
+    if model.general {
+        if model.joints().iter().any(|j| j.mimic.is_some()) {
+            // a mimic joint couples two joints' accelerations: no
+            // articulated-body recursion; the mass-matrix route instead
+            return forward_dynamics_cholesky(model, data, q, qd, tau);
+        }
+        aba_general(model, data, q, qd, tau);
+        return &data.qdd;
+    }
+    let n = model.dof();
     let kin = &model.kin[..n];
     let zero = Vec3::zeros();
     // pass 1: velocities, velocity-product accelerations, rigid-body inertias and bias forces
@@ -164,6 +177,148 @@ pub fn aba<'a>(model: &Model, data: &'a mut Data, q: &[f64], qd: &[f64], tau: &[
     &data.qdd
 }
 
+/// ABA over every joint type (Featherstone 2008 table 7.1) with 6 x 6
+/// articulated inertias and a joint's `nv x nv` block `D = S^T U`:
+/// `U = I^A S`, `u = tau - S^T p^A`, `I^a = I^A - U D^-1 U^T`,
+/// `p^a = p^A + I^a c + U D^-1 u`; then `qdd = D^-1 (u - U^T a')` with
+/// `a' = X a_p + c`. For a singular `D` the result is not finite.
+fn aba_general(model: &Model, data: &mut Data, q: &[f64], qd: &[f64], tau: &[f64]) {
+    let records = &model.records;
+    for (i, r) in records.iter().enumerate() {
+        let m = r.motion(q, qd);
+        let x = r.t_pj * m.t;
+        let mut vj = [0.0; 6];
+        let nv = r.coordinates(qd, &mut vj);
+        let mut sv = V6::zeros();
+        for c in 0..nv {
+            sv += m.s.column(c) * vj[c];
+        }
+        let vp = match r.parent {
+            Some(p) => data.gen_v[p],
+            None => V6::zeros(),
+        };
+        let v = motion_to_body(&x, &vp) + sv;
+        data.gen_c[i] = m.c + cross_motion(&v, &sv);
+        let b = &r.inertia;
+        let (hw, hv) = b.momentum(&ang(&v), &lin(&v));
+        data.gen_pa[i] = cross_force(&v, &v6(&hw, &hv));
+        data.gen_i[i] = inertia_matrix(b);
+        data.gen_x[i] = x;
+        data.gen_s[i] = m.s;
+        data.gen_v[i] = v;
+    }
+    for i in (0..records.len()).rev() {
+        let r = &records[i];
+        let nv = r.nv();
+        let s = data.gen_s[i];
+        let ia = data.gen_i[i];
+        let pa = data.gen_pa[i];
+        let u_mat = ia * s;
+        let mut d = [[0.0; 6]; 6];
+        let mut u = [0.0; 6];
+        for a in 0..nv {
+            for b in 0..nv {
+                d[a][b] = s.column(a).dot(&u_mat.column(b));
+            }
+            u[a] = tau[r.iv + a] - s.column(a).dot(&pa);
+        }
+        if r.kind.is_scalar() {
+            d[0][0] += r.drive.armature();
+            u[0] -= r.drive.friction(qd[r.iv]);
+        }
+        let dinv = small_inverse(&d, nv);
+        data.gen_u[i] = u_mat;
+        data.gen_dinv[i] = dinv;
+        data.gen_uu[i] = u;
+        if let Some(p) = r.parent {
+            // U D^-1 (columns 0..nv), then I^a and p^a
+            let mut ud = M6::zeros();
+            for b in 0..nv {
+                for a in 0..nv {
+                    ud.set_column(b, &(ud.column(b) + u_mat.column(a) * dinv[(a, b)]));
+                }
+            }
+            let mut ia2 = ia;
+            let mut udu = V6::zeros();
+            for b in 0..nv {
+                ia2 -= ud.column(b) * u_mat.column(b).transpose();
+                udu += ud.column(b) * u[b];
+            }
+            let pa2 = pa + ia2 * data.gen_c[i] + udu;
+            let x = data.gen_x[i];
+            let moved = inertia_to_parent(&x, &ia2);
+            data.gen_i[p] += moved;
+            data.gen_pa[p] += force_to_parent(&x, &pa2);
+        }
+    }
+    let a0 = v6(&Vec3::zeros(), &-model.gravity());
+    for (i, r) in records.iter().enumerate() {
+        let nv = r.nv();
+        let ap = match r.parent {
+            Some(p) => data.gen_a[p],
+            None => a0,
+        };
+        let mut a = motion_to_body(&data.gen_x[i], &ap) + data.gen_c[i];
+        let u_mat = &data.gen_u[i];
+        let mut rhs = [0.0; 6];
+        for b in 0..nv {
+            rhs[b] = data.gen_uu[i][b] - u_mat.column(b).dot(&a);
+        }
+        for b in 0..nv {
+            let mut qdd = 0.0;
+            for c in 0..nv {
+                qdd += data.gen_dinv[i][(b, c)] * rhs[c];
+            }
+            data.qdd[r.iv + b] = qdd;
+            a += data.gen_s[i].column(b) * qdd;
+        }
+        data.gen_a[i] = a;
+    }
+}
+
+/// The inverse of the leading `n x n` block of `d` (symmetric positive
+/// definite) by Cholesky, in the leading block of the result; NaN where `d`
+/// is not positive definite.
+fn small_inverse(d: &[[f64; 6]; 6], n: usize) -> M6 {
+    // L L^T = d
+    let mut l = [[0.0; 6]; 6];
+    for j in 0..n {
+        let mut s = d[j][j];
+        for k in 0..j {
+            s -= l[j][k] * l[j][k];
+        }
+        let djj = if s > 0.0 { s.sqrt() } else { f64::NAN };
+        l[j][j] = djj;
+        for i in j + 1..n {
+            let mut s = d[i][j];
+            for k in 0..j {
+                s -= l[i][k] * l[j][k];
+            }
+            l[i][j] = s / djj;
+        }
+    }
+    // columns of d^-1: solve L L^T x = e_c
+    let mut out = M6::zeros();
+    for c in 0..n {
+        let mut y = [0.0; 6];
+        for i in 0..n {
+            let mut s = if i == c { 1.0 } else { 0.0 };
+            for k in 0..i {
+                s -= l[i][k] * y[k];
+            }
+            y[i] = s / l[i][i];
+        }
+        for i in (0..n).rev() {
+            let mut s = y[i];
+            for k in i + 1..n {
+                s -= l[k][i] * out[(k, c)];
+            }
+            out[(i, c)] = s / l[i][i];
+        }
+    }
+    out
+}
+
 /// Forward dynamics through the mass matrix: `M(q) qdd = tau - nle(q, qd)`
 /// with M from [`crba`] and `nle = rnea(q, qd, 0)`, solved by an in-place
 /// Cholesky factorisation `M = L L^T` (Golub & Van Loan 4e, alg. 4.2.1).
@@ -180,7 +335,7 @@ pub fn forward_dynamics_cholesky<'a>(
     qd: &[f64],
     tau: &[f64],
 ) -> &'a DVec {
-    let n = model.dof();
+    let n = model.nv();
     assert_eq!(
         tau.len(),
         n,

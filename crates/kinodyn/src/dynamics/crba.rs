@@ -17,6 +17,7 @@ use crate::model::kin::{Axis, KinJoint, Shape};
 use crate::spatial::elementary::{
     CompactInertia, Pair, Step, TWIST_ANY, TWIST_NONE, TWIST_QUARTER, Transport, ZxStep,
 };
+use crate::spatial::motion::{force_to_parent, inertia_matrix, inertia_to_parent};
 use multiversion::multiversion;
 use std::marker::PhantomData;
 
@@ -152,9 +153,69 @@ fn zx_step<const TWIST: u8, const TURN: bool>(
 /// # Panics
 /// If `q.len() != model.dof()`.
 pub fn crba<'a>(model: &Model, data: &'a mut Data, q: &[f64]) -> &'a DMat {
-    assert_eq!(q.len(), model.dof(), "crba: q has the wrong length");
-    crba_kernel(model, data, q);
+    assert_eq!(q.len(), model.nq(), "crba: q has the wrong length");
+    if model.general {
+        crba_general(model, data, q);
+    } else {
+        crba_kernel(model, data, q);
+    }
     &data.mass_matrix
+}
+
+/// CRBA over every joint type (Featherstone 2008 table 6.2) with 6 x 6
+/// spatial inertias: composite inertias `Ic_p += X_i^T Ic_i X_i` from the
+/// tips, then per body `F = Ic_i S_i`, the diagonal block `S_i^T F`, and
+/// the blocks `S_j^T F` of each ancestor j as `F` moves up (`F <- X^* F`).
+/// A mimic joint's subspace is scaled by its multiplier and its entries add
+/// to the followed joint's (M = G^T M~ G for the map G from the model's
+/// velocities to every joint's).
+fn crba_general(model: &Model, data: &mut Data, q: &[f64]) {
+    let records = &model.records;
+    for (i, r) in records.iter().enumerate() {
+        let m = r.motion_at(q);
+        data.gen_x[i] = r.t_pj * m.t;
+        data.gen_s[i] = m.s * r.scale();
+        data.gen_i[i] = inertia_matrix(&r.inertia);
+    }
+    for i in (0..records.len()).rev() {
+        if let Some(p) = records[i].parent {
+            let moved = inertia_to_parent(&data.gen_x[i], &data.gen_i[i]);
+            data.gen_i[p] += moved;
+        }
+    }
+    let mm = &mut data.mass_matrix;
+    mm.fill(0.0);
+    for (i, r) in records.iter().enumerate() {
+        let nv = r.nv();
+        let s = &data.gen_s[i];
+        let mut f = data.gen_i[i] * s;
+        for a in 0..nv {
+            for b in 0..nv {
+                mm[(r.iv + a, r.iv + b)] += s.column(a).dot(&f.column(b));
+            }
+        }
+        if r.kind.is_scalar() {
+            let k = r.scale();
+            mm[(r.iv, r.iv)] += k * k * r.drive.armature();
+        }
+        let mut j = i;
+        while let Some(p) = records[j].parent {
+            for b in 0..nv {
+                let moved = force_to_parent(&data.gen_x[j], &f.column(b).into_owned());
+                f.set_column(b, &moved);
+            }
+            j = p;
+            let rj = &records[j];
+            let sj = &data.gen_s[j];
+            for a in 0..rj.nv() {
+                for b in 0..nv {
+                    let x = sj.column(a).dot(&f.column(b));
+                    mm[(rj.iv + a, r.iv + b)] += x;
+                    mm[(r.iv + b, rj.iv + a)] += x;
+                }
+            }
+        }
+    }
 }
 
 #[multiversion(targets("x86_64+avx2"))]

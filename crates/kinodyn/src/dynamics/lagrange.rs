@@ -34,8 +34,8 @@ use multiversion::multiversion;
 /// `w_k = s_k z_k` of a revolute joint k (world), 0 for a prismatic one. Needs `fk`.
 fn joint_omega(model: &Model, data: &Data, k: usize) -> Vec3 {
     match model.joints()[k].kind {
-        JointKind::Revolute => data.axis_world[k] * model.joints()[k].sign(),
         JointKind::Prismatic => Vec3::zeros(),
+        _ => data.axis_world[k] * model.joints()[k].sign(),
     }
 }
 
@@ -53,8 +53,8 @@ fn link_jacobians(model: &Model, data: &mut Data, q: &[f64]) {
             let joint = &model.joints()[j];
             let z = data.axis_world[j] * joint.sign();
             let (v, w) = match joint.kind {
-                JointKind::Revolute => (z.cross(&(c - data.t_world_body[j].translation)), z),
                 JointKind::Prismatic => (z, Vec3::zeros()),
+                _ => (z.cross(&(c - data.t_world_body[j].translation)), z),
             };
             data.lag_jv[i][j] = v;
             data.lag_jw[i][j] = w;
@@ -103,8 +103,10 @@ fn mass_matrix_from_jacobians(model: &Model, data: &mut Data) {
 /// the armature, from the link Jacobians. Writes and returns `data.mass_matrix`.
 ///
 /// # Panics
-/// If `q.len() != model.dof()`.
+/// If `q.len() != model.dof()`, or the model has a joint other than revolute
+/// and prismatic or a mimic joint.
 pub fn mass_matrix<'a>(model: &Model, data: &'a mut Data, q: &[f64]) -> &'a DMat {
+    assert_lagrange_model(model);
     link_jacobians(model, data, q);
     mass_matrix_from_jacobians(model, data);
     &data.mass_matrix
@@ -172,8 +174,10 @@ fn mass_matrix_derivatives(model: &Model, data: &mut Data) {
 /// Returns `data`'s buffer (entry k is `dM/dq_k`); runs [`mass_matrix`] too.
 ///
 /// # Panics
-/// If `q.len() != model.dof()`.
+/// If `q.len() != model.dof()`, or the model has a joint other than revolute
+/// and prismatic or a mimic joint.
 pub fn mass_matrix_partials<'a>(model: &Model, data: &'a mut Data, q: &[f64]) -> &'a [DMat] {
+    assert_lagrange_model(model);
     link_jacobians(model, data, q);
     mass_matrix_from_jacobians(model, data);
     mass_matrix_derivatives(model, data);
@@ -187,6 +191,7 @@ pub fn mass_matrix_partials<'a>(model: &Model, data: &'a mut Data, q: &[f64]) ->
 /// # Panics
 /// If a slice is not of length `model.dof()`.
 pub fn coriolis_matrix<'a>(model: &Model, data: &'a mut Data, q: &[f64], qd: &[f64]) -> &'a DMat {
+    assert_lagrange_model(model);
     let n = model.dof();
     assert_eq!(qd.len(), n, "coriolis_matrix: qd has the wrong length");
     mass_matrix_partials(model, data, q);
@@ -208,8 +213,10 @@ pub fn coriolis_matrix<'a>(model: &Model, data: &'a mut Data, q: &[f64], qd: &[f
 /// that hold the robot still. Writes and returns `data.gravity`.
 ///
 /// # Panics
-/// If `q.len() != model.dof()`.
+/// If `q.len() != model.dof()`, or the model has a joint other than revolute
+/// and prismatic or a mimic joint.
 pub fn gravity_vector<'a>(model: &Model, data: &'a mut Data, q: &[f64]) -> &'a DVec {
+    assert_lagrange_model(model);
     link_jacobians(model, data, q);
     gravity_from_jacobians(model, data);
     &data.gravity
@@ -382,6 +389,7 @@ pub fn inverse_dynamics<'a>(
     qd: &[f64],
     qdd: &[f64],
 ) -> &'a DVec {
+    assert_lagrange_model(model);
     let n = model.dof();
     assert_eq!(
         q.len(),
@@ -517,6 +525,7 @@ pub fn inverse_dynamics_christoffel<'a>(
     qd: &[f64],
     qdd: &[f64],
 ) -> &'a DVec {
+    assert_lagrange_model(model);
     let n = model.dof();
     assert_eq!(
         qdd.len(),
@@ -533,4 +542,14 @@ pub fn inverse_dynamics_christoffel<'a>(
         data.tau_lagrange[i] = t;
     }
     &data.tau_lagrange
+}
+
+/// The Euler–Lagrange route covers models whose joints are all revolute or
+/// prismatic, none a mimic joint (check with [`Model::require_one_coordinate`]
+/// and [`Model::uses_general_algorithms`]).
+fn assert_lagrange_model(model: &Model) {
+    assert!(
+        !model.general,
+        "lagrange: the Euler–Lagrange route covers revolute and prismatic joints without mimic joints"
+    );
 }

@@ -12,6 +12,7 @@ use crate::kinematics::fk;
 use crate::math::{DVec, Vec3, Vec6};
 use crate::model::Model;
 use crate::model::kin::Axis;
+use crate::spatial::motion::{V6, ang, cross_force, cross_motion, force_to_parent, lin, motion_to_body, v6};
 
 /// Inverse dynamics `tau = M(q) qdd + C(q, qd) qd + g(q) + friction(qd)` by
 /// the recursive Newton–Euler algorithm.
@@ -70,11 +71,15 @@ fn rnea_impl(
     qdd: &[f64],
     wrench: Option<&Vec6>,
 ) {
-    let n = model.dof();
     assert!(
-        q.len() == n && qd.len() == n && qdd.len() == n,
+        q.len() == model.nq() && qd.len() == model.nv() && qdd.len() == model.nv(),
         "rnea: q, qd or qdd has the wrong length"
     );
+    if model.general {
+        rnea_general(model, data, q, qd, qdd, wrench);
+        return;
+    }
+    let n = model.dof();
     let kin = &model.kin[..n];
     let g = model.gravity();
     // forward: velocities and accelerations (classical, of the body origin;
@@ -156,6 +161,76 @@ fn rnea_impl(
             let rn = t.rotation * nm + t.translation.cross(&rf);
             data.f[p] += rf;
             data.n[p] += rn;
+        }
+    }
+}
+
+/// RNEA over every joint type (Featherstone 2008 table 5.1), spatial vectors
+/// `[angular; linear]` in body axes: `v_i = X_i v_p + S_i qd_i`,
+/// `a_i = X_i a_p + S_i qdd_i + c_J + v_i x S_i qd_i`, `f_i = I_i a_i + v_i
+/// x* I_i v_i`, then `tau_i = S_i^T f_i` and `f_p += X_i^* f_i` from the tips.
+/// A mimic joint's subspace is scaled by its multiplier and its force adds
+/// to the followed joint's.
+fn rnea_general(
+    model: &Model,
+    data: &mut Data,
+    q: &[f64],
+    qd: &[f64],
+    qdd: &[f64],
+    wrench: Option<&Vec6>,
+) {
+    let base_acc = v6(&Vec3::zeros(), &-model.gravity());
+    for (i, r) in model.records.iter().enumerate() {
+        let m = r.motion(q, qd);
+        let x = r.t_pj * m.t;
+        let (mut vj, mut aj) = ([0.0; 6], [0.0; 6]);
+        let nv = r.coordinates(qd, &mut vj);
+        r.coordinates(qdd, &mut aj);
+        let (mut sv, mut sa) = (V6::zeros(), V6::zeros());
+        for c in 0..nv {
+            sv += m.s.column(c) * vj[c];
+            sa += m.s.column(c) * aj[c];
+        }
+        let (vp, ap) = match r.parent {
+            Some(p) => (data.gen_v[p], data.gen_a[p]),
+            None => (V6::zeros(), base_acc),
+        };
+        let v = motion_to_body(&x, &vp) + sv;
+        let a = motion_to_body(&x, &ap) + sa + m.c + cross_motion(&v, &sv);
+        let b = &r.inertia;
+        let (hw, hv) = b.momentum(&ang(&v), &lin(&v));
+        let (iaw, iav) = b.momentum(&ang(&a), &lin(&a));
+        data.gen_f[i] = v6(&iaw, &iav) + cross_force(&v, &v6(&hw, &hv));
+        data.gen_x[i] = x;
+        data.gen_s[i] = m.s;
+        data.gen_v[i] = v;
+        data.gen_a[i] = a;
+    }
+    if let Some(wr) = wrench {
+        fk::fk(model, data, q);
+        let b = model.tool_link();
+        let body = data.t_world_body[b];
+        let force = Vec3::new(wr[0], wr[1], wr[2]);
+        let moment = Vec3::new(wr[3], wr[4], wr[5]);
+        let r = data.t_world_tool.translation - body.translation;
+        let rt = body.rotation.transpose();
+        data.gen_f[b] -= v6(&(rt * (moment + r.cross(&force))), &(rt * force));
+    }
+    data.tau.fill(0.0);
+    for i in (0..model.records.len()).rev() {
+        let r = &model.records[i];
+        let f = data.gen_f[i];
+        let k = r.scale();
+        for c in 0..r.nv() {
+            data.tau[r.iv + c] += k * data.gen_s[i].column(c).dot(&f);
+        }
+        if r.kind.is_scalar() {
+            let (rate, acc) = (k * qd[r.iv], k * qdd[r.iv]);
+            data.tau[r.iv] += k * (r.drive.armature() * acc + r.drive.friction(rate));
+        }
+        if let Some(p) = r.parent {
+            let fp = force_to_parent(&data.gen_x[i], &f);
+            data.gen_f[p] += fp;
         }
     }
 }

@@ -95,7 +95,7 @@ pub fn default_visuals(model: &Model) -> Vec<Vec<Visual>> {
             });
         } else {
             match j.kind {
-                JointKind::Revolute => v.push(Visual {
+                JointKind::Revolute | JointKind::Helical { .. } => v.push(Visual {
                     shape: Shape::Cylinder {
                         radius: 1.5 * r,
                         length: 2.5 * r,
@@ -131,6 +131,11 @@ pub fn default_visuals(model: &Model) -> Vec<Vec<Visual>> {
                         });
                     }
                 }
+                _ => v.push(Visual {
+                    shape: Shape::Sphere { radius: 1.5 * r },
+                    origin: Se3::from_translation(pj),
+                    color: None,
+                }),
             }
         }
         v.extend(rod(&pj, &Vec3::zeros(), r));

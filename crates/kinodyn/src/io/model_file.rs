@@ -12,7 +12,7 @@ use crate::geometry::{Shape, Visual, visuals_inertial};
 use crate::math::{Mat3, Vec3};
 use crate::model::dh::DhExtras;
 use crate::model::{
-    DhConvention, DhRow, DhTable, Drive, Frame, Inertial, Joint, JointKind, Limits, Link, Model,
+    DhConvention, DhRow, DhTable, Drive, Frame, Inertial, Joint, JointKind, Limits, Link, Mimic, Model,
     ModelParts, TaskCoord, TaskEntry, TaskSpace,
 };
 use crate::spatial::{Rpy, Se3};
@@ -60,6 +60,21 @@ const TREE_JOINT_KEYS: &[&str] = &[
     "inertial",
     "drive",
     "visual",
+    "pitch",
+    "axis2",
+    "mimic",
+];
+const MIMIC_KEYS: &[&str] = &["joint", "multiplier", "offset"];
+/// The joint types of the general form, in the order messages list them.
+const JOINT_TYPES: &[&str] = &[
+    "revolute",
+    "prismatic",
+    "helical",
+    "universal",
+    "spherical",
+    "planar",
+    "free_flyer",
+    "translation",
 ];
 const VISUAL_KEYS: &[&str] = &[
     "type", "size", "radius", "length", "file", "scale", "origin", "color",
@@ -406,8 +421,8 @@ fn joint_dim(kind: JointKind) -> Dimension {
 
 fn rate_dims(kind: JointKind) -> (Dimension, Dimension) {
     match kind {
-        JointKind::Revolute => (Dimension::AngularVelocity, Dimension::Torque),
         JointKind::Prismatic => (Dimension::LinearVelocity, Dimension::Force),
+        _ => (Dimension::AngularVelocity, Dimension::Torque),
     }
 }
 
@@ -424,27 +439,67 @@ struct JointCommon {
     visuals: Vec<Visual>,
 }
 
-fn joint_kind(t: &Tab) -> Result<JointKind> {
-    let v = t
-        .get("type")
-        .ok_or_else(|| t.missing("type", "\"revolute\" or \"prismatic\""))?;
-    let s = t.req_string("type", "\"revolute\" or \"prismatic\"")?;
-    match s.as_str() {
-        "revolute" => Ok(JointKind::Revolute),
-        "prismatic" => Ok(JointKind::Prismatic),
+/// The joint type: `"revolute"` or `"prismatic"` in a D-H table (`dh`),
+/// any of [`JOINT_TYPES`] in the general form, with a helical joint's
+/// `pitch` (a length per radian) and a universal joint's `axis2`.
+fn joint_kind(t: &Tab, dh: bool) -> Result<JointKind> {
+    let allowed: &[&str] = if dh { &JOINT_TYPES[..2] } else { JOINT_TYPES };
+    let expected = if dh {
+        "\"revolute\" or \"prismatic\"".to_string()
+    } else {
+        let quoted: Vec<String> = allowed.iter().map(|k| format!("\"{k}\"")).collect();
+        format!("one of {}", quoted.join(", "))
+    };
+    let v = t.get("type").ok_or_else(|| t.missing("type", &expected))?;
+    let s = t.req_string("type", &expected)?;
+    let kind = match s.as_str() {
+        "revolute" => JointKind::Revolute,
+        "prismatic" => JointKind::Prismatic,
+        "helical" if !dh => JointKind::Helical {
+            pitch: t
+                .quantity("pitch", Dimension::Length)?
+                .ok_or_else(|| t.missing("pitch", "the translation per radian of a helical joint"))?,
+        },
+        "universal" if !dh => JointKind::Universal {
+            axis2: t.req_vec3(
+                "axis2",
+                Dimension::Dimensionless,
+                "the universal joint's second axis [x, y, z]",
+            )?,
+        },
+        "spherical" if !dh => JointKind::Spherical,
+        "planar" if !dh => JointKind::Planar,
+        "free_flyer" | "floating" if !dh => JointKind::FreeFlyer,
+        "translation" if !dh => JointKind::Translation,
         other => {
-            let hint = units::nearest(other, ["revolute", "prismatic"])
-                .map(|h| format!("; did you mean \"{h}\"?"))
-                .unwrap_or_default();
-            Err(t.ctx.err(
+            let hint = if dh && JOINT_TYPES.contains(&other) {
+                format!("; a {other} joint needs the general form (a file without [dh])")
+            } else {
+                units::nearest(other, allowed.iter().copied())
+                    .map(|h| format!("; did you mean \"{h}\"?"))
+                    .unwrap_or_default()
+            };
+            return Err(t.ctx.err(
                 Some(&v.span()),
                 format!(
-                    "{}: expected \"revolute\" or \"prismatic\", found \"{other}\"{hint}",
+                    "{}: expected {expected}, found \"{other}\"{hint}",
                     t.key_path("type")
                 ),
-            ))
+            ));
+        }
+    };
+    for (key, applies) in [
+        ("pitch", matches!(kind, JointKind::Helical { .. })),
+        ("axis2", matches!(kind, JointKind::Universal { .. })),
+    ] {
+        if let (false, Some(v)) = (applies, t.get(key)) {
+            return Err(t.ctx.err(
+                Some(&v.span()),
+                format!("{}: a {} joint has no {key}", t.key_path(key), kind.as_str()),
+            ));
         }
     }
+    Ok(kind)
 }
 
 fn limits(t: &Tab, kind: JointKind) -> Result<Limits> {
@@ -650,8 +705,8 @@ fn drive(t: &Tab, kind: JointKind) -> Result<Drive> {
     };
     d.check_keys(DRIVE_KEYS, |_| None)?;
     let (rotor, force) = match kind {
-        JointKind::Revolute => (Dimension::Inertia, Dimension::Torque),
         JointKind::Prismatic => (Dimension::Mass, Dimension::Force),
+        _ => (Dimension::Inertia, Dimension::Torque),
     };
     let def = Drive::default();
     Ok(Drive {
@@ -727,9 +782,9 @@ fn inertial_table(it: &Tab, inertia_required: bool, visuals: &[Visual]) -> Resul
     })
 }
 
-fn joint_common(t: &Tab, index: usize) -> Result<JointCommon> {
+fn joint_common(t: &Tab, index: usize, dh: bool) -> Result<JointCommon> {
     let name = t.req_string("name", "the joint's name")?;
-    let kind = joint_kind(t)?;
+    let kind = joint_kind(t, dh)?;
     let visuals = visuals(t)?;
     Ok(JointCommon {
         name,
@@ -753,10 +808,10 @@ fn dh_joint(t: &Tab, index: usize) -> Result<DhRow> {
         )),
         _ => None,
     })?;
-    let c = joint_common(t, index)?;
+    let c = joint_common(t, index, true)?;
     let (var, constant) = match c.kind {
-        JointKind::Revolute => ("theta", "d"),
         JointKind::Prismatic => ("d", "theta"),
+        _ => ("theta", "d"),
     };
     if let Some(v) = t.get(var) {
         return Err(t.ctx.err(
@@ -779,8 +834,8 @@ fn dh_joint(t: &Tab, index: usize) -> Result<DhRow> {
         )?
         .unwrap_or(0.0);
     let (d, theta) = match c.kind {
-        JointKind::Revolute => (fixed, c.offset),
         JointKind::Prismatic => (c.offset, fixed),
+        _ => (fixed, c.offset),
     };
     Ok(DhRow {
         joint_name: c.name,
@@ -805,7 +860,7 @@ fn tree_joint(t: &Tab, index: usize, earlier: &[Joint]) -> Result<(Joint, Link)>
         )),
         _ => None,
     })?;
-    let c = joint_common(t, index)?;
+    let c = joint_common(t, index, false)?;
     let parent = match t.string("parent")? {
         None => None,
         Some(p) => match earlier.iter().position(|j| j.name == p) {
@@ -826,11 +881,56 @@ fn tree_joint(t: &Tab, index: usize, earlier: &[Joint]) -> Result<(Joint, Link)>
             }
         },
     };
-    let axis = t.req_vec3(
-        "axis",
-        Dimension::Dimensionless,
-        "the unit joint axis [x, y, z] in the joint frame",
-    )?;
+    let has_axis = matches!(
+        c.kind,
+        JointKind::Revolute
+            | JointKind::Prismatic
+            | JointKind::Helical { .. }
+            | JointKind::Universal { .. }
+    );
+    let axis = if has_axis {
+        t.req_vec3(
+            "axis",
+            Dimension::Dimensionless,
+            "the unit joint axis [x, y, z] in the joint frame",
+        )?
+    } else {
+        if let Some(v) = t.get("axis") {
+            return Err(t.ctx.err(
+                Some(&v.span()),
+                format!(
+                    "{}: a {} joint has no axis (it moves in its joint frame's axes)",
+                    t.key_path("axis"),
+                    c.kind.as_str()
+                ),
+            ));
+        }
+        Vec3::z()
+    };
+    let mimic = match t.table("mimic")? {
+        None => None,
+        Some(m) => {
+            m.check_keys(MIMIC_KEYS, |_| None)?;
+            let followed = m.req_string("joint", "the name of the joint it follows")?;
+            let Some(index) = earlier.iter().position(|j| j.name == followed) else {
+                let span = m.get("joint").map(|v| v.span());
+                return Err(t.ctx.err(
+                    span.as_ref(),
+                    format!(
+                        "{}: no earlier joint is called \"{followed}\" (a mimic joint follows a joint listed before it)",
+                        m.key_path("joint")
+                    ),
+                ));
+            };
+            Some(Mimic {
+                joint: index,
+                multiplier: m
+                    .quantity("multiplier", Dimension::Dimensionless)?
+                    .unwrap_or(1.0),
+                offset: m.quantity("offset", joint_dim(c.kind))?.unwrap_or(0.0),
+            })
+        }
+    };
     let joint = Joint {
         name: c.name,
         kind: c.kind,
@@ -841,6 +941,7 @@ fn tree_joint(t: &Tab, index: usize, earlier: &[Joint]) -> Result<(Joint, Link)>
         offset: c.offset,
         limits: c.limits,
         drive: c.drive,
+        mimic,
     };
     let link = Link {
         name: c.link,
@@ -1528,11 +1629,11 @@ pub fn model_to_toml(model: &Model) -> String {
                 let _ = writeln!(out, "a = {}", q(r.a, Dimension::Length));
                 let _ = writeln!(out, "alpha = {}", q(r.alpha, Dimension::Angle));
                 match r.kind {
-                    JointKind::Revolute => {
-                        let _ = writeln!(out, "d = {}", q(r.d, Dimension::Length));
-                    }
                     JointKind::Prismatic => {
                         let _ = writeln!(out, "theta = {}", q(r.theta, Dimension::Angle));
+                    }
+                    _ => {
+                        let _ = writeln!(out, "d = {}", q(r.d, Dimension::Length));
                     }
                 }
                 write_joint_tail(&mut out, r.flip, r.offset(), &r.limits, r.kind);
@@ -1559,7 +1660,29 @@ pub fn model_to_toml(model: &Model) -> String {
                 if j.t_parent_joint != Se3::identity() {
                     let _ = writeln!(out, "origin = {}", pose_inline(&j.t_parent_joint));
                 }
-                let _ = writeln!(out, "axis = {}", vec_si(&j.axis));
+                match j.kind {
+                    JointKind::Revolute | JointKind::Prismatic => {
+                        let _ = writeln!(out, "axis = {}", vec_si(&j.axis));
+                    }
+                    JointKind::Helical { pitch } => {
+                        let _ = writeln!(out, "axis = {}", vec_si(&j.axis));
+                        let _ = writeln!(out, "pitch = {}", q(pitch, Dimension::Length));
+                    }
+                    JointKind::Universal { axis2 } => {
+                        let _ = writeln!(out, "axis = {}", vec_si(&j.axis));
+                        let _ = writeln!(out, "axis2 = {}", vec_si(&axis2));
+                    }
+                    _ => {}
+                }
+                if let Some(m) = &j.mimic {
+                    let _ = writeln!(
+                        out,
+                        "mimic = {{ joint = {}, multiplier = {}, offset = {} }}",
+                        toml_str(&p.joints[m.joint].name),
+                        si(m.multiplier),
+                        q(m.offset, joint_dim(j.kind))
+                    );
+                }
                 if l.t_joint_link != Se3::identity() {
                     let _ = writeln!(out, "link_frame = {}", pose_inline(&l.t_joint_link));
                 }

@@ -18,7 +18,8 @@ use crate::geometry::{Shape, Visual};
 use crate::kinematics::fk::joint_motion;
 use crate::math::{Mat3, Vec3};
 use crate::model::{
-    Drive, Frame, Inertial, Joint, JointKind, Limits, Link, Model, ModelParts, check_inertial,
+    Drive, Frame, Inertial, Joint, JointKind, Limits, Link, Mimic, Model, ModelParts,
+    check_inertial,
 };
 use crate::spatial::{Rpy, Se3, rotation_about};
 use roxmltree::{Document, Node};
@@ -38,6 +39,10 @@ pub struct UrdfOptions {
     pub tip_link: Option<String>,
     /// `package://NAME/rest` mesh paths resolve to `DIR/rest` for `(NAME, DIR)`.
     pub package_paths: Vec<(String, PathBuf)>,
+    /// The base link moves freely: a free-flyer joint `root_joint` (nq 7,
+    /// nv 6) carries it, so the base link's mass counts (a legged robot, a
+    /// humanoid, a drone).
+    pub floating_base: bool,
 }
 
 /// The result of a URDF import: the model and what was lost on the way
@@ -126,7 +131,8 @@ struct UJoint {
     limits: Limits,
     damping: f64,
     friction: f64,
-    mimic: Option<String>,
+    /// `(followed joint, multiplier, offset)` of `<mimic>`.
+    mimic: Option<(String, f64, f64)>,
 }
 
 #[derive(Default)]
@@ -317,6 +323,17 @@ impl Ctx<'_, '_> {
         };
         Ok(path.to_string_lossy().into_owned())
     }
+}
+
+/// A rotation whose z column is the unit `axis` (the identity for z).
+fn z_onto(axis: &Vec3) -> Mat3 {
+    let z = axis.normalize();
+    if (z - Vec3::z()).norm() == 0.0 {
+        return Mat3::identity();
+    }
+    let helper = if z.x.abs() < 0.9 { Vec3::x() } else { Vec3::y() };
+    let x = (helper - z * z.dot(&helper)).normalize();
+    Mat3::from_columns(&[x, z.cross(&x), z])
 }
 
 fn is_stl(filename: &str) -> bool {
@@ -538,69 +555,125 @@ fn parse(
     // joints become kinodyn joints (numbered in this order), the rest is
     // merged into the moving link above (or the base)
     let ext_base_applies = ext.base.is_some() && base == root;
-    let active =
+    let joint_index: HashMap<&str, usize> = joints
+        .iter()
+        .enumerate()
+        .map(|(k, j)| (j.name.as_str(), k))
+        .collect();
+    let selected =
         |k: usize| joints[k].kind != UKind::Fixed && (tip.is_none() || on_path.contains(&k));
+    // a mimic joint moves when the joint it follows does; else it is locked
+    // at its offset like any joint off the selection
+    let followed = |k: usize| -> Option<usize> {
+        joints[k]
+            .mimic
+            .as_ref()
+            .and_then(|(m, _, _)| joint_index.get(m.as_str()).copied())
+    };
+    let active = |k: usize| selected(k) && (joints[k].mimic.is_none() || followed(k).is_some_and(selected));
     let mut mjoints: Vec<Joint> = Vec::new();
     let mut mlinks: Vec<Link> = Vec::new();
-    let mut urdf_joint_of: Vec<usize> = Vec::new();
+    // the URDF joint of each model joint (none for the floating base's)
+    let mut urdf_joint_of: Vec<Option<usize>> = Vec::new();
     let mut frames: Vec<Frame> = Vec::new();
     let mut base_visuals: Vec<Visual> = Vec::new();
     let mut placement: Vec<Option<(Option<usize>, Se3)>> = vec![None; links.len()];
     // (joint leading to the link or None for the base, parent body, t_body_parent)
     let mut stack: Vec<(Option<usize>, Option<usize>, Se3)> = vec![(None, None, Se3::identity())];
+    // the followed URDF joint of each mimic joint of the model
+    let mut mimics: Vec<(usize, usize, f64, f64)> = Vec::new();
     while let Some((edge, pbody, pt)) = stack.pop() {
         let (l, body, t, moving) = match edge {
-            None => (base, None, Se3::identity(), false),
-            Some(k) if active(k) => {
-                let j = &joints[k];
-                if let Some(m) = &j.mimic {
-                    return Err(Error::Unsupported(format!(
-                        "{file}:{}: joint \"{}\" mimics joint \"{m}\"; kinodyn has no coupled joints: select a chain that excludes it with a tip link (--tip-link)",
-                        j.line, j.name
+            None if opts.floating_base => {
+                if mjoints.iter().any(|j| j.name == "root_joint")
+                    || joints.iter().any(|j| j.name == "root_joint")
+                {
+                    return Err(Error::InvalidArgument(format!(
+                        "{file}: a joint is already called \"root_joint\", the name of the floating base's joint"
                     )));
                 }
-                let kind = match j.kind {
-                    UKind::Revolute | UKind::Continuous => JointKind::Revolute,
-                    UKind::Prismatic => JointKind::Prismatic,
-                    other => {
-                        return Err(Error::Unsupported(format!(
-                            "{file}:{}: joint \"{}\" is {}; kinodyn models 1-DoF joints only (revolute, continuous, prismatic, fixed): select a chain that excludes it with base and tip links",
-                            j.line,
-                            j.name,
-                            if other == UKind::Floating {
-                                "floating"
-                            } else {
-                                "planar"
-                            }
-                        )));
-                    }
-                };
-                let idx = mjoints.len();
                 mjoints.push(Joint {
-                    name: j.name.clone(),
-                    kind,
-                    parent: pbody,
-                    t_parent_joint: pt * j.origin,
-                    axis: j.axis,
+                    name: "root_joint".to_string(),
+                    kind: JointKind::FreeFlyer,
+                    parent: None,
+                    t_parent_joint: Se3::identity(),
+                    axis: Vec3::z(),
                     flip: false,
                     offset: 0.0,
-                    limits: j.limits,
-                    drive: Drive {
-                        viscous: j.damping,
-                        coulomb: j.friction,
-                        ..Drive::default()
-                    },
+                    limits: Limits::default(),
+                    drive: Drive::default(),
+                    mimic: None,
                 });
                 mlinks.push(Link {
-                    name: links[j.child].name.clone(),
+                    name: links[base].name.clone(),
                     t_joint_link: Se3::identity(),
                     inertial: None,
                     visuals: Vec::new(),
                 });
-                urdf_joint_of.push(k);
+                urdf_joint_of.push(None);
+                (base, Some(0), Se3::identity(), true)
+            }
+            None => (base, None, Se3::identity(), false),
+            Some(k) if active(k) => {
+                let j = &joints[k];
+                // a planar joint moves in the plane normal to its axis: its
+                // joint frame is turned so that z is the axis, and its link
+                // frame turned back to the URDF child frame
+                let (kind, turn) = match j.kind {
+                    UKind::Prismatic => (JointKind::Prismatic, Mat3::identity()),
+                    UKind::Floating => (JointKind::FreeFlyer, Mat3::identity()),
+                    UKind::Planar => (JointKind::Planar, z_onto(&j.axis)),
+                    // revolute and continuous (fixed joints are not active)
+                    _ => (JointKind::Revolute, Mat3::identity()),
+                };
+                let scalar = kind.is_scalar();
+                let idx = mjoints.len();
+                if let (Some(f), Some((_, m, o))) = (followed(k), &j.mimic) {
+                    mimics.push((idx, f, *m, *o));
+                }
+                mjoints.push(Joint {
+                    name: j.name.clone(),
+                    kind,
+                    parent: pbody,
+                    t_parent_joint: pt * j.origin * Se3::from_rotation(turn),
+                    axis: if scalar { j.axis } else { Vec3::z() },
+                    flip: false,
+                    offset: 0.0,
+                    limits: if scalar { j.limits } else { Limits::default() },
+                    drive: if scalar {
+                        Drive {
+                            viscous: j.damping,
+                            coulomb: j.friction,
+                            ..Drive::default()
+                        }
+                    } else {
+                        Drive::default()
+                    },
+                    mimic: None,
+                });
+                mlinks.push(Link {
+                    name: links[j.child].name.clone(),
+                    t_joint_link: Se3::from_rotation(turn.transpose()),
+                    inertial: None,
+                    visuals: Vec::new(),
+                });
+                urdf_joint_of.push(Some(k));
                 (j.child, Some(idx), Se3::identity(), true)
             }
-            Some(k) => (joints[k].child, pbody, pt * joints[k].origin, false),
+            Some(k) => {
+                // locked at q = 0, a mimic joint at its offset
+                let j = &joints[k];
+                let lock = match (&j.mimic, j.kind) {
+                    (Some((_, _, o)), UKind::Revolute | UKind::Continuous) => {
+                        joint_motion(JointKind::Revolute, &j.axis, *o)
+                    }
+                    (Some((_, _, o)), UKind::Prismatic) => {
+                        joint_motion(JointKind::Prismatic, &j.axis, *o)
+                    }
+                    _ => Se3::identity(),
+                };
+                (j.child, pbody, pt * j.origin * lock, false)
+            }
         };
         placement[l] = Some((body, t));
         let ul = &links[l];
@@ -645,6 +718,24 @@ fn parse(
         )));
     }
 
+    for (idx, f, multiplier, offset) in mimics {
+        let Some(joint) = urdf_joint_of.iter().position(|&k| k == Some(f)) else {
+            continue;
+        };
+        if !mjoints[joint].kind.is_scalar() || joints[f].mimic.is_some() {
+            let j = &joints[urdf_joint_of[idx].unwrap_or(f)];
+            return Err(Error::Unsupported(format!(
+                "{file}:{}: joint \"{}\" mimics joint \"{}\", which is not a revolute, continuous or prismatic joint of its own",
+                j.line, j.name, joints[f].name
+            )));
+        }
+        mjoints[idx].mimic = Some(Mimic {
+            joint,
+            multiplier,
+            offset,
+        });
+    }
+
     // drives from the extension
     for (jname, rotor, gear, line) in &ext.drives {
         match mjoints.iter_mut().find(|j| j.name == *jname) {
@@ -672,8 +763,10 @@ fn parse(
         (Some(l), _) => l,
         (None, Some(t)) => t,
         (None, None) => {
-            let last = urdf_joint_of[urdf_joint_of.len() - 1];
-            let mut l = joints[last].child;
+            let mut l = match urdf_joint_of.iter().rev().flatten().next() {
+                Some(&last) => joints[last].child,
+                None => base,
+            };
             while let [k] = child_joints[l].as_slice() {
                 if joints[*k].kind != UKind::Fixed {
                     break;
@@ -1131,7 +1224,14 @@ fn parse_joint(
             }
         }
     }
-    let mimic = child(n, "mimic").map(|m| m.attribute("joint").unwrap_or("?").to_string());
+    let mimic = match child(n, "mimic") {
+        None => None,
+        Some(m) => Some((
+            ctx.req(m, "joint", &owner)?.to_string(),
+            ctx.number(m, "multiplier", &owner)?.unwrap_or(1.0),
+            ctx.number(m, "offset", &owner)?.unwrap_or(0.0),
+        )),
+    };
     Ok(UJoint {
         name,
         line: ctx.line(n),
@@ -1363,7 +1463,10 @@ fn fixed_joint_xml(out: &mut String, name: &str, parent: &str, child: &str, t: &
 /// Mesh paths are written as stored (relative ones relative to the file
 /// that will hold the URDF). The model's description, task space and the
 /// per-joint limits' units are not written.
-pub fn model_to_urdf(model: &Model) -> String {
+///
+/// Errors: [`Error::Unsupported`] for a helical, universal, spherical or
+/// translation joint, which URDF cannot describe.
+pub fn model_to_urdf(model: &Model) -> Result<String> {
     let p = model.parts();
     let mut links_taken: HashSet<String> = p.links.iter().map(|l| l.name.clone()).collect();
     links_taken.extend(p.frames.iter().map(|f| f.name.clone()));
@@ -1465,6 +1568,15 @@ pub fn model_to_urdf(model: &Model) -> String {
             (JointKind::Revolute, Some(_)) => "revolute",
             (JointKind::Revolute, None) => "continuous",
             (JointKind::Prismatic, _) => "prismatic",
+            (JointKind::FreeFlyer, _) => "floating",
+            (JointKind::Planar, _) => "planar",
+            (other, _) => {
+                return Err(Error::Unsupported(format!(
+                    "joint \"{}\" is {}, which URDF cannot describe (it has revolute, continuous, prismatic, planar, floating and fixed joints); write the model as TOML instead",
+                    j.name,
+                    other.as_str()
+                )));
+            }
         };
         let _ = writeln!(out, "  <joint name=\"{}\" type=\"{ty}\">", xml(&j.name));
         let origin = if j.offset == 0.0 {
@@ -1475,11 +1587,24 @@ pub fn model_to_urdf(model: &Model) -> String {
         origin_xml(&mut out, "    ", &origin);
         let _ = writeln!(out, "    <parent link=\"{}\"/>", xml(parent));
         let _ = writeln!(out, "    <child link=\"{}\"/>", xml(moving));
-        let _ = writeln!(
-            out,
-            "    <axis xyz=\"{}\"/>",
-            nums((j.axis * j.sign()).as_slice())
-        );
+        if j.kind.is_scalar() {
+            let _ = writeln!(
+                out,
+                "    <axis xyz=\"{}\"/>",
+                nums((j.axis * j.sign()).as_slice())
+            );
+        } else if j.kind == JointKind::Planar {
+            let _ = writeln!(out, "    <axis xyz=\"0 0 1\"/>");
+        }
+        if let Some(m) = &j.mimic {
+            let _ = writeln!(
+                out,
+                "    <mimic joint=\"{}\" multiplier=\"{}\" offset=\"{}\"/>",
+                xml(&p.joints[m.joint].name),
+                num(m.multiplier),
+                num(m.offset)
+            );
+        }
         let lim = &j.limits;
         if lim.position.is_some()
             || lim.velocity.is_some()
@@ -1562,13 +1687,13 @@ pub fn model_to_urdf(model: &Model) -> String {
         let _ = writeln!(out, "  <link name=\"{}\"/>", xml(&tool_name));
     }
     let _ = writeln!(out, "</robot>");
-    out
+    Ok(out)
 }
 
 /// Writes `model` as a URDF file ([`model_to_urdf`]) through a temporary file
 /// renamed into place; refuses to replace an existing file unless `overwrite`.
 pub fn write_urdf_file(model: &Model, path: &Path, overwrite: bool) -> Result<()> {
-    let text = model_to_urdf(model);
+    let text = model_to_urdf(model)?;
     super::write_atomically(path, overwrite, |w, name| {
         w.write_all(text.as_bytes()).map_err(|cause| Error::Io {
             path: name.to_string(),

@@ -38,11 +38,20 @@ fn value(text: &str, dim: Dimension, input: &str, what: &str) -> Result<f64> {
     })
 }
 
-/// The dimension of a joint variable: a length for a prismatic joint, an angle for a revolute one.
+/// The dimension of a one-coordinate joint's variable: a length for a
+/// prismatic joint, an angle for a revolute or helical one (see
+/// [`coordinate_dimension`] for every coordinate).
 pub fn joint_dimension(kind: JointKind) -> Dimension {
-    match kind {
-        JointKind::Revolute => Dimension::Angle,
-        JointKind::Prismatic => Dimension::Length,
+    coordinate_dimension(kind, 0)
+}
+
+/// The dimension of configuration coordinate `k` of a joint: a length, an
+/// angle, or a pure number (quaternion and `cos`, `sin` components).
+pub fn coordinate_dimension(kind: JointKind, k: usize) -> Dimension {
+    match kind.coordinate_unit(k) {
+        "m" => Dimension::Length,
+        "rad" => Dimension::Angle,
+        _ => Dimension::Dimensionless,
     }
 }
 
@@ -60,17 +69,35 @@ pub enum JointQuantity {
 }
 
 impl JointQuantity {
-    /// The dimension of this quantity for a joint of `kind`.
+    /// The dimension of this quantity for a one-coordinate joint of `kind`.
     pub fn dimension(self, kind: JointKind) -> Dimension {
-        use JointKind::{Prismatic, Revolute};
-        match (self, kind) {
-            (JointQuantity::Position, k) => joint_dimension(k),
-            (JointQuantity::Velocity, Revolute) => Dimension::AngularVelocity,
-            (JointQuantity::Velocity, Prismatic) => Dimension::LinearVelocity,
-            (JointQuantity::Acceleration, Revolute) => Dimension::AngularAcceleration,
-            (JointQuantity::Acceleration, Prismatic) => Dimension::Acceleration,
-            (JointQuantity::Effort, Revolute) => Dimension::Torque,
-            (JointQuantity::Effort, Prismatic) => Dimension::Force,
+        self.coordinate_dimension(kind, 0)
+    }
+
+    /// The dimension of this quantity's coordinate `k` for a joint of
+    /// `kind` (a configuration coordinate for positions, a velocity
+    /// coordinate otherwise).
+    pub fn coordinate_dimension(self, kind: JointKind, k: usize) -> Dimension {
+        if self == JointQuantity::Position {
+            return coordinate_dimension(kind, k);
+        }
+        let angular = kind.velocity_unit(k) == "rad/s";
+        match (self, angular) {
+            (JointQuantity::Velocity, true) => Dimension::AngularVelocity,
+            (JointQuantity::Velocity, false) => Dimension::LinearVelocity,
+            (JointQuantity::Acceleration, true) => Dimension::AngularAcceleration,
+            (JointQuantity::Acceleration, false) => Dimension::Acceleration,
+            (_, true) => Dimension::Torque,
+            (_, false) => Dimension::Force,
+        }
+    }
+
+    /// The size of a vector of this quantity: `nq` for positions, else `nv`.
+    fn len(self, model: &Model) -> usize {
+        if self == JointQuantity::Position {
+            model.nq()
+        } else {
+            model.nv()
         }
     }
 }
@@ -91,22 +118,45 @@ fn joint_values(
     allow_unlimited: bool,
 ) -> Result<DVec> {
     let parts = items(input);
-    model.check_len(parts.len())?;
+    if quantity == JointQuantity::Position {
+        model.check_len(parts.len())?;
+    } else {
+        model.check_v_len(parts.len())?;
+    }
+    debug_assert_eq!(parts.len(), quantity.len(model));
+    // (joint number, joint, coordinate) of each value
+    let mut slots = Vec::with_capacity(parts.len());
+    for (i, joint) in model.joints().iter().enumerate() {
+        if joint.mimic.is_some() {
+            continue;
+        }
+        let n = if quantity == JointQuantity::Position {
+            joint.kind.nq()
+        } else {
+            joint.kind.nv()
+        };
+        slots.extend((0..n).map(|k| (i, joint, k)));
+    }
     let mut v = DVec::zeros(parts.len());
-    for (i, (text, joint)) in parts.iter().zip(model.joints()).enumerate() {
+    for (x, (text, (i, joint, k))) in parts.iter().zip(slots).enumerate() {
         let unlimited = matches!(
             text.to_ascii_lowercase().as_str(),
             "inf" | "infinity" | "none"
         );
-        v[i] = if allow_unlimited && unlimited {
+        let names = if quantity == JointQuantity::Position {
+            joint.kind.coordinate_names()
+        } else {
+            joint.kind.velocity_names()
+        };
+        let what = if names.is_empty() {
+            format!("joint {} ({})", i + 1, joint.name)
+        } else {
+            format!("joint {} ({}.{})", i + 1, joint.name, names[k])
+        };
+        v[x] = if allow_unlimited && unlimited {
             f64::INFINITY
         } else {
-            value(
-                text,
-                quantity.dimension(joint.kind),
-                input,
-                &format!("joint {} ({})", i + 1, joint.name),
-            )?
+            value(text, quantity.coordinate_dimension(joint.kind, k), input, &what)?
         };
     }
     Ok(v)

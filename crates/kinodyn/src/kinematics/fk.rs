@@ -13,7 +13,8 @@ use crate::math::{DVec, Vec3};
 use crate::model::{JointKind, Model, TaskCoord};
 use crate::spatial::{Se3, rotation_about};
 
-/// The motion of a joint by `value` (rad or m) about/along the unit `axis`.
+/// The motion of a one-coordinate joint by `value` (rad or m) about/along
+/// the unit `axis` (the identity for other joint types).
 #[inline]
 pub fn joint_motion(kind: JointKind, axis: &Vec3, value: f64) -> Se3 {
     match kind {
@@ -25,6 +26,11 @@ pub fn joint_motion(kind: JointKind, axis: &Vec3, value: f64) -> Se3 {
             }
         }
         JointKind::Prismatic => Se3::from_translation(axis * value),
+        JointKind::Helical { pitch } => {
+            Se3::new(rotation_about(axis, value), axis * (pitch * value))
+        }
+        // no single motion value: the identity
+        _ => Se3::identity(),
     }
 }
 
@@ -36,7 +42,11 @@ pub fn joint_motion(kind: JointKind, axis: &Vec3, value: f64) -> Se3 {
 /// # Panics
 /// If `q.len() != model.dof()` (call [`Model::check_q`] first on user input).
 pub fn fk<'a>(model: &Model, data: &'a mut Data, q: &[f64]) -> &'a Se3 {
-    assert_eq!(q.len(), model.dof(), "fk: q has the wrong length");
+    assert_eq!(q.len(), model.nq(), "fk: q has the wrong length");
+    if model.general {
+        fk_general(model, data, q);
+        return &data.t_world_tool;
+    }
     // The model's per-joint records hold the joint placement in the parent's
     // body frame (link frames folded in), so the recursion runs on body frames.
     for (i, (k, &qi)) in model.kin.iter().zip(q).enumerate() {
@@ -54,6 +64,22 @@ pub fn fk<'a>(model: &Model, data: &'a mut Data, q: &[f64]) -> &'a Se3 {
     }
     data.t_world_tool = data.t_world_link[model.tool_link()] * *model.t_flange_tool();
     &data.t_world_tool
+}
+
+/// [`fk`] over every joint type: each body frame is its joint frame moved by
+/// the joint's motion (`jcalc`), in its parent's body frame.
+fn fk_general(model: &Model, data: &mut Data, q: &[f64]) {
+    for (i, r) in model.records.iter().enumerate() {
+        let t_world_joint = match r.parent {
+            Some(p) => data.t_world_body[p] * r.t_pj,
+            None => r.t_pj,
+        };
+        let body = t_world_joint * r.motion_at(q).t;
+        data.axis_world[i] = t_world_joint.rotation * r.axis;
+        data.t_world_link[i] = body * r.t_jl;
+        data.t_world_body[i] = body;
+    }
+    data.t_world_tool = data.t_world_link[model.tool_link()] * *model.t_flange_tool();
 }
 
 /// The value of one task coordinate at the tool pose `t_world_tool`.

@@ -137,6 +137,56 @@ pub(crate) fn zx_step<const TWIST: u8, const TURN: bool>(
     (pose, z * k.sign)
 }
 
+/// [`chain_jacobian`] over every joint type: the pose in the world of the
+/// frame fixed at `t_body_frame` in the body frame of `link`, and `out`
+/// (6 x nv) filled with the Jacobian of its origin, world axes. Column
+/// `iv + k` of joint i is its motion subspace's column k (body axes, at the
+/// body origin `o`) in the world, its linear part moved to the point `p`:
+/// `[R v + R w x (p - o); R w]`, times the multiplier of a mimic joint
+/// (added to the followed joint's column). Writes `data.t_world_body` for
+/// the joints that move `link` and the subspaces in `data.gen_s`.
+fn general_jacobian(
+    model: &Model,
+    data: &mut Data,
+    q: &[f64],
+    link: usize,
+    t_body_frame: &Se3,
+    out: &mut DMat,
+) -> Se3 {
+    let chain = std::mem::take(&mut data.support[link]);
+    out.fill(0.0);
+    for &i in &chain {
+        let r = &model.records[i];
+        let t_world_joint = match r.parent {
+            Some(p) => data.t_world_body[p] * r.t_pj,
+            None => r.t_pj,
+        };
+        let m = r.motion_at(q);
+        data.t_world_body[i] = t_world_joint * m.t;
+        data.gen_s[i] = m.s;
+    }
+    let frame = data.t_world_body[link] * *t_body_frame;
+    let p = frame.translation;
+    for &i in &chain {
+        let r = &model.records[i];
+        let body = &data.t_world_body[i];
+        let k = r.scale();
+        for c in 0..r.nv() {
+            let s = data.gen_s[i].column(c);
+            let w = body.rotation * Vec3::new(s[0], s[1], s[2]) * k;
+            let v = body.rotation * Vec3::new(s[3], s[4], s[5]) * k
+                + w.cross(&(p - body.translation));
+            let col = r.iv + c;
+            for a in 0..3 {
+                out[(a, col)] += v[a];
+                out[(a + 3, col)] += w[a];
+            }
+        }
+    }
+    data.support[link] = chain;
+    frame
+}
+
 /// Re-expresses a world-axes Jacobian in the axes of a frame with rotation `r_world_frame`.
 fn rotate_to_local(j: &mut DMat, r_world_frame: &Mat3) {
     let rt = r_world_frame.transpose();
@@ -166,11 +216,17 @@ pub fn tool_jacobian<'a>(
 ) -> &'a DMat {
     assert_eq!(
         q.len(),
-        model.dof(),
+        model.nq(),
         "tool_jacobian: q has the wrong length"
     );
     let mut j = std::mem::take(&mut data.jacobian);
-    data.t_world_tool = chain_jacobian(model, data, q, model.tool_link(), &model.kin_tool, &mut j);
+    let tool = model.tool_link();
+    data.t_world_tool = if model.general {
+        let t_body_tool = model.records[tool].t_jl * *model.t_flange_tool();
+        general_jacobian(model, data, q, tool, &t_body_tool, &mut j)
+    } else {
+        chain_jacobian(model, data, q, tool, &model.kin_tool, &mut j)
+    };
     if frame == ReferenceFrame::Local {
         rotate_to_local(&mut j, &data.t_world_tool.rotation);
     }
@@ -194,13 +250,18 @@ pub fn link_jacobian<'a>(
 ) -> &'a DMat {
     assert_eq!(
         q.len(),
-        model.dof(),
+        model.nq(),
         "link_jacobian: q has the wrong length"
     );
-    let identity = Fixed::new(Se3::identity());
-    let t_kernel_link = model.kin[link].t_jl.as_ref().unwrap_or(&identity);
     let mut j = std::mem::take(&mut data.jacobian);
-    data.t_world_link[link] = chain_jacobian(model, data, q, link, t_kernel_link, &mut j);
+    data.t_world_link[link] = if model.general {
+        let t_body_link = model.records[link].t_jl;
+        general_jacobian(model, data, q, link, &t_body_link, &mut j)
+    } else {
+        let identity = Fixed::new(Se3::identity());
+        let t_kernel_link = model.kin[link].t_jl.as_ref().unwrap_or(&identity);
+        chain_jacobian(model, data, q, link, t_kernel_link, &mut j)
+    };
     if frame == ReferenceFrame::Local {
         rotate_to_local(&mut j, &data.t_world_link[link].rotation);
     }
@@ -220,7 +281,7 @@ pub fn task_jacobian<'a>(model: &Model, data: &'a mut Data, q: &[f64]) -> Result
     tool_jacobian(model, data, q, ReferenceFrame::World);
     for (k, e) in task.coords.iter().enumerate() {
         data.task[k] = task_value(&e.coord, &data.t_world_tool);
-        for c in 0..model.dof() {
+        for c in 0..model.nv() {
             data.task_jacobian[(k, c)] = match &e.coord {
                 TaskCoord::Position(a) => data.jacobian[(*a, c)],
                 TaskCoord::Angle { axis, .. } => {

@@ -1,7 +1,7 @@
 //! `ModelParts` (the open form of a model) and the validation that turns it
 //! into a [`Model`](super::Model).
 
-use super::{Frame, Inertial, Joint, Link, TaskCoord, TaskSpace};
+use super::{Drive, Frame, Inertial, Joint, JointKind, Limits, Link, TaskCoord, TaskSpace};
 use crate::error::{Error, Result};
 use crate::math::{Mat3, Vec3};
 use crate::spatial::Se3;
@@ -209,6 +209,71 @@ fn check_name(what: &str, name: &str, csv: bool) -> Result<()> {
     }
 }
 
+/// The parts of joint `i` that its type constrains: a universal joint's
+/// second axis, a helical joint's pitch, nothing that a multi-coordinate
+/// joint cannot have (flip, offset, limits, a drive), and a mimic joint's
+/// followed joint.
+fn check_joint_model(p: &ModelParts, i: usize, jl: &str) -> Result<()> {
+    let j = &p.joints[i];
+    match j.kind {
+        JointKind::Helical { pitch } if !pitch.is_finite() => {
+            return Err(Error::model(jl, format!("pitch is not finite ({pitch})")));
+        }
+        JointKind::Universal { axis2 } => check_unit(&axis2, jl, "axis2")?,
+        _ => {}
+    }
+    if !j.kind.is_scalar() {
+        let what = j.kind.as_str();
+        if j.flip || j.offset != 0.0 {
+            return Err(Error::model(
+                jl,
+                format!("a {what} joint takes no flip or offset"),
+            ));
+        }
+        if j.limits != Limits::default() {
+            return Err(Error::model(jl, format!("a {what} joint takes no limits")));
+        }
+        if j.drive != Drive::default() {
+            return Err(Error::model(jl, format!("a {what} joint takes no drive")));
+        }
+    }
+    if let Some(m) = &j.mimic {
+        if !j.kind.is_scalar() {
+            return Err(Error::model(
+                jl,
+                format!("a {} joint cannot be a mimic joint", j.kind.as_str()),
+            ));
+        }
+        if m.joint == i || m.joint >= p.joints.len() {
+            return Err(Error::model(
+                jl,
+                format!("mimics joint {}, which is not another joint", m.joint + 1),
+            ));
+        }
+        let followed = &p.joints[m.joint];
+        if !followed.kind.is_scalar() || followed.mimic.is_some() {
+            return Err(Error::model(
+                jl,
+                format!(
+                    "mimics joint {} ({}), which is not a one-coordinate joint of its own",
+                    m.joint + 1,
+                    followed.name
+                ),
+            ));
+        }
+        if !m.multiplier.is_finite() || !m.offset.is_finite() {
+            return Err(Error::model(
+                jl,
+                format!(
+                    "mimic multiplier {} and offset {} must be finite",
+                    m.multiplier, m.offset
+                ),
+            ));
+        }
+    }
+    Ok(())
+}
+
 pub(crate) fn validate(p: &ModelParts) -> Result<()> {
     if p.name.trim().is_empty() {
         return Err(Error::model("model", "name is empty"));
@@ -249,6 +314,7 @@ pub(crate) fn validate(p: &ModelParts) -> Result<()> {
         }
         check_pose(&j.t_parent_joint, &jl, "placement")?;
         check_unit(&j.axis, &jl, "axis")?;
+        check_joint_model(p, i, &jl)?;
         if !j.offset.is_finite() {
             return Err(Error::model(
                 jl,

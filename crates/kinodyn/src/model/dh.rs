@@ -123,8 +123,8 @@ impl DhRow {
     /// The constant offset of the joint variable (`theta` or `d` of the row).
     pub fn offset(&self) -> f64 {
         match self.kind {
-            JointKind::Revolute => self.theta,
             JointKind::Prismatic => self.d,
+            _ => self.theta,
         }
     }
 }
@@ -136,6 +136,15 @@ impl DhTable {
             return Err(Error::model("D-H table", "has no rows"));
         }
         for (i, r) in self.rows.iter().enumerate() {
+            if !matches!(r.kind, JointKind::Revolute | JointKind::Prismatic) {
+                return Err(Error::model(
+                    format!("joint {} ({})", i + 1, r.joint_name),
+                    format!(
+                        "a D-H row is revolute or prismatic, not {}",
+                        r.kind.as_str()
+                    ),
+                ));
+            }
             for (field, v) in [
                 ("a", r.a),
                 ("alpha", r.alpha),
@@ -155,8 +164,8 @@ impl DhTable {
         for (i, r) in self.rows.iter().enumerate() {
             // The fixed motion about/along z that is not the joint variable.
             let fixed_z = match r.kind {
-                JointKind::Revolute => Se3::trans_z(r.d),
                 JointKind::Prismatic => Se3::rot_z(r.theta),
+                _ => Se3::trans_z(r.d),
             };
             let (t_parent_joint, t_joint_link) = match self.convention {
                 DhConvention::Standard => (fixed_z, Se3::trans_x(r.a) * Se3::rot_x(r.alpha)),
@@ -175,6 +184,7 @@ impl DhTable {
                 offset: r.offset(),
                 limits: r.limits,
                 drive: r.drive,
+                mimic: None,
             });
             links.push(Link {
                 name: r.link_name.clone(),

@@ -17,6 +17,7 @@
 
 mod builder;
 pub mod dh;
+mod joint;
 pub(crate) mod kin;
 pub mod library;
 mod task;
@@ -24,39 +25,12 @@ mod task;
 pub use builder::ModelParts;
 pub(crate) use builder::check_inertial;
 pub use dh::{DhConvention, DhRow, DhTable};
+pub use joint::{JointKind, Mimic};
 pub use task::{TaskCoord, TaskEntry, TaskSpace};
 
 use crate::error::{Error, Result};
 use crate::math::{DVec, Mat3, Vec3};
 use crate::spatial::{RigidInertia, Se3};
-use serde::{Deserialize, Serialize};
-
-/// The kind of a 1-DoF joint.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "lowercase")]
-pub enum JointKind {
-    /// Rotation about the axis; the joint variable is an angle (rad).
-    Revolute,
-    /// Translation along the axis; the joint variable is a length (m).
-    Prismatic,
-}
-
-impl JointKind {
-    /// `"revolute"` or `"prismatic"`.
-    pub fn as_str(self) -> &'static str {
-        match self {
-            JointKind::Revolute => "revolute",
-            JointKind::Prismatic => "prismatic",
-        }
-    }
-    /// The SI unit of the joint variable, `"rad"` or `"m"`.
-    pub fn si_unit(self) -> &'static str {
-        match self {
-            JointKind::Revolute => "rad",
-            JointKind::Prismatic => "m",
-        }
-    }
-}
 
 /// Joint limits in the user's joint variable (SI). `None` means unlimited.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -143,6 +117,9 @@ pub struct Joint {
     pub limits: Limits,
     /// Rotor inertia, gear and friction (ideal by default).
     pub drive: Drive,
+    /// The joint this one follows, if it is a mimic joint (then it has no
+    /// coordinate of its own).
+    pub mimic: Option<Mimic>,
 }
 
 impl Joint {
@@ -271,6 +248,20 @@ pub struct Model {
     pub(crate) kin: Vec<kin::KinJoint>,
     /// The tool frame in the kernel frame of the tool link (see `kin`).
     pub(crate) kin_tool: kin::Fixed,
+    /// Configuration size (the sum of the joints' `nq`; mimic joints add none).
+    pub(crate) nq: usize,
+    /// Velocity size, the degrees of freedom (the sum of the joints' `nv`).
+    pub(crate) nv: usize,
+    /// Each joint's first configuration index (the followed joint's for a mimic joint).
+    pub(crate) idx_q: Vec<usize>,
+    /// Each joint's first velocity index (the followed joint's for a mimic joint).
+    pub(crate) idx_v: Vec<usize>,
+    /// The joints as the algorithms over every joint type read them.
+    pub(crate) records: Vec<joint::JointRecord>,
+    /// The algorithms run over `records` (some joint is not revolute or
+    /// prismatic, or is a mimic joint), not over the one-coordinate kernel
+    /// records `kin`.
+    pub(crate) general: bool,
 }
 
 impl Model {
@@ -292,7 +283,32 @@ impl Model {
             .zip(&parts.links)
             .map(|(b, l)| RigidInertia::from_inertial(b).transformed(&l.t_joint_link))
             .collect();
-        let (kin, kin_tool) = kin::kernel_joints(&parts, &link_inertials);
+        let general = parts.joints.iter().any(|j| {
+            j.mimic.is_some() || !matches!(j.kind, JointKind::Revolute | JointKind::Prismatic)
+        });
+        let (kin, kin_tool) = if general {
+            (Vec::new(), kin::Fixed::new(parts.t_flange_tool))
+        } else {
+            kin::kernel_joints(&parts, &link_inertials)
+        };
+        let (mut nq, mut nv) = (0, 0);
+        let n = parts.joints.len();
+        let (mut idx_q, mut idx_v) = (vec![0; n], vec![0; n]);
+        for (i, j) in parts.joints.iter().enumerate() {
+            if j.mimic.is_none() {
+                idx_q[i] = nq;
+                idx_v[i] = nv;
+                nq += j.kind.nq();
+                nv += j.kind.nv();
+            }
+        }
+        for (i, j) in parts.joints.iter().enumerate() {
+            if let Some(m) = j.mimic {
+                idx_q[i] = idx_q[m.joint];
+                idx_v[i] = idx_v[m.joint];
+            }
+        }
+        let records = joint::records(&parts, &body_inertias, &idx_q, &idx_v);
         Ok(Model {
             parts,
             dh: None,
@@ -300,7 +316,29 @@ impl Model {
             body_inertias,
             kin,
             kin_tool,
+            nq,
+            nv,
+            idx_q,
+            idx_v,
+            records,
+            general,
         })
+    }
+
+    /// The same model with the algorithms over every joint type forced on
+    /// (for tests that compare them with the one-coordinate kernels).
+    #[doc(hidden)]
+    pub fn with_general_algorithms(&self) -> Model {
+        let mut m = self.clone();
+        m.general = true;
+        m
+    }
+
+    /// The algorithms run over the general joint model (see
+    /// [`Model::with_general_algorithms`]).
+    #[doc(hidden)]
+    pub fn uses_general_algorithms(&self) -> bool {
+        self.general
     }
 
     /// How the kernels apply each joint's constant placement in its parent's
@@ -360,9 +398,80 @@ impl Model {
     pub fn source(&self) -> &str {
         &self.parts.source
     }
-    /// Number of joints (degrees of freedom).
+    /// Degrees of freedom: the velocity size [`Model::nv`].
     pub fn dof(&self) -> usize {
+        self.nv
+    }
+    /// Configuration size: the length of `q` (7 for a free-flyer, 4 for a
+    /// spherical joint, 1 for a revolute one; 0 for a mimic joint).
+    pub fn nq(&self) -> usize {
+        self.nq
+    }
+    /// Velocity size: the length of `qd`, `qdd` and `tau`.
+    pub fn nv(&self) -> usize {
+        self.nv
+    }
+    /// Number of joints (and links).
+    pub fn n_joints(&self) -> usize {
         self.parts.joints.len()
+    }
+    /// Joint `i`'s first index in `q` (the followed joint's for a mimic joint).
+    pub fn idx_q(&self, i: usize) -> usize {
+        self.idx_q[i]
+    }
+    /// Joint `i`'s first index in `qd` (the followed joint's for a mimic joint).
+    pub fn idx_v(&self, i: usize) -> usize {
+        self.idx_v[i]
+    }
+    /// Every joint has one coordinate of its own (revolute, prismatic or
+    /// helical, no mimic joints): `q`, `qd` and the joints line up one to one.
+    pub fn is_one_coordinate(&self) -> bool {
+        self.parts
+            .joints
+            .iter()
+            .all(|j| j.kind.is_scalar() && j.mimic.is_none())
+    }
+    /// An error naming the first joint that has not exactly one coordinate of
+    /// its own, for computations that need one per joint (`what` names them).
+    pub fn require_one_coordinate(&self, what: &str) -> Result<()> {
+        match self
+            .parts
+            .joints
+            .iter()
+            .find(|j| !j.kind.is_scalar() || j.mimic.is_some())
+        {
+            None => Ok(()),
+            Some(j) => Err(Error::Unsupported(format!(
+                "{what} needs joints of one coordinate each (revolute, prismatic, helical), but joint \"{}\" is {}",
+                j.name,
+                if j.mimic.is_some() {
+                    "a mimic joint".to_string()
+                } else {
+                    format!("{} (nq {}, nv {})", j.kind.as_str(), j.kind.nq(), j.kind.nv())
+                }
+            ))),
+        }
+    }
+    /// The configuration coordinates' names: the joint's name for one
+    /// coordinate, `joint.x`, `joint.qw`, ... for more (mimic joints have none).
+    pub fn coordinate_names(&self) -> Vec<String> {
+        self.names_by(|k| k.coordinate_names())
+    }
+    /// The velocity coordinates' names, as [`Model::coordinate_names`].
+    pub fn velocity_names(&self) -> Vec<String> {
+        self.names_by(|k| k.velocity_names())
+    }
+    fn names_by(&self, f: impl Fn(JointKind) -> &'static [&'static str]) -> Vec<String> {
+        let mut out = Vec::new();
+        for j in self.parts.joints.iter().filter(|j| j.mimic.is_none()) {
+            let parts = f(j.kind);
+            if parts.is_empty() {
+                out.push(j.name.clone());
+            } else {
+                out.extend(parts.iter().map(|p| format!("{}.{p}", j.name)));
+            }
+        }
+        out
     }
     /// The joints, in tree order (each parent before its children).
     pub fn joints(&self) -> &[Joint] {
@@ -507,30 +616,66 @@ impl Model {
         Ok(m)
     }
 
-    /// Checks a joint vector: length and finiteness (an error names the joint).
+    /// Checks a configuration: length [`Model::nq`], finiteness (an error
+    /// names the coordinate) and, for quaternions and planar joints' `(cos,
+    /// sin)`, a norm within 1e-3 of 1 (it is normalised where it is used).
     pub fn check_q(&self, q: &[f64]) -> Result<()> {
         self.check_len(q.len())?;
-        for (i, (v, j)) in q.iter().zip(&self.parts.joints).enumerate() {
+        for (v, name) in q.iter().zip(self.coordinate_names()) {
             if !v.is_finite() {
                 return Err(Error::NotFinite {
-                    what: format!("joint {} ({})", i + 1, j.name),
+                    what: format!("joint coordinate {name}"),
                     value: *v,
+                });
+            }
+        }
+        for (i, j) in self.parts.joints.iter().enumerate() {
+            if j.mimic.is_some() {
+                continue;
+            }
+            if let Some((at, len, what)) = joint::unit_part(j.kind) {
+                let a = self.idx_q[i] + at;
+                let norm = q[a..a + len].iter().map(|x| x * x).sum::<f64>().sqrt();
+                if (norm - 1.0).abs() > joint::UNIT_NORM_TOLERANCE {
+                    return Err(Error::InvalidArgument(format!(
+                        "joint \"{}\": the {what} has norm {norm}, not 1",
+                        j.name
+                    )));
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// Checks a velocity (or acceleration, or force) vector: length
+    /// [`Model::nv`] and finiteness.
+    pub fn check_v(&self, v: &[f64]) -> Result<()> {
+        self.check_v_len(v.len())?;
+        for (x, name) in v.iter().zip(self.velocity_names()) {
+            if !x.is_finite() {
+                return Err(Error::NotFinite {
+                    what: format!("joint velocity {name}"),
+                    value: *x,
                 });
             }
         }
         Ok(())
     }
 
-    /// Checks a joint vector like [`Model::check_q`] and against position limits.
+    /// Checks a configuration like [`Model::check_q`] and against position limits.
     pub fn check_q_limits(&self, q: &[f64]) -> Result<()> {
         self.check_q(q)?;
-        for (i, (v, j)) in q.iter().zip(&self.parts.joints).enumerate() {
+        for (i, j) in self.parts.joints.iter().enumerate() {
+            if j.mimic.is_some() || !j.kind.is_scalar() {
+                continue;
+            }
+            let v = q[self.idx_q[i]];
             if let Some((min, max)) = j.limits.position {
-                if *v < min || *v > max {
+                if v < min || v > max {
                     return Err(Error::JointLimit {
                         joint: i + 1,
                         name: j.name.clone(),
-                        value: *v,
+                        value: v,
                         min,
                         max,
                     });
@@ -540,31 +685,133 @@ impl Model {
         Ok(())
     }
 
-    /// An error unless `n` equals the number of joints.
+    /// An error unless `n` equals the configuration size [`Model::nq`].
     pub fn check_len(&self, n: usize) -> Result<()> {
-        if n != self.dof() {
+        if n != self.nq {
             return Err(Error::JointCount {
-                expected: self.dof(),
+                expected: self.nq,
                 got: n,
-                names: self.joint_names(),
+                names: self.coordinate_names().join(", "),
             });
         }
         Ok(())
     }
 
-    /// A joint vector of zeros.
-    pub fn zero_q(&self) -> DVec {
-        DVec::zeros(self.dof())
+    /// An error unless `n` equals the velocity size [`Model::nv`].
+    pub fn check_v_len(&self, n: usize) -> Result<()> {
+        if n != self.nv {
+            return Err(Error::JointCount {
+                expected: self.nv,
+                got: n,
+                names: self.velocity_names().join(", "),
+            });
+        }
+        Ok(())
     }
 
-    /// The middle of each joint's position range (0 where unlimited).
+    /// A velocity-sized vector of zeros (`nv`); for one-coordinate models
+    /// also the zero configuration.
+    pub fn zero_q(&self) -> DVec {
+        DVec::zeros(self.nv)
+    }
+
+    /// The neutral configuration: the middle of each one-coordinate joint's
+    /// position range (0 where unlimited), the identity rotation and zero
+    /// translation of the others.
     pub fn neutral_q(&self) -> DVec {
-        DVec::from_iterator(
-            self.dof(),
-            self.parts
-                .joints
-                .iter()
-                .map(|j| j.limits.position.map(|(a, b)| 0.5 * (a + b)).unwrap_or(0.0)),
-        )
+        let mut q = DVec::zeros(self.nq);
+        for (i, j) in self.parts.joints.iter().enumerate() {
+            if j.mimic.is_some() {
+                continue;
+            }
+            let a = self.idx_q[i];
+            let out = &mut q.as_mut_slice()[a..a + j.kind.nq()];
+            joint::neutral(j.kind, out);
+            if j.kind.is_scalar() {
+                out[0] = j.limits.position.map(|(a, b)| 0.5 * (a + b)).unwrap_or(0.0);
+            }
+        }
+        q
+    }
+
+    /// A random configuration: uniform within each one-coordinate joint's
+    /// limits (revolute and helical joints without limits in [-pi, pi],
+    /// prismatic ones in [-1, 1] m), uniform rotations, translations uniform
+    /// in [-1, 1] m.
+    pub fn random_configuration(&self, rng: &mut impl rand::Rng) -> DVec {
+        let mut q = DVec::zeros(self.nq);
+        for (i, j) in self.parts.joints.iter().enumerate() {
+            if j.mimic.is_some() {
+                continue;
+            }
+            let a = self.idx_q[i];
+            let pi = std::f64::consts::PI;
+            let range = j.limits.position.unwrap_or(match j.kind {
+                JointKind::Prismatic => (-1.0, 1.0),
+                _ => (-pi, pi),
+            });
+            joint::random(j.kind, range, rng, &mut q.as_mut_slice()[a..a + j.kind.nq()]);
+        }
+        q
+    }
+
+    /// `q (+) v dt`: the configuration reached from `q` moving with velocity
+    /// `v` for time `dt`, on each joint's manifold (quaternions stay unit;
+    /// see the `joint` module docs for the conventions).
+    ///
+    /// # Panics
+    /// If `q.len() != nq` or `v.len() != nv`.
+    pub fn integrate(&self, q: &[f64], v: &[f64], dt: f64) -> DVec {
+        let mut out = DVec::zeros(self.nq);
+        self.integrate_into(q, v, dt, out.as_mut_slice());
+        out
+    }
+
+    /// [`Model::integrate`] into `out` (length `nq`), without allocating
+    /// (up to a free-flyer's 6 velocity values are scaled on the stack).
+    pub fn integrate_into(&self, q: &[f64], v: &[f64], dt: f64, out: &mut [f64]) {
+        assert!(
+            q.len() == self.nq && v.len() == self.nv && out.len() == self.nq,
+            "integrate: q, v or out has the wrong length"
+        );
+        for (i, j) in self.parts.joints.iter().enumerate() {
+            if j.mimic.is_some() {
+                continue;
+            }
+            let (a, b) = (self.idx_q[i], self.idx_v[i]);
+            let (nq, nv) = (j.kind.nq(), j.kind.nv());
+            let mut vdt = [0.0; 6];
+            for k in 0..nv {
+                vdt[k] = v[b + k] * dt;
+            }
+            joint::integrate(j.kind, &q[a..a + nq], &vdt[..nv], &mut out[a..a + nq]);
+        }
+    }
+
+    /// `q1 (-) q0`: the velocity that [`Model::integrate`] holds for unit
+    /// time to go from `q0` to `q1` (the log map on each joint's manifold).
+    ///
+    /// # Panics
+    /// If `q0` or `q1` is not of length `nq`.
+    pub fn difference(&self, q0: &[f64], q1: &[f64]) -> DVec {
+        assert!(
+            q0.len() == self.nq && q1.len() == self.nq,
+            "difference: q0 or q1 has the wrong length"
+        );
+        let mut out = DVec::zeros(self.nv);
+        for (i, j) in self.parts.joints.iter().enumerate() {
+            if j.mimic.is_some() {
+                continue;
+            }
+            let (a, b) = (self.idx_q[i], self.idx_v[i]);
+            let (nq, nv) = (j.kind.nq(), j.kind.nv());
+            joint::difference(
+                j.kind,
+                &q0[a..a + nq],
+                &q1[a..a + nq],
+                &mut out.as_mut_slice()[b..b + nv],
+            );
+        }
+        out
     }
 }

@@ -5,6 +5,7 @@
 
 pub(crate) mod elementary;
 mod inertia;
+pub(crate) mod motion;
 mod rotation;
 mod se3;
 

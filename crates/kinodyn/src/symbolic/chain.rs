@@ -364,6 +364,13 @@ pub fn sym_steps(model: &Model, symbols: &mut Symbols) -> Result<SymSteps> {
                 let q = Expr::var(Var::Q(j as u8)).scale(Q::int(sign as i128));
                 (c, s, q.add(&symbols.length(&format!("d{}", j + 1), row.d)?))
             }
+            other => {
+                return Err(Error::Unsupported(format!(
+                    "symbolic forms need revolute and prismatic joints; joint {} is {}",
+                    j + 1,
+                    other.as_str()
+                )));
+            }
         };
         let (c_alpha, s_alpha) = angles.cos_sin(row.alpha)?;
         let a = symbols.length(&format!("a{}", j + 1), row.a)?;

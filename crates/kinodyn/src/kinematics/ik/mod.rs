@@ -283,8 +283,8 @@ pub(crate) fn rest_distance(model: &Model, q: &DVec, rest: &DVec) -> f64 {
         .iter()
         .zip(q.iter().zip(rest.iter()))
         .map(|(j, (a, b))| match j.kind {
-            JointKind::Revolute => wrap_angle(a - b),
             JointKind::Prismatic => a - b,
+            _ => wrap_angle(a - b),
         })
         .map(|d| d * d)
         .sum::<f64>()
@@ -448,8 +448,8 @@ pub(crate) fn joint_distance(model: &Model, a: &DVec, b: &DVec) -> f64 {
         .iter()
         .zip(a.iter().zip(b.iter()))
         .map(|(j, (x, y))| match j.kind {
-            JointKind::Revolute => wrap_angle(x - y).abs(),
             JointKind::Prismatic => (x - y).abs(),
+            _ => wrap_angle(x - y).abs(),
         })
         .fold(0.0, f64::max)
 }

@@ -263,8 +263,8 @@ fn random_q(model: &Model, rng: &mut ChaCha8Rng) -> DVec {
             .map(|j| match (j.limits.position, j.kind) {
                 (Some((lo, hi)), _) if hi > lo => rng.random_range(lo..hi),
                 (Some((lo, _)), _) => lo,
-                (None, JointKind::Revolute) => rng.random_range(-PI..PI),
                 (None, JointKind::Prismatic) => rng.random_range(-1.0..1.0),
+                (None, _) => rng.random_range(-PI..PI),
             }),
     )
 }
@@ -642,8 +642,8 @@ impl Solver<'_> {
                 .iter()
                 .zip(rest.iter().zip(q.iter()))
                 .map(|(j, (r, v))| match j.kind {
-                    JointKind::Revolute => wrap_angle(r - v),
                     JointKind::Prismatic => r - v,
+                    _ => wrap_angle(r - v),
                 }),
         )
     }
