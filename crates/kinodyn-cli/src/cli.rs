@@ -226,6 +226,9 @@ pub struct RobotOptions {
     /// URDF only: keep the chain from the base link to this link; joints off it are locked at zero (their mass rides along).
     #[arg(long = "tip-link", value_name = "LINK", help_heading = "Robot")]
     pub tip_link: Option<String>,
+    /// URDF only: the base link moves freely, carried by a free-flyer joint `root_joint` (q: x, y, z and the quaternion qw, qx, qy, qz; qd: the base's linear and angular velocity in its own axes).
+    #[arg(long = "floating-base", help_heading = "Robot")]
+    pub floating_base: bool,
 }
 
 /// Output options shared by every command.

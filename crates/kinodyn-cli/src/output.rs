@@ -45,16 +45,28 @@ impl Display {
     }
     /// A joint value in its shown unit.
     pub fn joint(&self, kind: JointKind, v: f64) -> f64 {
-        match kind {
-            JointKind::Revolute => self.angle(v),
-            JointKind::Prismatic => self.length(v),
-        }
+        self.coordinate(kind, 0, v)
     }
     /// The shown unit of a joint.
     pub fn joint_unit(&self, kind: JointKind) -> &'static str {
-        match kind {
-            JointKind::Revolute => self.angle_unit(),
-            JointKind::Prismatic => self.length_unit,
+        self.coordinate_unit(kind, 0)
+    }
+    /// Configuration coordinate `k` of a joint in its shown unit (lengths
+    /// and angles converted, quaternion and `cos`, `sin` parts as they are).
+    pub fn coordinate(&self, kind: JointKind, k: usize, v: f64) -> f64 {
+        match kind.coordinate_unit(k) {
+            "m" => self.length(v),
+            "rad" => self.angle(v),
+            _ => v,
+        }
+    }
+    /// The shown unit of configuration coordinate `k` of a joint (`""` for a
+    /// pure number).
+    pub fn coordinate_unit(&self, kind: JointKind, k: usize) -> &'static str {
+        match kind.coordinate_unit(k) {
+            "m" => self.length_unit,
+            "rad" => self.angle_unit(),
+            _ => "",
         }
     }
     /// `"<value> <unit>"` of a joint value.

@@ -131,6 +131,7 @@ fn urdf_options(opts: &Value) -> Result<UrdfOptions, Failure> {
         base_link: opt_str(opts, "base_link"),
         tip_link: opt_str(opts, "tip_link"),
         package_paths,
+        floating_base: opts.get("floating_base").and_then(Value::as_bool).unwrap_or(false),
     })
 }
 
@@ -333,7 +334,14 @@ fn export(name: &str, out: &str) -> ExitCode {
         eprintln!("crosscheck: no built-in model `{name}`");
         return ExitCode::from(2);
     };
-    match std::fs::write(out, model_to_urdf(&model)) {
+    let text = match model_to_urdf(&model) {
+        Ok(t) => t,
+        Err(e) => {
+            eprintln!("crosscheck: {out}: {e}");
+            return ExitCode::from(2);
+        }
+    };
+    match std::fs::write(out, text) {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
             eprintln!("crosscheck: {out}: {e}");

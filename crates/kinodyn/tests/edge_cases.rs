@@ -234,8 +234,8 @@ fn fk_of_a_64_joint_chain_matches_a_compensated_product() {
             .rows
             .iter()
             .map(|row| match row.kind {
-                JointKind::Revolute => r.random_range(-PI..PI),
                 JointKind::Prismatic => r.random_range(-0.5..0.5),
+                _ => r.random_range(-PI..PI),
             })
             .collect();
         let one = Dd { hi: 1.0, lo: 0.0 };
@@ -249,8 +249,8 @@ fn fk_of_a_64_joint_chain_matches_a_compensated_product() {
         for (row, &qi) in table.rows.iter().zip(&q) {
             let v = if row.flip { -qi } else { qi };
             let (theta, d) = match row.kind {
-                JointKind::Revolute => (row.theta + v, row.d),
                 JointKind::Prismatic => (row.theta, row.d + v),
+                _ => (row.theta + v, row.d),
             };
             length += row.a.abs() + d.abs();
             let steps = match convention {

@@ -151,8 +151,8 @@ fn dh_product(model: &Model, q: &[f64]) -> Mat4 {
     for (row, qi) in table.rows.iter().zip(q) {
         let s = if row.flip { -1.0 } else { 1.0 };
         let (theta, d) = match row.kind {
-            JointKind::Revolute => (s * qi + row.theta, row.d),
             JointKind::Prismatic => (row.theta, s * qi + row.d),
+            _ => (s * qi + row.theta, row.d),
         };
         let (st, ct, sa, ca, a) = (
             theta.sin(),

@@ -47,8 +47,8 @@ fn reference_frames(m: &Model, q: &[f64]) -> Frames {
         let joint = above * j.t_parent_joint;
         let theta = j.motion_value(q[i]);
         let motion = match j.kind {
-            JointKind::Revolute => Se3::new(rodrigues(&j.axis, theta), Vec3::zeros()),
             JointKind::Prismatic => Se3::new(Mat3::identity(), j.axis * theta),
+            _ => Se3::new(rodrigues(&j.axis, theta), Vec3::zeros()),
         };
         f.body[i] = joint * motion;
         f.axis[i] = joint.rotation * j.axis;
@@ -66,8 +66,8 @@ fn reference_jacobian(m: &Model, f: &Frames, link: usize, p: &Vec3) -> DMat {
         let joint = &m.joints()[j];
         let z = f.axis[j] * joint.sign();
         let (v, w) = match joint.kind {
-            JointKind::Revolute => (z.cross(&(p - f.body[j].translation)), z),
             JointKind::Prismatic => (z, Vec3::zeros()),
+            _ => (z.cross(&(p - f.body[j].translation)), z),
         };
         for r in 0..3 {
             jac[(r, j)] = v[r];
@@ -153,6 +153,7 @@ fn reference_rnea(m: &Model, f: &Frames, qd: &[f64], qdd: &[f64]) -> DVec {
             JointKind::Prismatic => {
                 ao[i] += wp.cross(&(a * qd[i])) * 2.0 + a * qdd[i];
             }
+            other => panic!("the reference covers revolute and prismatic joints, not {other:?}"),
         }
         let (c, iw) = &points[i];
         let mass = m.link_inertial(i).mass;
@@ -166,8 +167,8 @@ fn reference_rnea(m: &Model, f: &Frames, qd: &[f64], qdd: &[f64]) -> DVec {
         let j = &m.joints()[i];
         let a = f.axis[i] * j.sign();
         tau[i] = match j.kind {
-            JointKind::Revolute => a.dot(&moment[i]),
             JointKind::Prismatic => a.dot(&force[i]),
+            _ => a.dot(&moment[i]),
         } + j.drive.armature() * qdd[i]
             + j.drive.friction(qd[i]);
         if let Some(p) = j.parent {
@@ -256,6 +257,7 @@ fn random_urdf_tree(rng: &mut impl Rng, n: usize) -> Model {
             },
             limits: Default::default(),
             drive: support::random_drive(rng),
+            mimic: None,
         });
         links.push(Link {
             name: format!("l{}", i + 1),
@@ -524,7 +526,7 @@ fn ur5_and_panda_urdf_chains_get_rx_placements() {
     // the built-in arms exported as URDF (rpy origins, body = link frames)
     for name in ["ur5", "panda", "puma560"] {
         let m = kinodyn::model::library::builtin(name).unwrap();
-        let text = model_to_urdf(&m);
+        let text = model_to_urdf(&m).unwrap();
         let back = parse_urdf_str(&text, None, &UrdfOptions::default())
             .unwrap()
             .model;

@@ -20,8 +20,8 @@ fn joint_distance(model: &Model, a: &[f64], b: &[f64]) -> f64 {
         .iter()
         .zip(a.iter().zip(b))
         .map(|(j, (x, y))| match j.kind {
-            JointKind::Revolute => wrap_angle(x - y).abs(),
             JointKind::Prismatic => (x - y).abs(),
+            _ => wrap_angle(x - y).abs(),
         })
         .fold(0.0, f64::max)
 }
@@ -327,8 +327,8 @@ fn numeric_converges_on_random_dh_robots_from_perturbed_seeds() {
         let seed = DVec::from_iterator(
             n,
             model.joints().iter().zip(&q).map(|(j, v)| match j.kind {
-                JointKind::Revolute => v + r.random_range(-0.1..0.1),
                 JointKind::Prismatic => v + r.random_range(-0.02..0.02),
+                _ => v + r.random_range(-0.1..0.1),
             }),
         );
         // The full 6-row pose for every n (overdetermined but consistent when n < 6).

@@ -232,6 +232,7 @@ fn tree_jacobian_has_zero_columns_off_the_support_path() {
         offset: 0.1,
         limits: Limits::default(),
         drive: Default::default(),
+        mimic: None,
     };
     let joints = vec![
         joint(

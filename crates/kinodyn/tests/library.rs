@@ -25,8 +25,8 @@ fn random_q_in_limits(r: &mut impl Rng, m: &Model) -> Vec<f64> {
         .iter()
         .map(|j| {
             let (lo, hi) = j.limits.position.unwrap_or(match j.kind {
-                JointKind::Revolute => (-PI, PI),
                 JointKind::Prismatic => (-0.5, 0.5),
+                _ => (-PI, PI),
             });
             r.random_range(lo..hi)
         })

@@ -119,8 +119,8 @@ pub fn random_q(rng: &mut impl Rng, model: &Model) -> Vec<f64> {
         .joints()
         .iter()
         .map(|j| match j.kind {
-            JointKind::Revolute => rng.random_range(-PI..PI),
             JointKind::Prismatic => rng.random_range(-0.5..0.5),
+            _ => rng.random_range(-PI..PI),
         })
         .collect()
 }
@@ -292,6 +292,7 @@ pub fn random_tree_robot(rng: &mut impl Rng, n: usize) -> Model {
             },
             limits: random_limits(rng, kind),
             drive: random_drive(rng),
+            mimic: None,
         });
         links.push(Link {
             name: format!("link-{}", i + 1),

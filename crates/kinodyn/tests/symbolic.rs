@@ -342,7 +342,7 @@ fn scara_task_space_and_dynamics_in_closed_form() {
                 .map(|(e, joint)| match (name == "phi", joint.kind) {
                     (true, _) => text(e, &n),
                     (false, kinodyn::JointKind::Prismatic) => text_scaled(e, &n, &ratio),
-                    (false, kinodyn::JointKind::Revolute) => text_scaled(e, &n, &mm),
+                    (false, _) => text_scaled(e, &n, &mm),
                 })
                 .collect();
             (name.clone(), value, row)

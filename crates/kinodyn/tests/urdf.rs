@@ -123,7 +123,7 @@ fn assert_same_physics(a: &Model, b: &Model, rng: &mut impl Rng, what: &str) {
 }
 
 fn round_trip(m: &Model, rng: &mut impl Rng, what: &str) -> Model {
-    let text = model_to_urdf(m);
+    let text = model_to_urdf(m).unwrap();
     let imp = parse_urdf_str(&text, None, &UrdfOptions::default())
         .unwrap_or_else(|e| panic!("{what}: {e}\n---\n{text}"));
     assert!(imp.warnings.is_empty(), "{what}: {:?}", imp.warnings);
@@ -179,8 +179,8 @@ fn scara_round_trips_with_the_reports_pose() {
     }
     // written twice, the file is the same
     assert_eq!(
-        model_to_urdf(&back),
-        model_to_urdf(&round_trip(&back, &mut r, "scara 2"))
+        model_to_urdf(&back).unwrap(),
+        model_to_urdf(&round_trip(&back, &mut r, "scara 2")).unwrap()
     );
 }
 
@@ -189,6 +189,7 @@ fn fixture_opts(tip: Option<&str>) -> UrdfOptions {
         base_link: None,
         tip_link: tip.map(String::from),
         package_paths: vec![("testpkg".into(), fixture("pkg"))],
+        floating_base: false,
     }
 }
 
@@ -670,7 +671,7 @@ fn models_scara_urdf_is_the_export_of_the_builtin() {
     let text = std::fs::read_to_string(&path).unwrap();
     assert_eq!(
         text,
-        model_to_urdf(&kinodyn::model::library::scara()),
+        model_to_urdf(&kinodyn::model::library::scara()).unwrap(),
         "regenerate with `kinodyn convert scara models/scara.urdf --force`"
     );
     let back = read_urdf(&path, &UrdfOptions::default()).unwrap();

@@ -97,6 +97,7 @@ pub fn load_robot_showing(
             base_link: args.base_link.clone(),
             tip_link: args.tip_link.clone(),
             package_paths,
+            floating_base: args.floating_base,
         },
     };
     let (mut model, warnings) = match kinodyn::io::load_robot_with(spec, &opts) {

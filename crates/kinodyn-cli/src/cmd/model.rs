@@ -61,7 +61,7 @@ pub fn run(args: &ModelArgs) -> anyhow::Result<()> {
             };
             let (dcol, tcol) = match r.kind {
                 JointKind::Prismatic => (var(r.d, d.length(r.d)), num(d.angle(r.theta), 4)),
-                JointKind::Revolute => (num(d.length(r.d), 4), var(r.theta, d.angle(r.theta))),
+                _ => (num(d.length(r.d), 4), var(r.theta, d.angle(r.theta))),
             };
             t.row([
                 (i + 1).to_string(),

@@ -32,6 +32,12 @@ pub fn run(args: &RobotsArgs) -> anyhow::Result<()> {
                     .map(|j| match j.kind {
                         JointKind::Revolute => 'R',
                         JointKind::Prismatic => 'P',
+                        JointKind::Helical { .. } => 'H',
+                        JointKind::Universal { .. } => 'U',
+                        JointKind::Spherical => 'S',
+                        JointKind::Planar => 'E',
+                        JointKind::FreeFlyer => 'F',
+                        JointKind::Translation => 'T',
                     })
                     .collect(),
                 convention: m.dh_table().map_or("tree", |t| t.convention.as_str()),

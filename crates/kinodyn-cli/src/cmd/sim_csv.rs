@@ -8,16 +8,16 @@ use std::path::Path;
 /// The unit of a joint's force: N for a prismatic joint, N m for a revolute one.
 pub fn effort_unit(kind: JointKind) -> &'static str {
     match kind {
-        JointKind::Revolute => "N m",
         JointKind::Prismatic => "N",
+        _ => "N m",
     }
 }
 
 /// `tau<i>` for a revolute joint, `f<i>` for a prismatic one (`j` 0-based).
 pub fn tau_name(j: usize, kind: JointKind) -> String {
     match kind {
-        JointKind::Revolute => format!("tau{}", j + 1),
         JointKind::Prismatic => format!("f{}", j + 1),
+        _ => format!("tau{}", j + 1),
     }
 }
 

@@ -116,8 +116,8 @@ fn lines(
     let joints = model.joints();
     // a revolute column is a length per radian, a prismatic one a ratio
     let column_dim = |j: usize, row_dim: i32| match joints[j].kind {
-        JointKind::Revolute => row_dim,
         JointKind::Prismatic => row_dim - 1,
+        _ => row_dim,
     };
     let mut out = Vec::new();
     let line = |name: String, expr: Expr, length_dim: i32| Line {
