@@ -11,7 +11,11 @@
 #    example-robot-data and of the exported models, into target/crosscheck/;
 # 4. runs crates/kinodyn/examples/crosscheck.rs, which loads the same URDF
 #    files with kinodyn, computes the same quantities and prints the largest
-#    errors (tolerance 1e-9 relative to max(1, |reference|)).
+#    errors (tolerance 1e-9 relative to max(1, |reference|));
+# 5. runs crates/kinodyn/examples/joint_crosscheck.rs (kinodyn on 120 random
+#    trees mixing every joint type, and on solo12, anymal_c and talos with a
+#    floating base) and scripts/pinocchio_joints.py, which builds the same
+#    models in Pinocchio and compares.
 # See docs/crosscheck.md.
 #
 # Exit status: 0 all agree, 1 a value disagrees (or kinodyn, Pinocchio or
@@ -61,7 +65,7 @@ fi
 python=$venv/bin/python
 
 # --- 2. build kinodyn and export the built-in models
-cargo build -q -p kinodyn-cli -p kinodyn --bin kinodyn --example crosscheck \
+cargo build -q -p kinodyn-cli -p kinodyn --bin kinodyn --example crosscheck --example joint_crosscheck \
     || fail "cargo build failed"
 target_dir=${CARGO_TARGET_DIR:-$repo/target}
 kinodyn=$target_dir/debug/kinodyn
@@ -90,3 +94,25 @@ done
 status=0
 "$crosscheck" --tol "$tol" "$out" || status=$?
 [[ $status -eq 0 ]] || fail "kinodyn and Pinocchio disagree (exit $status; reference files in $out)"
+
+# --- 5. every joint type and floating bases: kinodyn's results on random
+# trees mixing every joint type (mimic joints, floating and fixed roots) and
+# on example-robot-data's legged robots and humanoid loaded with a floating
+# base, compared with the same models built in Pinocchio
+erd=$("$python" -c 'import os, sysconfig; print(os.path.join(sysconfig.get_paths()["purelib"], "cmeel.prefix", "share", "example-robot-data", "robots"))')
+[[ -d $erd ]] || fail "example-robot-data not found in $venv"
+joints_out=$out/joints
+rm -rf "$joints_out"
+urdf_args=()
+for spec in solo12=solo_description/robots/solo12.urdf anymal_c=anymal_c_simple_description/urdf/anymal.urdf \
+    talos=talos_data/robots/talos_reduced.urdf; do
+    f=$erd/${spec#*=}
+    [[ -f $f ]] || fail "$f not found"
+    urdf_args+=(--urdf "${spec%%=*}=$f")
+done
+"$target_dir/debug/examples/joint_crosscheck" "$joints_out" --models 120 --states "$states" "${urdf_args[@]}" \
+    --package-path "example-robot-data=$(dirname "$erd")" \
+    || fail "joint_crosscheck failed"
+status=0
+"$python" "$repo/scripts/pinocchio_joints.py" "$joints_out" --tol "$tol" || status=$?
+[[ $status -eq 0 ]] || fail "kinodyn and Pinocchio disagree on the joint models (exit $status; files in $joints_out)"

@@ -415,6 +415,7 @@ fn check3(
     inputs: [&States<'_>; 3],
     out: &StatesMut<'_>,
 ) -> Result<usize> {
+    model.require_simple_joints("the batch kernels")?;
     let (n, len) = (model.dof(), inputs[0].len());
     for (x, name) in inputs.iter().zip(names) {
         x.check(name, n, len)?;
@@ -487,6 +488,7 @@ pub fn aba_batch_with(
 /// Runs the lane kernel ([`LANES`] states at a time, as [`rnea_batch`]);
 /// every pose equals [`fk()`]'s bit for bit.
 pub fn fk_batch(model: &Model, q: States<'_>, tool: &mut [Se3]) -> Result<()> {
+    model.require_simple_joints("the batch kernels")?;
     let (n, len) = (model.dof(), tool.len());
     q.check("q", n, len)?;
     let blocks: Vec<&mut [Se3]> = tool.chunks_mut(BLOCK).collect();
@@ -507,6 +509,7 @@ pub fn fk_batch_with(
     q: States<'_>,
     tool: &mut [Se3],
 ) -> Result<()> {
+    model.require_simple_joints("the batch kernels")?;
     q.check("q", model.dof(), tool.len())?;
     check_workspace(model, ws)?;
     lanes::fk_block(model, ws, &q, 0, tool);

@@ -17,6 +17,7 @@ mod ik_arms;
 mod ik_wrist;
 mod io_values;
 mod jacobian;
+mod joints;
 mod lagrange_fast;
 mod library;
 mod model;

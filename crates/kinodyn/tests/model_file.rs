@@ -660,7 +660,7 @@ fn unknown_keys_suggest_prefixes_and_misplaced_top_level_keys() {
     let (line, msg) = parse_err(&tree("gravity = [0, 0, -9.81]"));
     assert_eq!(
         msg,
-        "unknown key \"gravity\" in joints[1]; \"gravity\" is a top-level key, and top-level keys must come before the first [table] header (accepted: name, link, type, parent, origin, axis, link_frame, offset, flip, limits, inertial, drive, visual)"
+        "unknown key \"gravity\" in joints[1]; \"gravity\" is a top-level key, and top-level keys must come before the first [table] header (accepted: name, link, type, parent, origin, axis, link_frame, offset, flip, limits, inertial, drive, visual, pitch, axis2, mimic)"
     );
     assert_eq!(line, Some(6));
 }

@@ -421,3 +421,115 @@ pub fn random_frames(rng: &mut impl Rng, n: usize) -> Vec<kinodyn::model::Frame>
         })
         .collect()
 }
+
+/// A random joint type for [`random_mixed_robot`]: every type the joint
+/// model has, one-coordinate ones more often.
+pub fn random_joint_kind(rng: &mut impl Rng) -> JointKind {
+    match rng.random_range(0..12) {
+        0..=2 => JointKind::Revolute,
+        3 | 4 => JointKind::Prismatic,
+        5 => JointKind::Helical {
+            pitch: rng.random_range(-0.3..0.3),
+        },
+        6 => JointKind::Universal {
+            axis2: random_unit(rng),
+        },
+        7 | 8 => JointKind::Spherical,
+        9 => JointKind::Planar,
+        10 => JointKind::Translation,
+        _ => JointKind::FreeFlyer,
+    }
+}
+
+/// A random tree of `n` joints mixing every joint type (with `root` as the
+/// first joint's type when given, e.g. a free-flyer for a floating base),
+/// branches, mimic joints (with `mimic`), random placements, link frames,
+/// inertias, flips, offsets and, with `drives`, drives on the
+/// one-coordinate joints.
+pub fn random_mixed_robot(
+    rng: &mut impl Rng,
+    n: usize,
+    root: Option<JointKind>,
+    mimic: bool,
+    drives: bool,
+) -> Model {
+    use kinodyn::model::{Link, Mimic, ModelParts};
+    use kinodyn::{Joint, Se3};
+    let mut joints: Vec<Joint> = Vec::new();
+    let mut links = Vec::new();
+    for i in 0..n {
+        let kind = match (i, root) {
+            (0, Some(k)) => k,
+            _ => random_joint_kind(rng),
+        };
+        let parent = if i == 0 {
+            None
+        } else if rng.random_bool(0.6) {
+            Some(i - 1)
+        } else {
+            Some(rng.random_range(0..i))
+        };
+        let scalar = kind.is_scalar();
+        let follows: Vec<usize> = (0..i)
+            .filter(|&k| joints[k].kind.is_scalar() && joints[k].mimic.is_none())
+            .collect();
+        let mimic = (mimic && scalar && !follows.is_empty() && rng.random_bool(0.3)).then(|| {
+            Mimic {
+                joint: follows[rng.random_range(0..follows.len())],
+                multiplier: rng.random_range(-2.0..2.0),
+                offset: rng.random_range(-0.5..0.5),
+            }
+        });
+        joints.push(Joint {
+            name: format!("j{}", i + 1),
+            kind,
+            parent,
+            t_parent_joint: if rng.random_bool(0.2) {
+                Se3::identity()
+            } else {
+                random_pose(rng)
+            },
+            axis: random_unit(rng),
+            flip: scalar && rng.random_bool(0.3),
+            offset: if scalar && rng.random_bool(0.5) {
+                rng.random_range(-1.0..1.0)
+            } else {
+                0.0
+            },
+            limits: Limits::default(),
+            drive: if scalar && drives {
+                random_drive(rng)
+            } else {
+                kinodyn::Drive::default()
+            },
+            mimic,
+        });
+        links.push(Link {
+            name: format!("l{}", i + 1),
+            t_joint_link: if rng.random_bool(0.5) {
+                Se3::identity()
+            } else {
+                random_pose(rng)
+            },
+            inertial: Some(random_inertial(rng)),
+            visuals: Vec::new(),
+        });
+    }
+    let tool_link = n - 1;
+    Model::from_parts(ModelParts {
+        name: "mixed".into(),
+        description: String::new(),
+        source: String::new(),
+        joints,
+        links,
+        gravity: Vec3::new(0.3, -0.2, -9.81),
+        t_world_base: random_pose(rng),
+        t_flange_tool: random_pose(rng),
+        tool_link,
+        task: None,
+        payload: None,
+        frames: Vec::new(),
+        base_visuals: Vec::new(),
+    })
+    .unwrap()
+}

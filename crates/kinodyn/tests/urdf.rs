@@ -332,15 +332,16 @@ fn fixture_merges_fixed_links_keeps_frames_and_selects_the_chain() {
 #[test]
 fn fixture_chain_options_and_mimic_on_the_chain() {
     let path = fixture("branched.urdf");
-    // every moving joint: the mimic finger is a degree of freedom -> refused
-    let e = read_urdf(&path, &fixture_opts(None)).unwrap_err();
-    assert!(matches!(e, Error::Unsupported(_)), "{e}");
-    let text = e.to_string();
-    assert!(
-        text.contains("branched.urdf:93: joint \"finger2_joint\" mimics joint \"finger1_joint\"")
-            && text.contains("--tip"),
-        "{text}"
-    );
+    // every moving joint: the mimic finger follows finger1 and adds no
+    // coordinate of its own
+    let all = read_urdf(&path, &fixture_opts(None)).unwrap().model;
+    assert_eq!((all.n_joints(), all.nq(), all.nv()), (5, 4, 4));
+    let f2 = &all.joints()[4];
+    assert_eq!(f2.name, "finger2_joint");
+    let mimic = f2.mimic.unwrap();
+    assert_eq!(all.joints()[mimic.joint].name, "finger1_joint");
+    assert_eq!((mimic.multiplier, mimic.offset), (1.0, 0.0));
+    assert_eq!(all.idx_v(4), all.idx_v(3));
     // tip at finger1: finger2 is locked
     let m = read_urdf(&path, &fixture_opts(Some("finger1")))
         .unwrap()
@@ -575,18 +576,6 @@ fn malformed_urdf_errors_name_element_and_line() {
                 &ARM[30..]
             )),
             "invalid model: <urdf>: link \"b\" (line 3): inertia breaks the triangle inequality",
-        ),
-        (
-            robot(
-                "<link name=\"a\"/><link name=\"b\"/>\n<joint name=\"j\" type=\"floating\"><parent link=\"a\"/><child link=\"b\"/></joint>",
-            ),
-            "<urdf>:3: joint \"j\" is floating; kinodyn models 1-DoF joints only",
-        ),
-        (
-            robot(
-                "<link name=\"a\"/><link name=\"b\"/>\n<joint name=\"j\" type=\"planar\"><parent link=\"a\"/><child link=\"b\"/></joint>",
-            ),
-            "<urdf>:3: joint \"j\" is planar",
         ),
         (
             robot(

@@ -9,6 +9,7 @@ use serde_json::{Value, json};
 
 pub fn run(args: &BenchArgs) -> anyhow::Result<()> {
     let model = load_robot(&args.robot)?;
+    model.require_simple_joints("kinodyn bench")?;
     if !(1..=100_000).contains(&args.batches) {
         anyhow::bail!(
             "--batches must be between 1 and 100000, got {}",

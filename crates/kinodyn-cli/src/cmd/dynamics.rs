@@ -6,7 +6,8 @@ use crate::cli::DynamicsArgs;
 use crate::output::{Display, Table, json_matrix, matrix_table, num, print, print_json, sci};
 use anyhow::Context;
 use kinodyn::dynamics::{
-    check_mass, crba, kinetic_energy, lagrange, potential_energy, rnea, rnea_with_wrench,
+    check_mass, crba, gravity_torques, kinetic_energy, lagrange, potential_energy, rnea,
+    rnea_with_wrench,
 };
 use kinodyn::io::{JointQuantity, parse_joint_values};
 use kinodyn::math::Vec6;
@@ -61,6 +62,9 @@ pub fn run(args: &DynamicsArgs) -> anyhow::Result<()> {
         Some(w) => rnea_with_wrench(&model, &mut data, q, &qd, &qdd, w).clone(),
         None => rnea(&model, &mut data, q, &qd, &qdd).clone(),
     };
+    if model.uses_general_algorithms() {
+        return run_general(args, &model, &mut data, q, &qd, &qdd, &tau_rnea);
+    }
     // the Christoffel route: it also leaves C(q, qd) and g(q) in `data`, shown below
     let mut tau_lagrange =
         lagrange::inverse_dynamics_christoffel(&model, &mut data, q, &qd, &qdd).clone();
@@ -130,6 +134,60 @@ pub fn run(args: &DynamicsArgs) -> anyhow::Result<()> {
     s += &matrix_table(&m, &names, &names, 6);
     s += "\nCoriolis/centrifugal matrix C(q, qd) (Christoffel symbols):\n";
     s += &matrix_table(&c, &names, &names, 6);
+    s += &format!(
+        "\nkinetic energy    {ke:.9} J\npotential energy  {pe:.9} J (zero at the world origin)\n"
+    );
+    print(&s)
+}
+
+/// `kinodyn dynamics` for a model with joints the Euler–Lagrange route does
+/// not cover (helical, universal, spherical, planar, free-flyer,
+/// translation or mimic joints): the Newton–Euler forces, g(q), M(q) and
+/// the energies, per velocity coordinate.
+fn run_general(
+    args: &DynamicsArgs,
+    model: &kinodyn::Model,
+    data: &mut Data,
+    q: &[f64],
+    qd: &[f64],
+    qdd: &[f64],
+    tau_rnea: &kinodyn::math::DVec,
+) -> anyhow::Result<()> {
+    let g = gravity_torques(model, data, q).clone();
+    let m = crba(model, data, q).clone();
+    let ke = kinetic_energy(model, data, q, qd);
+    let pe = potential_energy(model, data, q);
+    let names = model.velocity_names();
+    if args.out.json {
+        return print_json(&json!({
+            "robot": model.name(),
+            "q": q, "qd": qd, "qdd": qdd,
+            "velocity_names": names,
+            "tau_rnea": tau_rnea.as_slice(),
+            "tau_lagrange": null,
+            "max_abs_difference": null,
+            "M": json_matrix(&m),
+            "C": null,
+            "g": g.as_slice(),
+            "kinetic_energy": ke,
+            "potential_energy": pe,
+        }));
+    }
+    let d = Display::new(args.out.si);
+    let mut s = format!("{} at q = ({})\n", header(model), joint_list(model, q, &d));
+    s += "SI units: forces in N, torques in N m (per velocity coordinate); the Euler–Lagrange route covers revolute and prismatic joints only, so the Newton–Euler forces are shown alone.\n\n";
+    let mut t = Table::new(["coordinate", "unit", "tau (Newton-Euler)", "g(q)"]);
+    let mut k = 0;
+    for j in model.joints().iter().filter(|j| j.mimic.is_none()) {
+        for c in 0..j.kind.nv() {
+            let unit = if j.kind.velocity_unit(c) == "rad/s" { "N m" } else { "N" };
+            t.row([names[k].clone(), unit.to_string(), num(tau_rnea[k], 9), num(g[k], 9)]);
+            k += 1;
+        }
+    }
+    s += &t.render();
+    s += "\nMass matrix M(q):\n";
+    s += &matrix_table(&m, &names, &names, 6);
     s += &format!(
         "\nkinetic energy    {ke:.9} J\npotential energy  {pe:.9} J (zero at the world origin)\n"
     );

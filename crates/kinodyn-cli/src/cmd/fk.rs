@@ -140,23 +140,51 @@ pub fn run(args: &FkArgs) -> anyhow::Result<()> {
     print(&s)
 }
 
-/// `scara (4 joints, standard D-H)`.
+/// `scara (4 joints, standard D-H)`; `solo (13 joints, nq 19, nv 18,
+/// kinematic tree)` when the joints and the coordinates differ.
 pub fn header(model: &Model) -> String {
     let conv = model.dh_table().map_or("kinematic tree".to_string(), |t| {
         format!("{} D-H", t.convention.as_str())
     });
-    format!("{} ({} joints, {conv})", model.name(), model.dof())
+    if model.is_one_coordinate() {
+        format!("{} ({} joints, {conv})", model.name(), model.dof())
+    } else {
+        format!(
+            "{} ({} joints, nq {}, nv {}, {conv})",
+            model.name(),
+            model.n_joints(),
+            model.nq(),
+            model.nv()
+        )
+    }
 }
 
-/// `b1 800 mm, theta2 0 deg, ...`.
+/// `b1 800 mm, theta2 0 deg, ...`; a multi-coordinate joint's coordinates
+/// as `base.x 0 mm, ..., base.qw 1` (mimic joints have none).
 pub fn joint_list(model: &Model, q: &[f64], d: &Display) -> String {
-    model
-        .joints()
-        .iter()
-        .zip(q)
-        .map(|(j, v)| format!("{} {}", j.name, d.joint_text(j.kind, *v)))
-        .collect::<Vec<_>>()
-        .join(", ")
+    let mut out = Vec::new();
+    for (i, j) in model.joints().iter().enumerate() {
+        if j.mimic.is_some() {
+            continue;
+        }
+        let names = j.kind.coordinate_names();
+        for k in 0..j.kind.nq() {
+            let v = q[model.idx_q(i) + k];
+            let name = if names.is_empty() {
+                j.name.clone()
+            } else {
+                format!("{}.{}", j.name, names[k])
+            };
+            let unit = d.coordinate_unit(j.kind, k);
+            let value = num(d.coordinate(j.kind, k, v), if unit.is_empty() { 6 } else { 4 });
+            out.push(if unit.is_empty() {
+                format!("{name} {value}")
+            } else {
+                format!("{name} {value} {unit}")
+            });
+        }
+    }
+    out.join(", ")
 }
 
 /// The 3 x 4 block `[R | p]` of a pose, aligned.

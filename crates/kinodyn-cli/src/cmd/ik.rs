@@ -26,6 +26,7 @@ fn parse_mask(text: &str) -> anyhow::Result<[bool; 6]> {
 
 pub fn run(args: &IkArgs) -> anyhow::Result<()> {
     let model = load_robot(&args.robot)?;
+    model.require_simple_joints("kinodyn ik")?;
     let target = match (&args.task, &args.pose) {
         (Some(t), _) => {
             IkTarget::Task(kinodyn::io::parse_task_target(t, &model).context("--task")?)

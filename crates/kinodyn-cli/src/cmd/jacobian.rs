@@ -22,10 +22,10 @@ pub fn run(args: &JacobianArgs) -> anyhow::Result<()> {
         );
     }
     let link = match args.link {
-        Some(n) if n == 0 || n > model.dof() => {
+        Some(n) if n == 0 || n > model.n_joints() => {
             anyhow::bail!(
                 "--link {n} does not exist: links are numbered 1 to {}",
-                model.dof()
+                model.n_joints()
             )
         }
         Some(n) => Some(n - 1),
@@ -50,7 +50,7 @@ pub fn run(args: &JacobianArgs) -> anyhow::Result<()> {
         Some(l) => format!("link {} ({})", l + 1, model.links()[l].name),
         None => "tool".to_string(),
     };
-    let columns: Vec<String> = model.joints().iter().map(|j| j.name.clone()).collect();
+    let columns = model.velocity_names();
     if args.out.json {
         let mut v = json!({
             "robot": model.name(),

@@ -139,6 +139,7 @@ fn kind_name(kind: LimitEventKind) -> &'static str {
 
 pub fn run(args: &SimulateArgs) -> anyhow::Result<()> {
     let model = load_robot(&args.robot)?;
+    model.require_simple_joints("kinodyn simulate")?;
     let n = model.dof();
     if let Some(path) = &args.out {
         if path.exists() && !args.force {

@@ -88,6 +88,7 @@ pub(super) fn progress_bar() -> indicatif::ProgressBar {
 pub fn run(args: &StudyArgs) -> anyhow::Result<()> {
     let started = Instant::now();
     let model = load_robot(&args.robot)?;
+    model.require_simple_joints("kinodyn study")?;
     let spec = spec_from_args(&model, args)?;
     let out = args.out.clone();
     if out.exists() && !out.is_dir() {

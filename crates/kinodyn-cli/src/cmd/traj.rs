@@ -21,6 +21,7 @@ const SCARA_TO: &str = "500mm,60deg,-30deg,-50mm";
 
 pub fn run(args: &TrajArgs) -> anyhow::Result<()> {
     let model = load_robot(&args.robot)?;
+    model.require_simple_joints("kinodyn traj")?;
     let builtin_scara = args.robot.robot == "scara";
     let joints = |flag: &str, text: &str| -> anyhow::Result<DVec> {
         let q = parse_joint_vector(text, &model).with_context(|| flag.to_string())?;

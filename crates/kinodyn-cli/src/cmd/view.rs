@@ -12,6 +12,7 @@ use kinodyn::units::{Dimension, parse};
 
 pub fn run(args: &ViewArgs) -> anyhow::Result<()> {
     let model = load_robot(&args.robot)?;
+    model.require_simple_joints("kinodyn view")?;
     let meshes = robot_meshes(&model, super::model_dir(&args.robot.robot))?;
     let n = model.dof();
     let traj = match (&args.traj, &args.q) {

@@ -545,7 +545,7 @@ pub fn inverse_dynamics_christoffel<'a>(
 }
 
 /// The Euler–Lagrange route covers models whose joints are all revolute or
-/// prismatic, none a mimic joint (check with [`Model::require_one_coordinate`]
+/// prismatic, none a mimic joint (check with [`Model::require_simple_joints`]
 /// and [`Model::uses_general_algorithms`]).
 fn assert_lagrange_model(model: &Model) {
     assert!(

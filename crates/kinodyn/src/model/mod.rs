@@ -431,18 +431,17 @@ impl Model {
             .iter()
             .all(|j| j.kind.is_scalar() && j.mimic.is_none())
     }
-    /// An error naming the first joint that has not exactly one coordinate of
-    /// its own, for computations that need one per joint (`what` names them).
-    pub fn require_one_coordinate(&self, what: &str) -> Result<()> {
-        match self
-            .parts
-            .joints
-            .iter()
-            .find(|j| !j.kind.is_scalar() || j.mimic.is_some())
-        {
+    /// An error naming the first joint that is not revolute or prismatic or
+    /// is a mimic joint, for the computations written for those joints only
+    /// (the Euler–Lagrange route, trajectories, simulation, IK); `what`
+    /// names the computation.
+    pub fn require_simple_joints(&self, what: &str) -> Result<()> {
+        match self.parts.joints.iter().find(|j| {
+            j.mimic.is_some() || !matches!(j.kind, JointKind::Revolute | JointKind::Prismatic)
+        }) {
             None => Ok(()),
             Some(j) => Err(Error::Unsupported(format!(
-                "{what} needs joints of one coordinate each (revolute, prismatic, helical), but joint \"{}\" is {}",
+                "{what} covers revolute and prismatic joints, but joint \"{}\" is {}; fk, jacobian and dynamics take every joint type",
                 j.name,
                 if j.mimic.is_some() {
                     "a mimic joint".to_string()

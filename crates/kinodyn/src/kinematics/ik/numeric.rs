@@ -98,8 +98,12 @@ const NULL_DAMPING: f64 = 1e-3;
 /// that origin (world frame): by the triangle inequality at most the sum of
 /// the lengths of the fixed placements along the tool's chain, each
 /// prismatic joint's largest travel and the tool offset. `None` when a
-/// prismatic joint on the chain has no position limits.
+/// prismatic joint on the chain has no position limits, and for models
+/// with other joint types.
 pub fn reach_bound(model: &Model) -> Option<(f64, crate::math::Vec3)> {
+    if model.uses_general_algorithms() {
+        return None;
+    }
     let mut chain = Vec::new();
     let mut j = Some(model.tool_link());
     while let Some(i) = j {

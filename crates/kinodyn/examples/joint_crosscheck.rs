@@ -1,0 +1,238 @@
+//! kinodyn's results on models with every joint type, for the cross-check
+//! against Pinocchio (`scripts/pinocchio_joints.py`, run by
+//! `scripts/pinocchio-crosscheck.sh`).
+//!
+//! ```text
+//! cargo run -p kinodyn --example joint_crosscheck -- OUTDIR [--models N] [--states S] [--seed K]
+//!     [--urdf NAME=FILE.urdf ...] [--package-path NAME=DIR ...]
+//! ```
+//!
+//! Writes `OUTDIR/mixed-<k>.json` for N random trees of 1 to 12 joints
+//! mixing every joint type (revolute, prismatic, helical, universal,
+//! spherical, planar, free-flyer, translation, mimic; floating and fixed
+//! roots, branches), each with its joints described as Pinocchio builds
+//! them (placements with the joint offsets folded in, flipped axes, body
+//! inertias in body frames), and `OUTDIR/<NAME>.json` for each URDF, loaded
+//! with a floating base. Per state: `q` and `v` in kinodyn's order and
+//! conventions, and kinodyn's tool pose, tool Jacobian (world axes at the
+//! tool point), M, RNEA and forward dynamics (ABA, or the Cholesky route
+//! with mimic joints).
+#![allow(clippy::print_stdout, clippy::print_stderr)]
+
+#[path = "../tests/support.rs"]
+#[allow(dead_code)]
+mod support;
+
+use kinodyn::dynamics::{aba, crba, rnea};
+use kinodyn::io::urdf::{UrdfOptions, read_urdf};
+use kinodyn::kinematics::fk::joint_motion;
+use kinodyn::kinematics::{fk, tool_jacobian};
+use kinodyn::math::{DMat, DVec};
+use kinodyn::{Data, JointKind, Model, ReferenceFrame, Se3};
+use rand::Rng;
+use serde_json::{Value, json};
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+
+fn mat(m: &DMat) -> Value {
+    json!(
+        (0..m.nrows())
+            .map(|r| (0..m.ncols()).map(|c| m[(r, c)]).collect::<Vec<_>>())
+            .collect::<Vec<_>>()
+    )
+}
+
+fn pose(t: &Se3) -> Value {
+    let h = t.to_homogeneous();
+    json!((0..4).map(|r| (0..4).map(|c| h[(r, c)]).collect::<Vec<_>>()).collect::<Vec<_>>())
+}
+
+/// The joints as Pinocchio builds them (see the module docs).
+fn describe_joints(m: &Model) -> Value {
+    let p = m.parts();
+    let joints: Vec<Value> = p
+        .joints
+        .iter()
+        .enumerate()
+        .map(|(i, j)| {
+            let t_parent = match j.parent {
+                Some(k) => p.links[k].t_joint_link * j.t_parent_joint,
+                None => *m.t_world_base() * j.t_parent_joint,
+            };
+            let placement = t_parent * joint_motion(j.kind, &j.axis, j.offset);
+            let body = m.link_inertial(i).transformed(&p.links[i].t_joint_link);
+            let mut d = json!({
+                "name": j.name,
+                "type": j.kind.as_str(),
+                "parent": j.parent.map_or(-1, |k| k as i64),
+                "placement": pose(&placement),
+                "axis": (j.axis * j.sign()).as_slice(),
+                "mass": body.mass,
+                "com": body.com.as_slice(),
+                "inertia": mat(&DMat::from_fn(3, 3, |r, c| body.inertia[(r, c)])),
+            });
+            match j.kind {
+                JointKind::Helical { pitch } => d["pitch"] = json!(pitch),
+                JointKind::Universal { axis2 } => d["axis2"] = json!(axis2.as_slice()),
+                _ => {}
+            }
+            if let Some(mm) = &j.mimic {
+                d["mimic"] = json!({
+                    "joint": mm.joint,
+                    "multiplier": mm.multiplier,
+                    "offset": mm.offset,
+                });
+            }
+            d
+        })
+        .collect();
+    json!(joints)
+}
+
+/// Each joint's name, type and first indices in `q` and `v` (mimic joints left out).
+fn index_map(m: &Model) -> Value {
+    json!(
+        m.joints()
+            .iter()
+            .enumerate()
+            .filter(|(_, j)| j.mimic.is_none())
+            .map(|(i, j)| json!({
+                "name": j.name,
+                "type": j.kind.as_str(),
+                "idx_q": m.idx_q(i),
+                "idx_v": m.idx_v(i),
+            }))
+            .collect::<Vec<_>>()
+    )
+}
+
+fn states(m: &Model, count: usize, rng: &mut impl Rng) -> Value {
+    let mut d = Data::new(m);
+    let nv = m.nv();
+    let mut out = Vec::new();
+    for _ in 0..count {
+        let q = m.random_configuration(rng);
+        let v = DVec::from_fn(nv, |_, _| rng.random_range(-2.0..2.0));
+        let a = DVec::from_fn(nv, |_, _| rng.random_range(-5.0..5.0));
+        let tau = DVec::from_fn(nv, |_, _| rng.random_range(-5.0..5.0));
+        let tool = *fk(m, &mut d, q.as_slice());
+        let jac = tool_jacobian(m, &mut d, q.as_slice(), ReferenceFrame::World).clone();
+        let mass = crba(m, &mut d, q.as_slice()).clone();
+        let id = rnea(m, &mut d, q.as_slice(), v.as_slice(), a.as_slice()).clone();
+        let fd = aba(m, &mut d, q.as_slice(), v.as_slice(), tau.as_slice()).clone();
+        out.push(json!({
+            "q": q.as_slice(),
+            "v": v.as_slice(),
+            "a": a.as_slice(),
+            "tau": tau.as_slice(),
+            "tool_pose": pose(&tool),
+            "jacobian": mat(&jac),
+            "mass_matrix": mat(&mass),
+            "rnea": id.as_slice(),
+            "aba": fd.as_slice(),
+        }));
+    }
+    json!(out)
+}
+
+fn write(dir: &Path, name: &str, doc: &Value) -> Result<(), String> {
+    let path = dir.join(format!("{name}.json"));
+    let text = serde_json::to_string(doc).map_err(|e| e.to_string())?;
+    std::fs::write(&path, text).map_err(|e| format!("{}: {e}", path.display()))
+}
+
+fn run(args: &[String]) -> Result<(), String> {
+    let mut dir: Option<PathBuf> = None;
+    let (mut models, mut count, mut seed) = (120usize, 100usize, 20261218u64);
+    let mut urdfs: Vec<(String, PathBuf)> = Vec::new();
+    let mut packages: Vec<(String, PathBuf)> = Vec::new();
+    let mut it = args.iter();
+    while let Some(a) = it.next() {
+        let mut value = || it.next().cloned().ok_or_else(|| format!("{a} needs a value"));
+        match a.as_str() {
+            "--models" => models = value()?.parse().map_err(|e| format!("--models: {e}"))?,
+            "--states" => count = value()?.parse().map_err(|e| format!("--states: {e}"))?,
+            "--seed" => seed = value()?.parse().map_err(|e| format!("--seed: {e}"))?,
+            "--urdf" => {
+                let v = value()?;
+                let (n, f) = v.split_once('=').ok_or("--urdf takes NAME=FILE.urdf")?;
+                urdfs.push((n.to_string(), PathBuf::from(f)));
+            }
+            "--package-path" => {
+                let v = value()?;
+                let (n, f) = v.split_once('=').ok_or("--package-path takes NAME=DIR")?;
+                packages.push((n.to_string(), PathBuf::from(f)));
+            }
+            other if dir.is_none() && !other.starts_with("--") => dir = Some(PathBuf::from(other)),
+            other => return Err(format!("unknown argument {other}")),
+        }
+    }
+    let dir = dir.ok_or("usage: joint_crosscheck OUTDIR [--models N] [--states S] [--seed K] [--urdf NAME=FILE]")?;
+    std::fs::create_dir_all(&dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+    let mut rng = support::rng(seed);
+    for k in 0..models {
+        let n = 1 + k % 12;
+        let root = match k % 4 {
+            0 => Some(JointKind::FreeFlyer),
+            1 => Some(JointKind::Planar),
+            _ => None,
+        };
+        let m = support::random_mixed_robot(&mut rng, n, root, true, false);
+        let tool = m.tool_link();
+        let t_body_tool = m.parts().links[tool].t_joint_link * *m.t_flange_tool();
+        let doc = json!({
+            "kind": "mixed",
+            "gravity": m.gravity().as_slice(),
+            "joints": describe_joints(&m),
+            "index": index_map(&m),
+            "tool_body": tool,
+            "tool_placement": pose(&t_body_tool),
+            "nq": m.nq(),
+            "nv": m.nv(),
+            "states": states(&m, count, &mut rng),
+        });
+        write(&dir, &format!("mixed-{k:03}"), &doc)?;
+    }
+    for (name, path) in &urdfs {
+        let opts = UrdfOptions {
+            floating_base: true,
+            package_paths: packages.clone(),
+            ..UrdfOptions::default()
+        };
+        let m = read_urdf(path, &opts).map_err(|e| format!("{name}: {e}"))?.model;
+        let tool = m
+            .frames()
+            .iter()
+            .find(|f| f.link == Some(m.tool_link()) && f.t_link_frame == *m.t_flange_tool())
+            .map(|f| f.name.clone())
+            .unwrap_or_else(|| m.links()[m.tool_link()].name.clone());
+        let doc = json!({
+            "kind": "urdf",
+            "urdf": std::fs::canonicalize(path).map_err(|e| e.to_string())?,
+            "gravity": m.gravity().as_slice(),
+            "index": index_map(&m),
+            "tool_frame": tool,
+            "nq": m.nq(),
+            "nv": m.nv(),
+            "states": states(&m, count, &mut rng),
+        });
+        write(&dir, name, &doc)?;
+    }
+    println!(
+        "joint_crosscheck: {models} mixed models and {} URDF robots, {count} states each, in {}",
+        urdfs.len(),
+        dir.display()
+    );
+    Ok(())
+}
+
+fn main() -> ExitCode {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    match run(&args) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("joint_crosscheck: {e}");
+            ExitCode::from(2)
+        }
+    }
+}

@@ -1,0 +1,218 @@
+#!/usr/bin/env python3
+"""kinodyn against Pinocchio on every joint type and on floating bases.
+
+    pinocchio_joints.py DIR [--tol 1e-9]
+
+Reads the files `cargo run -p kinodyn --example joint_crosscheck -- DIR`
+writes: random trees mixing every joint type ("kind": "mixed"), which this
+script builds as Pinocchio models joint by joint (JointModelRevoluteUnaligned,
+PrismaticUnaligned, HelicalUnaligned, Universal, Spherical, Planar,
+FreeFlyer, Translation, and JointModelMimic over the followed joint's
+indices), and URDF robots with a floating base ("kind": "urdf"), loaded
+with pin.buildModelFromUrdf(path, pin.JointModelFreeFlyer()). At every
+state it converts kinodyn's configuration to Pinocchio's (quaternions
+w, x, y, z -> x, y, z, w; a continuous joint's angle -> cos, sin) and
+compares the tool placement, the frame Jacobian in LOCAL_WORLD_ALIGNED,
+the mass matrix (crba), rnea and forward dynamics (aba; M^-1 (tau - nle)
+for models with mimic joints, which Pinocchio's aba does not take).
+
+Tolerance per element: |kinodyn - pinocchio| <= tol * max(1, |pinocchio|).
+Prints the largest error per quantity and model kind; exit status 0 when
+all agree, 1 otherwise, 2 for unreadable input.
+"""
+
+import argparse
+import glob
+import json
+import math
+import os
+import sys
+
+import numpy as np
+import pinocchio as pin
+
+
+def se3(m):
+    m = np.asarray(m)
+    return pin.SE3(m[:3, :3], m[:3, 3])
+
+
+def joint_model(j):
+    t = j["type"]
+    axis = np.asarray(j.get("axis", [0, 0, 1.0]))
+    if t == "revolute":
+        return pin.JointModelRevoluteUnaligned(axis)
+    if t == "prismatic":
+        return pin.JointModelPrismaticUnaligned(axis)
+    if t == "helical":
+        return pin.JointModelHelicalUnaligned(axis, j["pitch"])
+    if t == "universal":
+        return pin.JointModelUniversal(axis, np.asarray(j["axis2"]))
+    if t == "spherical":
+        return pin.JointModelSpherical()
+    if t == "planar":
+        return pin.JointModelPlanar()
+    if t == "free_flyer":
+        return pin.JointModelFreeFlyer()
+    if t == "translation":
+        return pin.JointModelTranslation()
+    raise ValueError(f"unknown joint type {t}")
+
+
+def build_mixed(doc):
+    model = pin.Model()
+    model.gravity = pin.Motion(np.asarray(doc["gravity"]), np.zeros(3))
+    ids = []
+    for j in doc["joints"]:
+        parent = 0 if j["parent"] < 0 else ids[j["parent"]]
+        jm = joint_model(j)
+        if "mimic" in j:
+            primary = ids[j["mimic"]["joint"]]
+            pj = model.joints[primary]
+            jm.setIndexes(primary, pj.idx_q, pj.idx_v)
+            jm = pin.JointModelMimic(jm, j["mimic"]["multiplier"], j["mimic"]["offset"])
+        jid = model.addJoint(parent, jm, se3(j["placement"]), j["name"])
+        inertia = pin.Inertia(j["mass"], np.asarray(j["com"]), np.asarray(j["inertia"]))
+        model.appendBodyToJoint(jid, inertia, pin.SE3.Identity())
+        ids.append(jid)
+    fid = model.addFrame(
+        pin.Frame("tool", ids[doc["tool_body"]], se3(doc["tool_placement"]), pin.FrameType.OP_FRAME)
+    )
+    return model, fid
+
+
+def build_urdf(doc):
+    model = pin.buildModelFromUrdf(doc["urdf"], pin.JointModelFreeFlyer())
+    model.gravity = pin.Motion(np.asarray(doc["gravity"]), np.zeros(3))
+    name = doc["tool_frame"]
+    order = [pin.FrameType.BODY, pin.FrameType.FIXED_JOINT, pin.FrameType.OP_FRAME]
+    found = [(order.index(f.type), i) for i, f in enumerate(model.frames) if f.name == name and f.type in order]
+    if not found:
+        raise ValueError(f"no frame named {name}")
+    return model, min(found)[1]
+
+
+def maps(model, doc):
+    """(kinodyn q -> Pinocchio q function, permutation p with v_pin[p[k]] = v_kd[k])."""
+    entries = []
+    perm = np.zeros(doc["nv"], dtype=int)
+    for e in doc["index"]:
+        jid = model.getJointId(e["name"])
+        if jid >= model.njoints:
+            raise ValueError(f"Pinocchio has no joint {e['name']}")
+        jm = model.joints[jid]
+        entries.append((e, jm))
+        for k in range(jm.nv):
+            perm[e["idx_v"] + k] = jm.idx_v + k
+    if model.nv != doc["nv"]:
+        raise ValueError(f"nv: Pinocchio {model.nv}, kinodyn {doc['nv']}")
+
+    def q_pin(q):
+        out = np.zeros(model.nq)
+        for e, jm in entries:
+            a, b = e["idx_q"], jm.idx_q
+            t = e["type"]
+            if t == "free_flyer":
+                out[b:b + 3] = q[a:a + 3]
+                out[b + 3:b + 6] = q[a + 4:a + 7]
+                out[b + 6] = q[a + 3]
+            elif t == "spherical":
+                out[b:b + 3] = q[a + 1:a + 4]
+                out[b + 3] = q[a]
+            elif jm.nq == 2 and t == "revolute":  # continuous: (cos, sin)
+                out[b], out[b + 1] = math.cos(q[a]), math.sin(q[a])
+            else:
+                out[b:b + jm.nq] = q[a:a + jm.nq]
+        return out
+
+    return q_pin, perm
+
+
+def compare(path, tol, worst):
+    with open(path) as f:
+        doc = json.load(f)
+    kind = doc["kind"]
+    model, fid = build_mixed(doc) if kind == "mixed" else build_urdf(doc)
+    data = model.createData()
+    q_pin, perm = maps(model, doc)
+    mimic = any("mimic" in j for j in doc.get("joints", []))
+    failures = []
+    for s, st in enumerate(doc["states"]):
+        q = q_pin(np.asarray(st["q"]))
+        v = np.zeros(model.nv)
+        a = np.zeros(model.nv)
+        tau = np.zeros(model.nv)
+        v[perm] = st["v"]
+        a[perm] = st["a"]
+        tau[perm] = st["tau"]
+        pin.forwardKinematics(model, data, q)
+        pin.updateFramePlacements(model, data)
+        ref = {}
+        ref["tool pose"] = data.oMf[fid].homogeneous
+        jac = pin.computeFrameJacobian(model, data, q, fid, pin.LOCAL_WORLD_ALIGNED)
+        ref["jacobian"] = jac[:, perm]
+        m = pin.crba(model, data, q)
+        m = np.triu(m) + np.triu(m, 1).T
+        ref["mass matrix"] = m[np.ix_(perm, perm)]
+        ref["rnea"] = pin.rnea(model, data, q, v, a)[perm]
+        if mimic:
+            nle = pin.nonLinearEffects(model, data, q, v)
+            qdd = np.linalg.solve(m, tau - nle)
+        else:
+            qdd = pin.aba(model, data, q, v, tau)
+        ref["aba"] = np.asarray(qdd)[perm]
+        got = {
+            "tool pose": np.asarray(st["tool_pose"]),
+            "jacobian": np.asarray(st["jacobian"]).reshape(6, -1),
+            "mass matrix": np.asarray(st["mass_matrix"]).reshape(model.nv, model.nv),
+            "rnea": np.asarray(st["rnea"]),
+            "aba": np.asarray(st["aba"]),
+        }
+        for name, r in ref.items():
+            r = np.asarray(r)
+            g = got[name]
+            err = np.abs(g - r) / np.maximum(1.0, np.abs(r))
+            e = float(err.max()) if err.size else 0.0
+            key = (kind, name)
+            worst[key] = max(worst.get(key, 0.0), e)
+            if not e <= tol:
+                failures.append(f"{os.path.basename(path)} state {s}: {name} differs by {e:.3e} (relative)")
+    return failures
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("dir")
+    ap.add_argument("--tol", type=float, default=1e-9)
+    args = ap.parse_args()
+    files = sorted(glob.glob(os.path.join(args.dir, "*.json")))
+    if not files:
+        print(f"pinocchio_joints: no files in {args.dir}", file=sys.stderr)
+        return 2
+    worst = {}
+    failures = []
+    for p in files:
+        try:
+            failures += compare(p, args.tol, worst)
+        except (ValueError, KeyError, OSError, RuntimeError) as e:
+            failures.append(f"{os.path.basename(p)}: {e}")
+    kinds = {}
+    for p in files:
+        with open(p) as f:
+            k = json.load(f)["kind"]
+        kinds[k] = kinds.get(k, 0) + 1
+    print(f"pinocchio_joints: {len(files)} models ({', '.join(f'{n} {k}' for k, n in sorted(kinds.items()))}), "
+          f"Pinocchio {pin.__version__}, tolerance {args.tol:g}")
+    for (kind, name), e in sorted(worst.items()):
+        print(f"  {kind:6} {name:12} max relative error {e:.2e}")
+    if failures:
+        for f in failures[:20]:
+            print("FAILED: " + f, file=sys.stderr)
+        if len(failures) > 20:
+            print(f"... and {len(failures) - 20} more", file=sys.stderr)
+        return 1
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
