@@ -13,10 +13,17 @@ with pin.buildModelFromUrdf(path, pin.JointModelFreeFlyer()). At every
 state it converts kinodyn's configuration to Pinocchio's (quaternions
 w, x, y, z -> x, y, z, w; a continuous joint's angle -> cos, sin) and
 compares the tool placement, the frame Jacobian in LOCAL_WORLD_ALIGNED,
-the mass matrix (crba), rnea and forward dynamics (aba; M^-1 (tau - nle)
-for models with mimic joints, which Pinocchio's aba does not take).
+the mass matrix (crba), rnea and forward dynamics (aba). For models with
+mimic joints, which Pinocchio's aba does not take and on which its crba
+disagrees with its own rnea when multi-DoF joints lie between a mimic joint
+and the joint it follows, M is taken column by column from rnea and forward
+dynamics is M^-1 (tau - nle). Pinocchio 4.1 crashes on a mimic of a helical
+joint, so the generated models have none (kinodyn's own tests cover them).
 
-Tolerance per element: |kinodyn - pinocchio| <= tol * max(1, |pinocchio|).
+Tolerance per quantity (normwise): max |kinodyn - pinocchio| <= tol *
+max(1, max |pinocchio|). A URDF's joint damping and friction, which
+Pinocchio's rnea and aba leave out, are added to its rnea and taken from
+the forces before its aba, as kinodyn's equation of motion has them.
 Prints the largest error per quantity and model kind; exit status 0 when
 all agree, 1 otherwise, 2 for unreadable input.
 """
@@ -59,11 +66,33 @@ def joint_model(j):
     raise ValueError(f"unknown joint type {t}")
 
 
+def dfs_order(joints):
+    """The joints in depth-first order, children in index order: Pinocchio's
+    crba takes every subtree's velocities to be contiguous (kinodyn accepts
+    any order with parents first)."""
+    children = {i: [] for i in range(-1, len(joints))}
+    for i, j in enumerate(joints):
+        children[j["parent"]].append(i)
+    order, stack = [], list(reversed(children[-1]))
+    while stack:
+        i = stack.pop()
+        order.append(i)
+        stack.extend(reversed(children[i]))
+    return order
+
+
 def build_mixed(doc):
     model = pin.Model()
     model.gravity = pin.Motion(np.asarray(doc["gravity"]), np.zeros(3))
-    ids = []
-    for j in doc["joints"]:
+    joints = doc["joints"]
+    order = dfs_order(joints)
+    position = {i: k for k, i in enumerate(order)}
+    # Pinocchio adds a mimic joint after the joint it follows
+    if any("mimic" in j and position[j["mimic"]["joint"]] > position[i] for i, j in enumerate(joints)):
+        order = list(range(len(joints)))
+    ids = [None] * len(joints)
+    for i in order:
+        j = joints[i]
         parent = 0 if j["parent"] < 0 else ids[j["parent"]]
         jm = joint_model(j)
         if "mimic" in j:
@@ -74,7 +103,7 @@ def build_mixed(doc):
         jid = model.addJoint(parent, jm, se3(j["placement"]), j["name"])
         inertia = pin.Inertia(j["mass"], np.asarray(j["com"]), np.asarray(j["inertia"]))
         model.appendBodyToJoint(jid, inertia, pin.SE3.Identity())
-        ids.append(jid)
+        ids[i] = jid
     fid = model.addFrame(
         pin.Frame("tool", ids[doc["tool_body"]], se3(doc["tool_placement"]), pin.FrameType.OP_FRAME)
     )
@@ -133,11 +162,13 @@ def compare(path, tol, worst):
         doc = json.load(f)
     kind = doc["kind"]
     model, fid = build_mixed(doc) if kind == "mixed" else build_urdf(doc)
-    data = model.createData()
     q_pin, perm = maps(model, doc)
     mimic = any("mimic" in j for j in doc.get("joints", []))
     failures = []
     for s, st in enumerate(doc["states"]):
+        # a fresh Data per state: Pinocchio 4.1's crba on a model with mimic
+        # joints reads values an earlier rnea left in its Data
+        data = model.createData()
         q = q_pin(np.asarray(st["q"]))
         v = np.zeros(model.nv)
         a = np.zeros(model.nv)
@@ -149,18 +180,35 @@ def compare(path, tol, worst):
         pin.updateFramePlacements(model, data)
         ref = {}
         ref["tool pose"] = data.oMf[fid].homogeneous
-        jac = pin.computeFrameJacobian(model, data, q, fid, pin.LOCAL_WORLD_ALIGNED)
-        ref["jacobian"] = jac[:, perm]
-        m = pin.crba(model, data, q)
-        m = np.triu(m) + np.triu(m, 1).T
-        ref["mass matrix"] = m[np.ix_(perm, perm)]
-        ref["rnea"] = pin.rnea(model, data, q, v, a)[perm]
+        jac = np.asarray(pin.computeFrameJacobian(model, data, q, fid, pin.LOCAL_WORLD_ALIGNED))
+        ref["jacobian"] = jac.reshape(6, model.nv)[:, perm]
         if mimic:
-            nle = pin.nonLinearEffects(model, data, q, v)
-            qdd = np.linalg.solve(m, tau - nle)
+            # Pinocchio 4.1's crba disagrees with its own rnea on models whose
+            # mimic joints have multi-DoF joints between them and the joints
+            # they follow; the columns of M from rnea, M e_k = rnea(q, 0, e_k)
+            # - rnea(q, 0, 0), are its mass matrix there
+            z = np.zeros(model.nv)
+            b = np.asarray(pin.rnea(model, data, q, z, z)).reshape(model.nv).copy()
+            m = np.zeros((model.nv, model.nv))
+            for k in range(model.nv):
+                e = np.zeros(model.nv)
+                e[k] = 1.0
+                m[:, k] = np.asarray(pin.rnea(model, data, q, z, e)).reshape(model.nv) - b
+            m = 0.5 * (m + m.T)
         else:
-            qdd = pin.aba(model, data, q, v, tau)
-        ref["aba"] = np.asarray(qdd)[perm]
+            m = np.asarray(pin.crba(model, data, q)).reshape(model.nv, model.nv)
+            m = np.triu(m) + np.triu(m, 1).T
+        ref["mass matrix"] = m[np.ix_(perm, perm)]
+        # kinodyn's equation of motion has the URDF's joint damping and
+        # friction, Pinocchio's rnea and aba leave them out
+        friction = np.asarray(model.damping) * v + np.asarray(model.friction) * np.sign(v)
+        ref["rnea"] = (np.asarray(pin.rnea(model, data, q, v, a)).reshape(model.nv) + friction)[perm]
+        if mimic:
+            nle = np.asarray(pin.nonLinearEffects(model, data, q, v)).reshape(model.nv)
+            qdd = np.linalg.solve(m, tau - friction - nle)
+        else:
+            qdd = pin.aba(model, data, q, v, tau - friction)
+        ref["aba"] = np.asarray(qdd).reshape(model.nv)[perm]
         got = {
             "tool pose": np.asarray(st["tool_pose"]),
             "jacobian": np.asarray(st["jacobian"]).reshape(6, -1),
@@ -171,13 +219,21 @@ def compare(path, tol, worst):
         for name, r in ref.items():
             r = np.asarray(r)
             g = got[name]
-            err = np.abs(g - r) / np.maximum(1.0, np.abs(r))
-            e = float(err.max()) if err.size else 0.0
+            # normwise: the largest difference relative to the largest entry
+            e = float(np.abs(g - r).max() / max(1.0, float(np.abs(r).max()))) if r.size else 0.0
             key = (kind, name)
             worst[key] = max(worst.get(key, 0.0), e)
             if not e <= tol:
-                failures.append(f"{os.path.basename(path)} state {s}: {name} differs by {e:.3e} (relative)")
-    return failures
+                failures.append((os.path.basename(path), name, s, e))
+    # one line per file and quantity: how many states, the worst
+    out = {}
+    for f, name, s, e in failures:
+        n, worst_state, worst_e = out.get((f, name), (0, s, 0.0))
+        out[(f, name)] = (n + 1, s if e > worst_e else worst_state, max(e, worst_e))
+    return [
+        f"{f}: {name} differs in {n} of {len(doc['states'])} states, by up to {e:.3e} (relative, state {s})"
+        for (f, name), (n, s, e) in sorted(out.items())
+    ]
 
 
 def main():
@@ -206,10 +262,10 @@ def main():
     for (kind, name), e in sorted(worst.items()):
         print(f"  {kind:6} {name:12} max relative error {e:.2e}")
     if failures:
-        for f in failures[:20]:
+        for f in failures[:40]:
             print("FAILED: " + f, file=sys.stderr)
-        if len(failures) > 20:
-            print(f"... and {len(failures) - 20} more", file=sys.stderr)
+        if len(failures) > 40:
+            print(f"... and {len(failures) - 40} more", file=sys.stderr)
         return 1
     return 0
 

@@ -177,7 +177,16 @@ fn run(args: &[String]) -> Result<(), String> {
             1 => Some(JointKind::Planar),
             _ => None,
         };
-        let m = support::random_mixed_robot(&mut rng, n, root, true, false);
+        // Pinocchio 4.1 crashes on a mimic of a helical joint: none here
+        let m = loop {
+            let m = support::random_mixed_robot(&mut rng, n, root, true, false);
+            let helical_mimic = m.joints().iter().any(|j| {
+                j.mimic.is_some() && matches!(j.kind, JointKind::Helical { .. })
+            });
+            if !helical_mimic {
+                break m;
+            }
+        };
         let tool = m.tool_link();
         let t_body_tool = m.parts().links[tool].t_joint_link * *m.t_flange_tool();
         let doc = json!({

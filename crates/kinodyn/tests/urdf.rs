@@ -455,6 +455,35 @@ const ARM: &str = r#"<link name="a"/>
 <joint name="j" type="revolute"><parent link="a"/><child link="b"/><limit lower="-1" upper="1" effort="1" velocity="1"/></joint>"#;
 
 #[test]
+fn non_physical_urdf_inertias_are_kept_with_a_warning_naming_the_link() {
+    for (inertia, want) in [
+        (
+            "ixx=\"1\" ixy=\"0\" ixz=\"0\" iyy=\"-1\" iyz=\"0\" izz=\"1\"",
+            "<urdf>: link \"b\" (line 3): inertia is not positive semi-definite",
+        ),
+        (
+            "ixx=\"3\" ixy=\"0\" ixz=\"0\" iyy=\"1\" iyz=\"0\" izz=\"1\"",
+            "<urdf>: link \"b\" (line 3): inertia breaks the triangle inequality",
+        ),
+    ] {
+        let text = robot(&format!(
+            "<link name=\"a\"/>\n<link name=\"b\"><inertial><mass value=\"1\"/><inertia {inertia}/></inertial></link>\n{}",
+            &ARM[30..]
+        ));
+        let imp = parse_urdf_str(&text, None, &UrdfOptions::default()).unwrap();
+        assert!(
+            imp.warnings.iter().any(|w| w.contains(want) && w.contains("kept as given")),
+            "{:?}",
+            imp.warnings
+        );
+        // computed with as given: M is the inertia about the axis
+        let mut d = Data::new(&imp.model);
+        let m = kinodyn::dynamics::crba(&imp.model, &mut d, &[0.0])[(0, 0)];
+        assert!(m.is_finite());
+    }
+}
+
+#[test]
 fn malformed_urdf_errors_name_element_and_line() {
     let cases: Vec<(String, &str)> = vec![
         (
@@ -562,20 +591,6 @@ fn malformed_urdf_errors_name_element_and_line() {
                 &ARM[30..]
             )),
             "<urdf>:3: link \"b\": <mass value=\"0\"> with a non-zero inertia",
-        ),
-        (
-            robot(&format!(
-                "<link name=\"a\"/>\n<link name=\"b\"><inertial><mass value=\"1\"/><inertia ixx=\"1\" ixy=\"0\" ixz=\"0\" iyy=\"-1\" iyz=\"0\" izz=\"1\"/></inertial></link>\n{}",
-                &ARM[30..]
-            )),
-            "invalid model: <urdf>: link \"b\" (line 3): inertia is not positive semi-definite",
-        ),
-        (
-            robot(&format!(
-                "<link name=\"a\"/>\n<link name=\"b\"><inertial><mass value=\"1\"/><inertia ixx=\"3\" ixy=\"0\" ixz=\"0\" iyy=\"1\" iyz=\"0\" izz=\"1\"/></inertial></link>\n{}",
-                &ARM[30..]
-            )),
-            "invalid model: <urdf>: link \"b\" (line 3): inertia breaks the triangle inequality",
         ),
         (
             robot(

@@ -19,7 +19,7 @@ use crate::kinematics::fk::joint_motion;
 use crate::math::{Mat3, Vec3};
 use crate::model::{
     Drive, Frame, Inertial, Joint, JointKind, Limits, Link, Mimic, Model, ModelParts,
-    check_inertial,
+    check_inertial_physical, check_inertial_values,
 };
 use crate::spatial::{Rpy, Se3, rotation_about};
 use roxmltree::{Document, Node};
@@ -441,6 +441,30 @@ fn parse(
         joints.push(uj);
     }
     let ext = parse_extension(&mut ctx, robot)?;
+    for j in &joints {
+        if let Some((m, _, _)) = &j.mimic {
+            if !joints.iter().any(|o| o.name == *m) {
+                let hint = crate::units::nearest(m, joints.iter().map(|o| o.name.as_str()))
+                    .map(|h| format!("; did you mean \"{h}\"?"))
+                    .unwrap_or_default();
+                return Err(Error::Parse {
+                    file: file.to_string(),
+                    line: Some(j.line),
+                    msg: format!(
+                        "joint \"{}\": <mimic joint=\"{m}\">: no joint is called \"{m}\"{hint}",
+                        j.name
+                    ),
+                });
+            }
+            if *m == j.name {
+                return Err(Error::Parse {
+                    file: file.to_string(),
+                    line: Some(j.line),
+                    msg: format!("joint \"{}\": <mimic> names the joint itself", j.name),
+                });
+            }
+        }
+    }
 
     // one root, no cycles
     let roots: Vec<usize> = (0..links.len())
@@ -834,7 +858,7 @@ fn parse(
             )),
         }
     }
-    let model = Model::from_parts(parts).map_err(|e| match e {
+    let model = Model::from_parts_lenient(parts).map_err(|e| match e {
         Error::InvalidModel { location, msg } => Error::InvalidModel {
             location: format!("{file}: {location}"),
             msg,
@@ -1029,7 +1053,13 @@ fn parse_link(
                     inertia,
                     &Se3::from_rotation(frame.rotation),
                 );
-                check_inertial(&b, &format!("{}: link \"{name}\" (line {line})", ctx.file))?;
+                let loc = format!("{}: link \"{name}\" (line {line})", ctx.file);
+                check_inertial_values(&b, &loc)?;
+                if let Err(e) = check_inertial_physical(&b, &loc) {
+                    ctx.warnings.push(format!(
+                        "{e}; kept as given (the algorithms compute with it, as Pinocchio does)"
+                    ));
+                }
                 Some(b)
             }
         }

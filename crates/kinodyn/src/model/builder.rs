@@ -91,7 +91,16 @@ fn check_pose(t: &Se3, loc: &str, field: &str) -> Result<()> {
 /// Checks mass > 0, finite centre of mass, and an inertia tensor that is
 /// symmetric, positive semi-definite and obeys the triangle inequality of its
 /// principal moments (`I1 <= I2 + I3` for every permutation).
+/// Checks mass properties: [`check_inertial_values`], then
+/// [`check_inertial_physical`].
 pub(crate) fn check_inertial(inertial: &Inertial, loc: &str) -> Result<()> {
+    check_inertial_values(inertial, loc)?;
+    check_inertial_physical(inertial, loc)
+}
+
+/// The checks without which no computation is meaningful: a finite mass
+/// above zero, a finite centre of mass, a finite symmetric inertia tensor.
+pub(crate) fn check_inertial_values(inertial: &Inertial, loc: &str) -> Result<()> {
     let m = inertial.mass;
     if !m.is_finite() {
         return Err(Error::model(loc, format!("mass is not finite ({m})")));
@@ -112,6 +121,16 @@ pub(crate) fn check_inertial(inertial: &Inertial, loc: &str) -> Result<()> {
             format!("inertia is not symmetric (largest |I - I^T| entry {asym:.3e} kg m^2)"),
         ));
     }
+    Ok(())
+}
+
+/// The inertia tensor of a rigid body: positive semi-definite and within the
+/// triangle inequality of its principal moments. Real robot files break
+/// this with dummy values; their importers accept them with a warning
+/// ([`Model::from_parts_lenient`](super::Model::from_parts_lenient)).
+pub(crate) fn check_inertial_physical(inertial: &Inertial, loc: &str) -> Result<()> {
+    let i = &inertial.inertia;
+    let scale = i.abs().max().max(f64::MIN_POSITIVE);
     let eig = i.symmetric_eigenvalues();
     let tol = 1e-12 * scale;
     let (e0, e1, e2) = (eig[0], eig[1], eig[2]);
@@ -274,7 +293,9 @@ fn check_joint_model(p: &ModelParts, i: usize, jl: &str) -> Result<()> {
     Ok(())
 }
 
-pub(crate) fn validate(p: &ModelParts) -> Result<()> {
+/// Validates `p`; with `physical_inertias` false, link inertias need only
+/// pass [`check_inertial_values`].
+pub(crate) fn validate(p: &ModelParts, physical_inertias: bool) -> Result<()> {
     if p.name.trim().is_empty() {
         return Err(Error::model("model", "name is empty"));
     }
@@ -377,7 +398,11 @@ pub(crate) fn validate(p: &ModelParts) -> Result<()> {
         }
         check_pose(&l.t_joint_link, &ll, "link frame")?;
         if let Some(inertial) = &l.inertial {
-            check_inertial(inertial, &ll)?;
+            if physical_inertias {
+                check_inertial(inertial, &ll)?;
+            } else {
+                check_inertial_values(inertial, &ll)?;
+            }
         }
         check_visuals(&l.visuals, &ll)?;
     }

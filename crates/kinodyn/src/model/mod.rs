@@ -23,7 +23,7 @@ pub mod library;
 mod task;
 
 pub use builder::ModelParts;
-pub(crate) use builder::check_inertial;
+pub(crate) use builder::{check_inertial, check_inertial_physical, check_inertial_values};
 pub use dh::{DhConvention, DhRow, DhTable};
 pub use joint::{JointKind, Mimic};
 pub use task::{TaskCoord, TaskEntry, TaskSpace};
@@ -267,7 +267,22 @@ pub struct Model {
 impl Model {
     /// Validates `parts` and builds the model (see [`ModelParts`]).
     pub fn from_parts(parts: ModelParts) -> Result<Model> {
-        builder::validate(&parts)?;
+        builder::validate(&parts, true)?;
+        Model::build(parts)
+    }
+
+    /// [`Model::from_parts`] that accepts link inertias which no rigid body
+    /// has (not positive semi-definite, or breaking the triangle inequality
+    /// of the principal moments), as real robot files hold as placeholders:
+    /// the algorithms compute with them as given, as Pinocchio does. The
+    /// caller says so (the URDF importer warns, naming the link). Masses,
+    /// centres of mass and symmetry are checked as ever.
+    pub fn from_parts_lenient(parts: ModelParts) -> Result<Model> {
+        builder::validate(&parts, false)?;
+        Model::build(parts)
+    }
+
+    fn build(parts: ModelParts) -> Result<Model> {
         let mut link_inertials: Vec<Inertial> = parts
             .links
             .iter()
@@ -589,7 +604,7 @@ impl Model {
         parts.tool_link = link;
         parts.t_flange_tool = t_flange_tool;
         let keep_dh = link == p.tool_link;
-        let mut m = Model::from_parts(parts)?;
+        let mut m = Model::from_parts_lenient(parts)?;
         if keep_dh {
             if let Some(dh) = &self.dh {
                 m.dh = Some(dh.clone());
