@@ -1056,8 +1056,12 @@ fn parse_link(
                 let loc = format!("{}: link \"{name}\" (line {line})", ctx.file);
                 check_inertial_values(&b, &loc)?;
                 if let Err(e) = check_inertial_physical(&b, &loc) {
+                    let what = match e {
+                        Error::InvalidModel { location, msg } => format!("{location}: {msg}"),
+                        other => other.to_string(),
+                    };
                     ctx.warnings.push(format!(
-                        "{e}; kept as given (the algorithms compute with it, as Pinocchio does)"
+                        "{what}; kept as given (the algorithms compute with it, as Pinocchio does)"
                     ));
                 }
                 Some(b)
