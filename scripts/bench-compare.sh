@@ -21,7 +21,7 @@
 # the call the cross-check makes (crba and aba in Pinocchio's default LOCAL
 # convention); the `pinocchio_world_ns` fields of --json give its WORLD
 # convention too. --json prints {"rounds", "target", "machine", "rows": [...]}
-# instead. See docs/PERFORMANCE-pinocchio.md. Not run by CI.
+# instead. See docs/PERFORMANCE.md. Not run by CI.
 #
 # Exit status: 0 every row passes, 1 some row fails the target, 2 setup
 # failed (environment, builds, a benchmark that does not run).

@@ -26,7 +26,7 @@
 # --setup prints `bin=PATH`, `erd=DIR` (example-robot-data's share folder,
 # the root of its `package://example-robot-data/` URIs) and `python=PATH`
 # (the environment's interpreter) instead.
-# See docs/PERFORMANCE-pinocchio.md. Not run by CI.
+# See docs/PERFORMANCE.md. Not run by CI.
 #
 # Exit status: 0 ok, 1 the benchmark failed on a robot, 2 setup failed (no
 # python3/venv/g++, pip failed, the build failed, bad arguments).

@@ -5,7 +5,7 @@
 //                        [--batch-ms T] [--seed S]
 //
 // Built by scripts/pinocchio-bench.sh against the headers and libraries of
-// the `pin` wheel (see docs/PERFORMANCE-pinocchio.md). Not part of kinodyn:
+// the `pin` wheel (see docs/PERFORMANCE.md). Not part of kinodyn:
 // a measuring tool only.
 //
 // Loads the URDF (pinocchio::urdf::buildModel, fixed base), locks the
