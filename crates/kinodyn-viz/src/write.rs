@@ -418,8 +418,8 @@ mod tests {
         fs::remove_dir_all(&dir).unwrap();
     }
 
-    /// The first implementation (sum the two rows in `u16`, then add the
-    /// neighbouring pixels of the sums), kept as the reference.
+    /// The plain implementation (sum the two rows in `u16`, then add the
+    /// neighbouring pixels of the sums), the reference for `halve_in_place`.
     fn halve_reference(buf: &mut Vec<u8>, w: usize, h: usize) {
         let (ow, oh) = (w / 2, h / 2);
         let mut sum = vec![0u16; w * 3];

@@ -4,7 +4,7 @@
 //! figures). `cargo bench -p kinodyn --bench batch`
 //!
 //! Also printed first: on the calling thread alone, the scalar per-sample
-//! loop (`rnea` per sample, the batch's kernel before the lanes) against the
+//! loop (gather a state, `rnea`, scatter: the baseline) against the
 //! lane kernel (`rnea_batch_with`), interleaved, as wall time and as this
 //! thread's CPU time (from `/proc/thread-self/schedstat`, which a loaded
 //! machine inflates much less than the wall clock).
@@ -115,8 +115,8 @@ fn timed(f: &mut dyn FnMut()) -> (f64, f64) {
     (wall, cpu)
 }
 
-/// The scalar loop over the joint-major columns: what `rnea_batch` did per
-/// state before the lane kernel (gather one state, `rnea`, scatter tau).
+/// The scalar loop over the joint-major columns, the baseline of the lane
+/// kernel: gather one state, `rnea`, scatter tau.
 fn scalar_columns(model: &kinodyn::Model, traj: &SampledTrajectory, tau: &mut [f64]) {
     let [q, qd, qdd] = trajectory_states(traj);
     let (n, len) = (4, traj.len());

@@ -1,5 +1,5 @@
-//! The body-frame CRBA and ABA (elementary-rotation transforms, branch
-//! `crba`) against independent algorithms: the mass matrix against the
+//! The body-frame CRBA and ABA (elementary-rotation transforms of
+//! `spatial::elementary`) against independent algorithms: the mass matrix against the
 //! Euler-Lagrange `lagrange::mass_matrix`, forward dynamics against the
 //! Cholesky route and against RNEA, on the built-in D-H arms (the fast
 //! `Rx(alpha) Rz(theta)` path) and on random chains and branched trees with

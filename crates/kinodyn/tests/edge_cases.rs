@@ -1,4 +1,4 @@
-//! Numerical edge cases (issue 7): kinematics at and near singularities and
+//! Numerical edge cases: kinematics at and near singularities and
 //! on the workspace boundary, a 64-joint chain against a compensated
 //! (double-double) product, angles at and across +-pi.
 

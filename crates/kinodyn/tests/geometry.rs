@@ -252,7 +252,7 @@ fn scara_defaults_show_rail_arms_and_quill() {
     );
     // the rail runs along the base's z (the report's rail along z1)
     assert!((rail[0].origin.rotation.column(2).into_owned() - Vec3::z()).norm() < 1e-12);
-    // no ram trails the carriage any more; the quill (joint 4) keeps its sleeve
+    // no ram trails the carriage; the quill (joint 4) keeps its sleeve
     assert!(
         !v[0]
             .iter()
