@@ -34,6 +34,13 @@ mod stroke;
 mod viewer;
 mod write;
 
+/// The user guide's Rust blocks (`docs/guide.md`), run as doctests: this
+/// crate has `kinodyn` as a dev-dependency, so they can use both crates.
+/// Its command lines are checked by `crates/kinodyn-cli/tests/guide.rs`.
+#[cfg(doctest)]
+#[doc = include_str!("../../../docs/guide.md")]
+pub struct UserGuide;
+
 pub use comparison::{Compared, ZERO_DIFFERENCE_HALF_RANGE, comparison_figure};
 pub use decimate::decimate_min_max;
 pub use error::VizError;
