@@ -88,7 +88,11 @@ fn the_guides_commands_print_what_the_guide_shows() {
     let root = workspace_root();
     let guide = std::fs::read_to_string(root.join("docs/guide.md")).unwrap();
     let shown = shown_commands(&guide);
-    assert!(shown.len() >= 25, "only {} commands in the guide", shown.len());
+    assert!(
+        shown.len() >= 25,
+        "only {} commands in the guide",
+        shown.len()
+    );
     // the files the guide reads, at the same paths
     let dir = tmpdir("guide");
     copy_dir(&root.join("models"), &dir.join("models"));
