@@ -69,10 +69,6 @@ impl Display {
             _ => "",
         }
     }
-    /// `"<value> <unit>"` of a joint value.
-    pub fn joint_text(&self, kind: JointKind, v: f64) -> String {
-        format!("{} {}", num(self.joint(kind, v), 4), self.joint_unit(kind))
-    }
 }
 
 /// A number with `decimals` places, never `-0.0000`.

@@ -131,7 +131,10 @@ fn urdf_options(opts: &Value) -> Result<UrdfOptions, Failure> {
         base_link: opt_str(opts, "base_link"),
         tip_link: opt_str(opts, "tip_link"),
         package_paths,
-        floating_base: opts.get("floating_base").and_then(Value::as_bool).unwrap_or(false),
+        floating_base: opts
+            .get("floating_base")
+            .and_then(Value::as_bool)
+            .unwrap_or(false),
     })
 }
 

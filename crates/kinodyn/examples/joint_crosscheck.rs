@@ -44,7 +44,11 @@ fn mat(m: &DMat) -> Value {
 
 fn pose(t: &Se3) -> Value {
     let h = t.to_homogeneous();
-    json!((0..4).map(|r| (0..4).map(|c| h[(r, c)]).collect::<Vec<_>>()).collect::<Vec<_>>())
+    json!(
+        (0..4)
+            .map(|r| (0..4).map(|c| h[(r, c)]).collect::<Vec<_>>())
+            .collect::<Vec<_>>()
+    )
 }
 
 /// The joints as Pinocchio builds them (see the module docs).
@@ -148,7 +152,11 @@ fn run(args: &[String]) -> Result<(), String> {
     let mut packages: Vec<(String, PathBuf)> = Vec::new();
     let mut it = args.iter();
     while let Some(a) = it.next() {
-        let mut value = || it.next().cloned().ok_or_else(|| format!("{a} needs a value"));
+        let mut value = || {
+            it.next()
+                .cloned()
+                .ok_or_else(|| format!("{a} needs a value"))
+        };
         match a.as_str() {
             "--models" => models = value()?.parse().map_err(|e| format!("--models: {e}"))?,
             "--states" => count = value()?.parse().map_err(|e| format!("--states: {e}"))?,
@@ -167,7 +175,9 @@ fn run(args: &[String]) -> Result<(), String> {
             other => return Err(format!("unknown argument {other}")),
         }
     }
-    let dir = dir.ok_or("usage: joint_crosscheck OUTDIR [--models N] [--states S] [--seed K] [--urdf NAME=FILE]")?;
+    let dir = dir.ok_or(
+        "usage: joint_crosscheck OUTDIR [--models N] [--states S] [--seed K] [--urdf NAME=FILE]",
+    )?;
     std::fs::create_dir_all(&dir).map_err(|e| format!("{}: {e}", dir.display()))?;
     let mut rng = support::rng(seed);
     for k in 0..models {
@@ -180,9 +190,10 @@ fn run(args: &[String]) -> Result<(), String> {
         // Pinocchio 4.1 crashes on a mimic of a helical joint: none here
         let m = loop {
             let m = support::random_mixed_robot(&mut rng, n, root, true, false);
-            let helical_mimic = m.joints().iter().any(|j| {
-                j.mimic.is_some() && matches!(j.kind, JointKind::Helical { .. })
-            });
+            let helical_mimic = m
+                .joints()
+                .iter()
+                .any(|j| j.mimic.is_some() && matches!(j.kind, JointKind::Helical { .. }));
             if !helical_mimic {
                 break m;
             }
@@ -208,7 +219,9 @@ fn run(args: &[String]) -> Result<(), String> {
             package_paths: packages.clone(),
             ..UrdfOptions::default()
         };
-        let m = read_urdf(path, &opts).map_err(|e| format!("{name}: {e}"))?.model;
+        let m = read_urdf(path, &opts)
+            .map_err(|e| format!("{name}: {e}"))?
+            .model;
         let tool = m
             .frames()
             .iter()

@@ -45,7 +45,10 @@ struct Results {
 
 fn results(m: &Model, q: &DVec, qd: &DVec, qdd: &DVec, tau: &DVec) -> Results {
     let mut d = Data::new(m);
-    let tool = fk(m, &mut d, q.as_slice()).to_homogeneous().as_slice().to_vec();
+    let tool = fk(m, &mut d, q.as_slice())
+        .to_homogeneous()
+        .as_slice()
+        .to_vec();
     let jacobian = tool_jacobian(m, &mut d, q.as_slice(), ReferenceFrame::World)
         .as_slice()
         .to_vec();
@@ -75,8 +78,16 @@ fn the_general_algorithms_equal_the_one_coordinate_kernels() {
     let mut models: Vec<Model> = Vec::new();
     for n in 1..=9 {
         models.push(random_tree_robot(&mut r, n));
-        models.push(support::random_full_dh_robot(&mut r, n, DhConvention::Standard));
-        models.push(support::random_full_dh_robot(&mut r, n, DhConvention::Modified));
+        models.push(support::random_full_dh_robot(
+            &mut r,
+            n,
+            DhConvention::Standard,
+        ));
+        models.push(support::random_full_dh_robot(
+            &mut r,
+            n,
+            DhConvention::Modified,
+        ));
     }
     for lib in ["scara", "puma560", "stanford", "ur5"] {
         models.push(kinodyn::model::library::builtin(lib).unwrap());
@@ -101,7 +112,12 @@ fn the_general_algorithms_equal_the_one_coordinate_kernels() {
             close(&b.tau, &a.tau, tol, &format!("{what}: rnea"));
             close(&b.mass, &a.mass, tol, &format!("{what}: crba"));
             close(&b.gravity, &a.gravity, tol, &format!("{what}: gravity"));
-            close(&[b.kinetic], &[a.kinetic], tol, &format!("{what}: kinetic energy"));
+            close(
+                &[b.kinetic],
+                &[a.kinetic],
+                tol,
+                &format!("{what}: kinetic energy"),
+            );
             // ABA divides by the articulated inertias: relative to M's
             // conditioning; a model whose M is singular gives no finite qdd
             // either way
@@ -175,11 +191,21 @@ fn mixed_trees_hold_the_identities_of_rigid_body_dynamics() {
             );
             // forward dynamics inverts inverse dynamics, both routes
             let back = aba(m, &mut d, q.as_slice(), qd.as_slice(), tau.as_slice()).clone();
-            close(back.as_slice(), qdd.as_slice(), 1e-7, &format!("{what}: aba"));
+            close(
+                back.as_slice(),
+                qdd.as_slice(),
+                1e-7,
+                &format!("{what}: aba"),
+            );
             let chol =
                 forward_dynamics_cholesky(m, &mut d, q.as_slice(), qd.as_slice(), tau.as_slice())
                     .clone();
-            close(chol.as_slice(), qdd.as_slice(), 1e-7, &format!("{what}: cholesky"));
+            close(
+                chol.as_slice(),
+                qdd.as_slice(),
+                1e-7,
+                &format!("{what}: cholesky"),
+            );
             // kinetic energy 1/2 qd^T M qd
             let t = kinetic_energy(m, &mut d, q.as_slice(), qd.as_slice());
             close(
@@ -244,12 +270,27 @@ fn mixed_trees_agree_with_finite_differences_on_the_manifold() {
                 &format!("{what}: g against the potential's gradient"),
             );
             // the velocity terms: qd^T (nle - g) = 1/2 qd^T dM/dt qd
-            let mp = crba(m, &mut d, m.integrate(q.as_slice(), qd.as_slice(), h).as_slice()).clone();
-            let mm = crba(m, &mut d, m.integrate(q.as_slice(), qd.as_slice(), -h).as_slice()).clone();
+            let mp = crba(
+                m,
+                &mut d,
+                m.integrate(q.as_slice(), qd.as_slice(), h).as_slice(),
+            )
+            .clone();
+            let mm = crba(
+                m,
+                &mut d,
+                m.integrate(q.as_slice(), qd.as_slice(), -h).as_slice(),
+            )
+            .clone();
             let mdot = (mp - mm) / (2.0 * h);
             let lhs = qd.dot(&(&nle - &g));
             let rhs = 0.5 * qd.dot(&(&mdot * &qd));
-            close(&[lhs], &[rhs], 1e-6, &format!("{what}: power of the velocity terms"));
+            close(
+                &[lhs],
+                &[rhs],
+                1e-6,
+                &format!("{what}: power of the velocity terms"),
+            );
             let _ = mass;
         }
     }
@@ -268,9 +309,19 @@ fn configuration_operations_stay_on_the_manifold() {
         let q1 = m.integrate(q.as_slice(), v.as_slice(), 1.0);
         m.check_q(q1.as_slice()).unwrap();
         let back = m.difference(q.as_slice(), q1.as_slice());
-        close(back.as_slice(), v.as_slice(), 1e-9, &format!("{what}: difference"));
+        close(
+            back.as_slice(),
+            v.as_slice(),
+            1e-9,
+            &format!("{what}: difference"),
+        );
         let zero = m.difference(q.as_slice(), q.as_slice());
-        close(zero.as_slice(), &vec![0.0; m.nv()], 1e-12, &format!("{what}: q - q"));
+        close(
+            zero.as_slice(),
+            &vec![0.0; m.nv()],
+            1e-12,
+            &format!("{what}: q - q"),
+        );
         for (i, j) in m.joints().iter().enumerate() {
             if j.mimic.is_some() {
                 continue;
@@ -283,7 +334,11 @@ fn configuration_operations_stay_on_the_manifold() {
                 _ => None,
             };
             if let Some(range) = unit {
-                let norm = q1.as_slice()[range].iter().map(|x| x * x).sum::<f64>().sqrt();
+                let norm = q1.as_slice()[range]
+                    .iter()
+                    .map(|x| x * x)
+                    .sum::<f64>()
+                    .sqrt();
                 assert!((norm - 1.0).abs() < 1e-12, "{what}: joint {i} norm {norm}");
             }
         }
@@ -338,7 +393,9 @@ const URDF: &str = r#"<robot name="rover">
 #[test]
 fn urdf_floating_bases_planar_joints_and_mimic_joints_load() {
     use kinodyn::io::urdf::{UrdfOptions, parse_urdf_str};
-    let fixed = parse_urdf_str(URDF, None, &UrdfOptions::default()).unwrap().model;
+    let fixed = parse_urdf_str(URDF, None, &UrdfOptions::default())
+        .unwrap()
+        .model;
     // shoulder 1, finger1 1, finger2 mimics it, the planar slide 4 / 3
     assert_eq!((fixed.nq(), fixed.nv()), (6, 5));
     let opts = UrdfOptions {
@@ -366,7 +423,11 @@ fn urdf_floating_bases_planar_joints_and_mimic_joints_load() {
     let total: f64 = floating.total_mass();
     close(&[tb[2]], &[total * 9.81], 1e-12, "base force");
     // the planar joint's plane is normal to its URDF axis (x): it moves in y-z
-    let j = fixed.joints().iter().position(|j| j.name == "slide").unwrap();
+    let j = fixed
+        .joints()
+        .iter()
+        .position(|j| j.name == "slide")
+        .unwrap();
     let mut qs = fixed.neutral_q();
     qs[fixed.idx_q(j)] = 0.25;
     fk(&fixed, &mut df, qs.as_slice());
@@ -374,10 +435,15 @@ fn urdf_floating_bases_planar_joints_and_mimic_joints_load() {
     fk(&fixed, &mut df, fixed.neutral_q().as_slice());
     let rest = df.t_world_link[j].translation;
     let delta = moved - rest;
-    assert!(delta.x.abs() < 1e-15 && (delta.norm() - 0.25).abs() < 1e-15, "{delta:?}");
+    assert!(
+        delta.x.abs() < 1e-15 && (delta.norm() - 0.25).abs() < 1e-15,
+        "{delta:?}"
+    );
     // the mimic finger follows: writing the URDF back keeps it
     let text = kinodyn::io::urdf::model_to_urdf(&fixed).unwrap();
     assert!(text.contains("<mimic joint=\"finger1\""), "{text}");
-    let back = parse_urdf_str(&text, None, &UrdfOptions::default()).unwrap().model;
+    let back = parse_urdf_str(&text, None, &UrdfOptions::default())
+        .unwrap()
+        .model;
     assert_eq!((back.nq(), back.nv()), (6, 5));
 }

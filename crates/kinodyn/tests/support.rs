@@ -473,13 +473,12 @@ pub fn random_mixed_robot(
         let follows: Vec<usize> = (0..i)
             .filter(|&k| joints[k].kind.is_scalar() && joints[k].mimic.is_none())
             .collect();
-        let mimic = (mimic && scalar && !follows.is_empty() && rng.random_bool(0.3)).then(|| {
-            Mimic {
+        let mimic =
+            (mimic && scalar && !follows.is_empty() && rng.random_bool(0.3)).then(|| Mimic {
                 joint: follows[rng.random_range(0..follows.len())],
                 multiplier: rng.random_range(-2.0..2.0),
                 offset: rng.random_range(-0.5..0.5),
-            }
-        });
+            });
         joints.push(Joint {
             name: format!("j{}", i + 1),
             kind,

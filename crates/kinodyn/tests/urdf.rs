@@ -472,7 +472,9 @@ fn non_physical_urdf_inertias_are_kept_with_a_warning_naming_the_link() {
         ));
         let imp = parse_urdf_str(&text, None, &UrdfOptions::default()).unwrap();
         assert!(
-            imp.warnings.iter().any(|w| w.contains(want) && w.contains("kept as given")),
+            imp.warnings
+                .iter()
+                .any(|w| w.contains(want) && w.contains("kept as given")),
             "{:?}",
             imp.warnings
         );

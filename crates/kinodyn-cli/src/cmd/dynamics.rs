@@ -180,8 +180,17 @@ fn run_general(
     let mut k = 0;
     for j in model.joints().iter().filter(|j| j.mimic.is_none()) {
         for c in 0..j.kind.nv() {
-            let unit = if j.kind.velocity_unit(c) == "rad/s" { "N m" } else { "N" };
-            t.row([names[k].clone(), unit.to_string(), num(tau_rnea[k], 9), num(g[k], 9)]);
+            let unit = if j.kind.velocity_unit(c) == "rad/s" {
+                "N m"
+            } else {
+                "N"
+            };
+            t.row([
+                names[k].clone(),
+                unit.to_string(),
+                num(tau_rnea[k], 9),
+                num(g[k], 9),
+            ]);
             k += 1;
         }
     }

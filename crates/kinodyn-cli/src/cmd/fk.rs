@@ -176,7 +176,10 @@ pub fn joint_list(model: &Model, q: &[f64], d: &Display) -> String {
                 format!("{}.{}", j.name, names[k])
             };
             let unit = d.coordinate_unit(j.kind, k);
-            let value = num(d.coordinate(j.kind, k, v), if unit.is_empty() { 6 } else { 4 });
+            let value = num(
+                d.coordinate(j.kind, k, v),
+                if unit.is_empty() { 6 } else { 4 },
+            );
             out.push(if unit.is_empty() {
                 format!("{name} {value}")
             } else {

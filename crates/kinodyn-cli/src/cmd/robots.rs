@@ -2,7 +2,6 @@
 
 use crate::cli::RobotsArgs;
 use crate::output::{Table, print, print_json};
-use kinodyn::JointKind;
 use kinodyn::model::library::BUILTINS;
 
 /// One row of the listing.
@@ -26,20 +25,7 @@ pub fn run(args: &RobotsArgs) -> anyhow::Result<()> {
             Row {
                 name: b.name,
                 dof: m.dof(),
-                joints: m
-                    .joints()
-                    .iter()
-                    .map(|j| match j.kind {
-                        JointKind::Revolute => 'R',
-                        JointKind::Prismatic => 'P',
-                        JointKind::Helical { .. } => 'H',
-                        JointKind::Universal { .. } => 'U',
-                        JointKind::Spherical => 'S',
-                        JointKind::Planar => 'E',
-                        JointKind::FreeFlyer => 'F',
-                        JointKind::Translation => 'T',
-                    })
-                    .collect(),
+                joints: m.joints().iter().map(|j| j.kind.letter()).collect(),
                 convention: m.dh_table().map_or("tree", |t| t.convention.as_str()),
                 summary: b.summary,
                 source_short: b.source_short,

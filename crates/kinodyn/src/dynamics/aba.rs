@@ -49,7 +49,8 @@ fn subspace_force(k: &KinJoint, ia: &ArticulatedInertia) -> (Pair, f64) {
 /// Forward dynamics by the articulated-body algorithm: the joint
 /// accelerations `qdd` with `M(q) qdd + C(q, qd) qd + g(q) + friction(qd) = tau`.
 ///
-/// Inputs length `n = model.dof()`, SI. Writes and returns `data.qdd`. Cost
+/// `q` has `model.nq()` values, `qd` and `tau` `model.nv()`, SI. Writes and
+/// returns `data.qdd`. Cost
 /// O(n); no allocation. For a singular M(q) (see
 /// [`check_mass`](super::check_mass)) the result is not finite.
 ///
@@ -59,7 +60,8 @@ fn subspace_force(k: &KinJoint, ia: &ArticulatedInertia) -> (Pair, f64) {
 /// axis, so no 6 x 6 product is formed.
 ///
 /// # Panics
-/// If a slice is not of length `model.dof()`.
+/// If `q` is not of length `model.nq()` or another slice not of length
+/// `model.nv()`.
 pub fn aba<'a>(model: &Model, data: &'a mut Data, q: &[f64], qd: &[f64], tau: &[f64]) -> &'a DVec {
     assert!(
         q.len() == model.nq() && qd.len() == model.nv() && tau.len() == model.nv(),
@@ -327,7 +329,8 @@ fn small_inverse(d: &[[f64; 6]; 6], n: usize) -> M6 {
 /// For an M(q) that is not positive definite the result is not finite.
 ///
 /// # Panics
-/// If a slice is not of length `model.dof()`.
+/// If `q` is not of length `model.nq()` or another slice not of length
+/// `model.nv()`.
 pub fn forward_dynamics_cholesky<'a>(
     model: &Model,
     data: &'a mut Data,

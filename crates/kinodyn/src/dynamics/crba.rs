@@ -151,7 +151,7 @@ fn zx_step<const TWIST: u8, const TURN: bool>(
 /// Cost O(n d), d the depth of the tree; no allocation.
 ///
 /// # Panics
-/// If `q.len() != model.dof()`.
+/// If `q.len() != model.nq()`.
 pub fn crba<'a>(model: &Model, data: &'a mut Data, q: &[f64]) -> &'a DMat {
     assert_eq!(q.len(), model.nq(), "crba: q has the wrong length");
     if model.general {

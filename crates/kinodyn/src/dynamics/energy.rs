@@ -12,7 +12,8 @@ use crate::spatial::motion::{V6, ang, lin, motion_to_body};
 /// `1/2 armature qd^2`. J. Cost O(n), no allocation.
 ///
 /// # Panics
-/// If a slice is not of length `model.dof()`.
+/// If `q` is not of length `model.nq()` or another slice not of length
+/// `model.nv()`.
 pub fn kinetic_energy(model: &Model, data: &mut Data, q: &[f64], qd: &[f64]) -> f64 {
     let n = model.dof();
     assert_eq!(qd.len(), n, "kinetic_energy: qd has the wrong length");
@@ -66,7 +67,11 @@ pub fn potential_energy(model: &Model, data: &mut Data, q: &[f64]) -> f64 {
 /// [`kinetic_energy`] over every joint type: `sum_i 1/2 v_i . I_i v_i` with
 /// the spatial body velocities `v_i = X_i v_p + S_i qd_i`, plus the rotors'.
 fn kinetic_energy_general(model: &Model, data: &mut Data, q: &[f64], qd: &[f64]) -> f64 {
-    assert_eq!(q.len(), model.nq(), "kinetic_energy: q has the wrong length");
+    assert_eq!(
+        q.len(),
+        model.nq(),
+        "kinetic_energy: q has the wrong length"
+    );
     let mut e = 0.0;
     for (i, r) in model.records.iter().enumerate() {
         let m = r.motion_at(q);

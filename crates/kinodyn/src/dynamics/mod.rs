@@ -18,7 +18,8 @@
 //! (`rnea(q, 0, 0)`). Joint drives add `armature qdd` and friction to every
 //! method (see [`Drive`](crate::model::Drive)); both are off by default.
 //!
-//! Every kernel takes slices of length `model.dof()` and panics on another
+//! Every kernel takes a configuration of length `model.nq()` and velocity-sized
+//! slices of length `model.nv()`, and panics on another
 //! length (a programmer error; the CLI checks input first); none allocates.
 //! A model whose M(q) is singular (a joint that moves no mass and has no
 //! rotor) makes [`aba`] and [`forward_dynamics_cholesky`] return non-finite
@@ -73,7 +74,7 @@ pub fn mass_matrix<'a>(model: &Model, data: &'a mut Data, q: &[f64]) -> &'a crat
 /// axis with zero inertia about it is singular too; [`aba`] then returns
 /// non-finite values, which the simulator reports.)
 pub fn check_mass(model: &Model) -> Result<()> {
-    let n = model.dof();
+    let n = model.n_joints();
     let mut subtree = vec![0.0; n];
     for i in (0..n).rev() {
         subtree[i] += model.link_inertial(i).mass;
@@ -82,7 +83,7 @@ pub fn check_mass(model: &Model) -> Result<()> {
         }
     }
     for (i, j) in model.joints().iter().enumerate() {
-        if subtree[i] == 0.0 && j.drive.armature() == 0.0 {
+        if subtree[i] == 0.0 && j.drive.armature() == 0.0 && j.mimic.is_none() {
             return Err(Error::model(
                 format!("joint {} ({})", i + 1, j.name),
                 "moves no mass and has no rotor inertia, so M(q) is singular: give its links an inertial or its drive a rotor_inertia",

@@ -12,17 +12,21 @@ use crate::kinematics::fk;
 use crate::math::{DVec, Vec3, Vec6};
 use crate::model::Model;
 use crate::model::kin::Axis;
-use crate::spatial::motion::{V6, ang, cross_force, cross_motion, force_to_parent, lin, motion_to_body, v6};
+use crate::spatial::motion::{
+    V6, ang, cross_force, cross_motion, force_to_parent, lin, motion_to_body, v6,
+};
 
 /// Inverse dynamics `tau = M(q) qdd + C(q, qd) qd + g(q) + friction(qd)` by
 /// the recursive Newton–Euler algorithm.
 ///
-/// Inputs are length `n = model.dof()`, SI, in the user's joint variables.
+/// `q` has `model.nq()` values, `qd` and `qdd` `model.nv()`, SI, in the
+/// user's joint variables.
 /// Writes and returns `data.tau` (N for prismatic, N m for revolute joints).
 /// Cost O(n); no allocation.
 ///
 /// # Panics
-/// If a slice is not of length `model.dof()`.
+/// If `q` is not of length `model.nq()` or another slice not of length
+/// `model.nv()`.
 pub fn rnea<'a>(model: &Model, data: &'a mut Data, q: &[f64], qd: &[f64], qdd: &[f64]) -> &'a DVec {
     rnea_impl(model, data, q, qd, qdd, None);
     &data.tau

@@ -95,7 +95,7 @@ pub fn default_visuals(model: &Model) -> Vec<Vec<Visual>> {
             });
         } else {
             match j.kind {
-                JointKind::Revolute | JointKind::Helical { .. } => v.push(Visual {
+                JointKind::Revolute => v.push(Visual {
                     shape: Shape::Cylinder {
                         radius: 1.5 * r,
                         length: 2.5 * r,

@@ -12,8 +12,8 @@ use crate::geometry::{Shape, Visual, visuals_inertial};
 use crate::math::{Mat3, Vec3};
 use crate::model::dh::DhExtras;
 use crate::model::{
-    DhConvention, DhRow, DhTable, Drive, Frame, Inertial, Joint, JointKind, Limits, Link, Mimic, Model,
-    ModelParts, TaskCoord, TaskEntry, TaskSpace,
+    DhConvention, DhRow, DhTable, Drive, Frame, Inertial, Joint, JointKind, Limits, Link, Mimic,
+    Model, ModelParts, TaskCoord, TaskEntry, TaskSpace,
 };
 use crate::spatial::{Rpy, Se3};
 use crate::units::{self, Dimension};
@@ -456,9 +456,9 @@ fn joint_kind(t: &Tab, dh: bool) -> Result<JointKind> {
         "revolute" => JointKind::Revolute,
         "prismatic" => JointKind::Prismatic,
         "helical" if !dh => JointKind::Helical {
-            pitch: t
-                .quantity("pitch", Dimension::Length)?
-                .ok_or_else(|| t.missing("pitch", "the translation per radian of a helical joint"))?,
+            pitch: t.quantity("pitch", Dimension::Length)?.ok_or_else(|| {
+                t.missing("pitch", "the translation per radian of a helical joint")
+            })?,
         },
         "universal" if !dh => JointKind::Universal {
             axis2: t.req_vec3(
@@ -495,7 +495,11 @@ fn joint_kind(t: &Tab, dh: bool) -> Result<JointKind> {
         if let (false, Some(v)) = (applies, t.get(key)) {
             return Err(t.ctx.err(
                 Some(&v.span()),
-                format!("{}: a {} joint has no {key}", t.key_path(key), kind.as_str()),
+                format!(
+                    "{}: a {} joint has no {key}",
+                    t.key_path(key),
+                    kind.as_str()
+                ),
             ));
         }
     }

@@ -331,7 +331,11 @@ fn z_onto(axis: &Vec3) -> Mat3 {
     if (z - Vec3::z()).norm() == 0.0 {
         return Mat3::identity();
     }
-    let helper = if z.x.abs() < 0.9 { Vec3::x() } else { Vec3::y() };
+    let helper = if z.x.abs() < 0.9 {
+        Vec3::x()
+    } else {
+        Vec3::y()
+    };
     let x = (helper - z * z.dot(&helper)).normalize();
     Mat3::from_columns(&[x, z.cross(&x), z])
 }
@@ -594,7 +598,8 @@ fn parse(
             .as_ref()
             .and_then(|(m, _, _)| joint_index.get(m.as_str()).copied())
     };
-    let active = |k: usize| selected(k) && (joints[k].mimic.is_none() || followed(k).is_some_and(selected));
+    let active =
+        |k: usize| selected(k) && (joints[k].mimic.is_none() || followed(k).is_some_and(selected));
     let mut mjoints: Vec<Joint> = Vec::new();
     let mut mlinks: Vec<Link> = Vec::new();
     // the URDF joint of each model joint (none for the floating base's)

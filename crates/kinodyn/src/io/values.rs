@@ -156,7 +156,12 @@ fn joint_values(
         v[x] = if allow_unlimited && unlimited {
             f64::INFINITY
         } else {
-            value(text, quantity.coordinate_dimension(joint.kind, k), input, &what)?
+            value(
+                text,
+                quantity.coordinate_dimension(joint.kind, k),
+                input,
+                &what,
+            )?
         };
     }
     Ok(v)

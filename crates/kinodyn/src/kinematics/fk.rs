@@ -11,36 +11,28 @@ use crate::data::Data;
 use crate::error::{Error, Result};
 use crate::math::{DVec, Vec3};
 use crate::model::{JointKind, Model, TaskCoord};
-use crate::spatial::{Se3, rotation_about};
+use crate::spatial::Se3;
 
 /// The motion of a one-coordinate joint by `value` (rad or m) about/along
-/// the unit `axis` (the identity for other joint types).
+/// the unit `axis` (the joint model's `jcalc`); the identity for a joint of
+/// more coordinates, which has no single motion value.
 #[inline]
 pub fn joint_motion(kind: JointKind, axis: &Vec3, value: f64) -> Se3 {
-    match kind {
-        JointKind::Revolute => {
-            if *axis == Vec3::z() {
-                Se3::rot_z(value)
-            } else {
-                Se3::from_rotation(rotation_about(axis, value))
-            }
-        }
-        JointKind::Prismatic => Se3::from_translation(axis * value),
-        JointKind::Helical { pitch } => {
-            Se3::new(rotation_about(axis, value), axis * (pitch * value))
-        }
-        // no single motion value: the identity
-        _ => Se3::identity(),
+    if kind.is_scalar() {
+        crate::model::jcalc(kind, axis, 1.0, 0.0, &[value], &[0.0]).t
+    } else {
+        Se3::identity()
     }
 }
 
-/// Forward kinematics for `q` (length `model.dof()`, SI, the user's variables).
+/// Forward kinematics for the configuration `q` (length `model.nq()`, SI,
+/// the user's variables).
 ///
 /// Writes `data.t_world_body`, `data.t_world_link`, `data.axis_world` and
 /// `data.t_world_tool`, and returns the tool pose. Cost O(n).
 ///
 /// # Panics
-/// If `q.len() != model.dof()` (call [`Model::check_q`] first on user input).
+/// If `q.len() != model.nq()` (call [`Model::check_q`] first on user input).
 pub fn fk<'a>(model: &Model, data: &'a mut Data, q: &[f64]) -> &'a Se3 {
     assert_eq!(q.len(), model.nq(), "fk: q has the wrong length");
     if model.general {
@@ -102,7 +94,7 @@ pub fn task_value(coord: &TaskCoord, t_world_tool: &Se3) -> f64 {
 /// Errors if the model declares no task space.
 ///
 /// # Panics
-/// If `q.len() != model.dof()`.
+/// If `q.len() != model.nq()`.
 pub fn task_coordinates<'a>(model: &Model, data: &'a mut Data, q: &[f64]) -> Result<&'a DVec> {
     let task = model.task_space().ok_or_else(|| {
         Error::Unsupported(format!("model `{}` declares no task space", model.name()))

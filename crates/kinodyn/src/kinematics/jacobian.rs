@@ -174,8 +174,8 @@ fn general_jacobian(
         for c in 0..r.nv() {
             let s = data.gen_s[i].column(c);
             let w = body.rotation * Vec3::new(s[0], s[1], s[2]) * k;
-            let v = body.rotation * Vec3::new(s[3], s[4], s[5]) * k
-                + w.cross(&(p - body.translation));
+            let v =
+                body.rotation * Vec3::new(s[3], s[4], s[5]) * k + w.cross(&(p - body.translation));
             let col = r.iv + c;
             for a in 0..3 {
                 out[(a, col)] += v[a];
@@ -207,18 +207,14 @@ fn rotate_to_local(j: &mut DMat, r_world_frame: &Mat3) {
 /// for the link frames). One pass down the tool's chain; cost O(depth).
 ///
 /// # Panics
-/// If `q.len() != model.dof()`.
+/// If `q.len() != model.nq()`.
 pub fn tool_jacobian<'a>(
     model: &Model,
     data: &'a mut Data,
     q: &[f64],
     frame: ReferenceFrame,
 ) -> &'a DMat {
-    assert_eq!(
-        q.len(),
-        model.nq(),
-        "tool_jacobian: q has the wrong length"
-    );
+    assert_eq!(q.len(), model.nq(), "tool_jacobian: q has the wrong length");
     let mut j = std::mem::take(&mut data.jacobian);
     let tool = model.tool_link();
     data.t_world_tool = if model.general {
@@ -240,7 +236,7 @@ pub fn tool_jacobian<'a>(
 /// other [`fk`] results.
 ///
 /// # Panics
-/// If `q.len() != model.dof()` or `link >= model.dof()`.
+/// If `q.len() != model.nq()` or `link >= model.dof()`.
 pub fn link_jacobian<'a>(
     model: &Model,
     data: &'a mut Data,
@@ -248,11 +244,7 @@ pub fn link_jacobian<'a>(
     link: usize,
     frame: ReferenceFrame,
 ) -> &'a DMat {
-    assert_eq!(
-        q.len(),
-        model.nq(),
-        "link_jacobian: q has the wrong length"
-    );
+    assert_eq!(q.len(), model.nq(), "link_jacobian: q has the wrong length");
     let mut j = std::mem::take(&mut data.jacobian);
     data.t_world_link[link] = if model.general {
         let t_body_link = model.records[link].t_jl;

@@ -71,6 +71,20 @@ impl JointKind {
         }
     }
 
+    /// One letter for tables of joint types: R, P, H, U, S, E (planar), F, T.
+    pub fn letter(self) -> char {
+        match self {
+            JointKind::Revolute => 'R',
+            JointKind::Prismatic => 'P',
+            JointKind::Helical { .. } => 'H',
+            JointKind::Universal { .. } => 'U',
+            JointKind::Spherical => 'S',
+            JointKind::Planar => 'E',
+            JointKind::FreeFlyer => 'F',
+            JointKind::Translation => 'T',
+        }
+    }
+
     /// Configuration size.
     pub fn nq(self) -> usize {
         match self {
@@ -208,6 +222,16 @@ fn quat_rotation(q: &[f64]) -> Mat3 {
     .to_rotation()
 }
 
+/// The rotation by `angle` about the unit `axis`: `Rz` written out for the z
+/// axis (whose entries Rodrigues' formula would round), else Rodrigues.
+fn rotation(axis: &Vec3, angle: f64) -> Mat3 {
+    if *axis == Vec3::z() {
+        Se3::rot_z(angle).rotation
+    } else {
+        rotation_about(axis, angle)
+    }
+}
+
 /// Joint motion for the joint's coordinates `q` (`nq` values, the user's
 /// variables) and velocity `qd` (`nv` values): for a one-coordinate joint
 /// the motion value is `sign * q + offset` about or along the unit `axis`.
@@ -228,7 +252,7 @@ pub(crate) fn jcalc(
     let t = match kind {
         JointKind::Revolute => {
             col(&mut s, 0, &(axis * sign), &zero);
-            Se3::from_rotation(rotation_about(axis, sign * q[0] + offset))
+            Se3::from_rotation(rotation(axis, sign * q[0] + offset))
         }
         JointKind::Prismatic => {
             col(&mut s, 0, &zero, &(axis * sign));
@@ -237,7 +261,7 @@ pub(crate) fn jcalc(
         JointKind::Helical { pitch } => {
             let theta = sign * q[0] + offset;
             col(&mut s, 0, &(axis * sign), &(axis * (sign * pitch)));
-            Se3::new(rotation_about(axis, theta), axis * (pitch * theta))
+            Se3::new(rotation(axis, theta), axis * (pitch * theta))
         }
         JointKind::Universal { axis2 } => {
             let r1 = rotation_about(axis, q[0]);
@@ -270,10 +294,7 @@ pub(crate) fn jcalc(
                 s[(3 + k, k)] = 1.0;
                 s[(k, 3 + k)] = 1.0;
             }
-            Se3::new(
-                quat_rotation(&q[3..7]),
-                Vec3::new(q[0], q[1], q[2]),
-            )
+            Se3::new(quat_rotation(&q[3..7]), Vec3::new(q[0], q[1], q[2]))
         }
         JointKind::Translation => {
             for k in 0..3 {

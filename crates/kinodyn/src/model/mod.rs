@@ -23,8 +23,9 @@ pub mod library;
 mod task;
 
 pub use builder::ModelParts;
-pub(crate) use builder::{check_inertial, check_inertial_physical, check_inertial_values};
+pub(crate) use builder::{check_inertial_physical, check_inertial_values};
 pub use dh::{DhConvention, DhRow, DhTable};
+pub(crate) use joint::jcalc;
 pub use joint::{JointKind, Mimic};
 pub use task::{TaskCoord, TaskEntry, TaskSpace};
 
@@ -461,7 +462,12 @@ impl Model {
                 if j.mimic.is_some() {
                     "a mimic joint".to_string()
                 } else {
-                    format!("{} (nq {}, nv {})", j.kind.as_str(), j.kind.nq(), j.kind.nv())
+                    format!(
+                        "{} (nq {}, nv {})",
+                        j.kind.as_str(),
+                        j.kind.nq(),
+                        j.kind.nv()
+                    )
                 }
             ))),
         }
@@ -764,7 +770,12 @@ impl Model {
                 JointKind::Prismatic => (-1.0, 1.0),
                 _ => (-pi, pi),
             });
-            joint::random(j.kind, range, rng, &mut q.as_mut_slice()[a..a + j.kind.nq()]);
+            joint::random(
+                j.kind,
+                range,
+                rng,
+                &mut q.as_mut_slice()[a..a + j.kind.nq()],
+            );
         }
         q
     }

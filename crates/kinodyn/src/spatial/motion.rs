@@ -52,10 +52,7 @@ pub(crate) fn cross_force(m: &V6, f: &V6) -> V6 {
 pub(crate) fn motion_to_body(x: &Se3, m: &V6) -> V6 {
     let (w, v) = (ang(m), lin(m));
     let r = &x.rotation;
-    v6(
-        &r.tr_mul(&w),
-        &r.tr_mul(&(v + w.cross(&x.translation))),
-    )
+    v6(&r.tr_mul(&w), &r.tr_mul(&(v + w.cross(&x.translation))))
 }
 
 /// A body's force vector in its parent's frame: `[R n + p x R f; R f]`.
