@@ -1,5 +1,6 @@
 //! The TOML model reader on arbitrary text: Ok or Err, never a panic. An
-//! accepted model is sane: one joint per degree of freedom, and the TOML the
+//! accepted model is sane: its degrees of freedom are its joints' velocity
+//! sizes (mimic joints have none), and the TOML the
 //! writer makes of it is read back to a model with the same joints.
 #![no_main]
 
@@ -10,7 +11,13 @@ fuzz_target!(|data: &[u8]| {
         return;
     };
     if let Ok(model) = kinodyn::io::parse_model_str(text, "fuzz.toml") {
-        assert_eq!(model.dof(), model.joints().len());
+        let nv: usize = model
+            .joints()
+            .iter()
+            .filter(|j| j.mimic.is_none())
+            .map(|j| j.kind.nv())
+            .sum();
+        assert_eq!(model.dof(), nv);
         let written = kinodyn::io::model_to_toml(&model);
         let back = kinodyn::io::parse_model_str(&written, "fuzz.toml");
         assert!(

@@ -1,6 +1,7 @@
 //! The URDF reader on arbitrary text (no base directory, no package paths):
-//! Ok or Err, never a panic. An accepted model has one joint per degree of
-//! freedom and can be written back as URDF.
+//! Ok or Err, never a panic. An accepted model's degrees of freedom are its
+//! joints' velocity sizes (mimic joints have none), and writing it back as
+//! URDF does not panic.
 #![no_main]
 
 use libfuzzer_sys::fuzz_target;
@@ -12,7 +13,13 @@ fuzz_target!(|data: &[u8]| {
     let opts = kinodyn::io::UrdfOptions::default();
     if let Ok(import) = kinodyn::io::parse_urdf_str(text, None, &opts) {
         let model = &import.model;
-        assert_eq!(model.dof(), model.joints().len());
+        let nv: usize = model
+            .joints()
+            .iter()
+            .filter(|j| j.mimic.is_none())
+            .map(|j| j.kind.nv())
+            .sum();
+        assert_eq!(model.dof(), nv);
         let _ = kinodyn::io::model_to_urdf(model);
     }
 });

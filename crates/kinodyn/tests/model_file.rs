@@ -597,6 +597,26 @@ fn write_model_file_refuses_to_overwrite() {
 }
 
 #[test]
+fn documented_floating_base_example_parses() {
+    let doc = std::fs::read_to_string(workspace_file("docs/model-format.md")).unwrap();
+    let block = doc
+        .split("name = \"floating_arm\"")
+        .nth(1)
+        .unwrap()
+        .split("```")
+        .next()
+        .unwrap();
+    let m = parse_model_str(&format!("name = \"floating_arm\"{block}"), "floating.toml").unwrap();
+    assert_eq!((m.n_joints(), m.nq(), m.nv()), (4, 12, 10));
+    assert_eq!(m.joints()[0].kind, kinodyn::JointKind::FreeFlyer);
+    assert_eq!(m.joints()[3].mimic.unwrap().joint, 2);
+    assert_eq!(m.idx_v(3), m.idx_v(2));
+    let q = kinodyn::io::parse_joint_vector("0,0,1,1,0,0,0,1,0,0,0,20mm", &m).unwrap();
+    m.check_q_limits(q.as_slice()).unwrap();
+    round_trip(&m);
+}
+
+#[test]
 fn documented_example_parses() {
     let doc = std::fs::read_to_string(workspace_file("docs/model-format.md")).unwrap();
     let example = doc.split("## Example").nth(1).unwrap();
