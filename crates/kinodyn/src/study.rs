@@ -2,23 +2,30 @@
 //! VI–VII): plan a point-to-point trajectory, compute the joint forces along
 //! it by Newton–Euler (RNEA) and by Euler–Lagrange, compare them, and close
 //! the loop with a forward simulation driven by those feed-forward forces.
-//! The CLI's `kinodyn study` only writes the files and plots of the report.
+//!
+//! The stages run once, in one pipeline ([`run_study_observed`]), a block
+//! of samples at a time, handing each block's results to a
+//! [`StudyObserver`] as they come: in blocks of [`DEFAULT_BLOCK`] samples
+//! an observer writes a study of any length in bounded memory, and in one
+//! block of every sample ([`whole_block`]) it keeps every sample, as plots
+//! need and as [`run_study`] does. The CLI's `kinodyn study` is such an
+//! observer: it writes the files and plots of the report.
 
-use crate::batch::{StatesMut, lagrange_batch, rnea_batch, trajectory_states};
 use crate::dynamics::check_mass;
 use crate::error::{Error, Result};
 use crate::math::DVec;
 use crate::model::Model;
-use crate::simulation::{
-    FeedForward, Integrator, Outputs, SimOptions, SimResult, simulate_with_progress,
-};
+use crate::simulation::SimResult;
 use crate::trajectory::{
-    JointTrajectory, PolynomialProfile, PolynomialTrajectory, SampledTrajectory, sample,
+    JointTrajectory, PolynomialProfile, PolynomialTrajectory, SampledTrajectory,
 };
-use std::time::Instant;
+use std::sync::Arc;
 
-mod stream;
-pub use stream::{DEFAULT_BLOCK, StudyBlock, StudySummary, run_study_streaming};
+mod pipeline;
+pub use pipeline::{
+    DEFAULT_BLOCK, ForcesBlock, SimSamples, StudyBlock, StudyObserver, StudySummary,
+    TrajectoryBlock, run_study_observed, whole_block,
+};
 
 /// What to study. [`StudySpec::report`] is `shared/case-study/SCARA.md`'s case.
 #[derive(Clone, Debug, PartialEq)]
@@ -122,11 +129,11 @@ pub struct StudyReport {
     pub spec: StudySpec,
     /// The planned trajectory at the samples.
     pub trajectory: SampledTrajectory,
-    tau_rnea: Vec<f64>,
-    tau_lagrange: Vec<f64>,
+    tau_rnea: Arc<[f64]>,
+    tau_lagrange: Arc<[f64]>,
     /// The forward simulation at the same sample times.
     pub simulation: SimResult,
-    sim_error: Vec<f64>,
+    sim_error: Arc<[f64]>,
     /// Summary statistics.
     pub stats: StudyStats,
     /// Wall time of each stage, s.
@@ -164,22 +171,6 @@ impl StudyReport {
     }
 }
 
-/// Inverse dynamics at every sample of `traj` by `batch` (RNEA, the
-/// [`StudyStage::NewtonEuler`] stage, or Euler–Lagrange, the
-/// [`StudyStage::Lagrange`] stage), into a joint-major buffer: joint `j` at
-/// sample `k` is `tau[j * traj.len() + k]`.
-pub fn joint_force_columns(
-    model: &Model,
-    traj: &SampledTrajectory,
-    batch: crate::batch::InverseDynamicsBatch,
-) -> Result<Vec<f64>> {
-    let n = model.dof();
-    let mut tau = vec![0.0; n * traj.len()];
-    let [q, qd, qdd] = trajectory_states(traj);
-    batch(model, q, qd, qdd, StatesMut::joint_major(&mut tau, n))?;
-    Ok(tau)
-}
-
 /// Checks `spec` against `model` before a study: the start and end within
 /// the joint limits, at least 2 samples, a regular mass matrix.
 pub fn check_study(model: &Model, spec: &StudySpec) -> Result<()> {
@@ -192,49 +183,6 @@ pub fn check_study(model: &Model, spec: &StudySpec) -> Result<()> {
         )));
     }
     check_mass(model)
-}
-
-/// The [`StudyStage::Trajectory`] stage: the reference trajectory and its samples.
-pub fn plan_study(spec: &StudySpec) -> Result<(PolynomialTrajectory, SampledTrajectory)> {
-    let reference = reference_trajectory(spec)?;
-    let trajectory = sample(&reference, spec.samples)?;
-    Ok((reference, trajectory))
-}
-
-/// The [`StudyStage::Simulation`] stage: the forward simulation from rest
-/// at `q_start`, driven by the feed-forward forces of `reference`, output at
-/// the sample times of `trajectory`. Needs only the model and the
-/// trajectory, so it may run beside the inverse-dynamics stages.
-/// `progress(fraction)` is called as it advances.
-pub fn simulate_study(
-    model: &Model,
-    spec: &StudySpec,
-    reference: &PolynomialTrajectory,
-    trajectory: &SampledTrajectory,
-    progress: &mut dyn FnMut(f64),
-) -> Result<SimResult> {
-    let mut controller = FeedForward::new(reference);
-    let mut options = SimOptions::new(
-        Integrator::dormand_prince(spec.rtol, spec.atol),
-        spec.duration,
-    );
-    options.outputs = Outputs::Times(trajectory.times().to_vec());
-    simulate_with_progress(
-        model,
-        &mut controller,
-        spec.q_start.as_slice(),
-        &vec![0.0; model.dof()],
-        &options,
-        Some(progress),
-    )
-}
-
-/// `q_simulated - q_planned` at every sample, joint-major (part of the
-/// [`StudyStage::Statistics`] stage).
-pub fn tracking_errors(trajectory: &SampledTrajectory, simulation: &SimResult) -> Vec<f64> {
-    let mut sim_error = vec![0.0; trajectory.dof() * trajectory.len()];
-    tracking_errors_into(trajectory, &simulation.q, &mut sim_error);
-    sim_error
 }
 
 /// `q_simulated - q_planned` at the samples of `trajectory` into the
@@ -377,100 +325,57 @@ impl StudyStatsAccumulator {
     }
 }
 
-impl StudyReport {
-    /// A report from its stages' results (what [`run_study`] returns, for a
-    /// caller that runs the stages itself). The columns are joint-major, as
-    /// [`joint_force_columns`] and [`tracking_errors`] return them.
-    ///
-    /// # Panics
-    /// If a column buffer is not `dof * samples` long.
-    #[allow(clippy::too_many_arguments)]
-    pub fn from_parts(
-        spec: StudySpec,
-        trajectory: SampledTrajectory,
-        tau_rnea: Vec<f64>,
-        tau_lagrange: Vec<f64>,
-        simulation: SimResult,
-        sim_error: Vec<f64>,
-        stats: StudyStats,
-        timings: Vec<(StudyStage, f64)>,
-    ) -> Self {
-        let size = trajectory.dof() * trajectory.len();
-        assert!(
-            tau_rnea.len() == size && tau_lagrange.len() == size && sim_error.len() == size,
-            "StudyReport::from_parts: a column buffer has the wrong length"
-        );
-        StudyReport {
-            spec,
-            trajectory,
-            tau_rnea,
-            tau_lagrange,
-            simulation,
-            sim_error,
-            stats,
-            timings,
-        }
-    }
-}
-
-/// Runs the study of `spec` on `model`, its stages one after the other.
-/// `progress(stage, fraction)` is called as stages start, advance and end.
-/// Errors: an invalid spec (sizes, limits, durations, tolerances), a model
-/// whose mass matrix is singular, a simulation that fails (the error says
-/// when and why). The stages are public ([`plan_study`],
-/// [`joint_force_columns`], [`simulate_study`], [`tracking_errors`],
-/// [`study_statistics`], [`StudyReport::from_parts`]) for a caller that
-/// overlaps them with other work, as `kinodyn study` does.
+/// Runs the study of `spec` on `model` as one block of every sample (the
+/// pipeline of [`run_study_observed`] with [`whole_block`]) and keeps every
+/// per-sample result. `progress(stage, fraction)` is called as stages
+/// start, advance and end. Errors as [`run_study_observed`]'s.
 pub fn run_study(
     model: &Model,
     spec: &StudySpec,
     progress: &mut dyn FnMut(StudyStage, f64),
 ) -> Result<StudyReport> {
-    check_study(model, spec)?;
-    let n = model.dof();
-    let mut timings = Vec::new();
-    let mut clock = Instant::now();
-    let mut lap = |stage: StudyStage, timings: &mut Vec<(StudyStage, f64)>| {
-        timings.push((stage, clock.elapsed().as_secs_f64()));
-        clock = Instant::now();
+    /// Keeps the one block, and forwards the progress.
+    struct Keep<'p> {
+        progress: &'p mut dyn FnMut(StudyStage, f64),
+        block: Option<StudyBlock>,
+    }
+    impl StudyObserver for Keep<'_> {
+        fn progress(&mut self, stage: StudyStage, fraction: f64) {
+            (self.progress)(stage, fraction);
+        }
+        fn block_done(&mut self, block: &StudyBlock) -> Result<()> {
+            self.block = Some(block.clone());
+            Ok(())
+        }
+    }
+    let mut keep = Keep {
+        progress,
+        block: None,
     };
-
-    progress(StudyStage::Trajectory, 0.0);
-    let (reference, trajectory) = plan_study(spec)?;
-    progress(StudyStage::Trajectory, 1.0);
-    lap(StudyStage::Trajectory, &mut timings);
-
-    progress(StudyStage::NewtonEuler, 0.0);
-    let tau_rnea = joint_force_columns(model, &trajectory, rnea_batch)?;
-    progress(StudyStage::NewtonEuler, 1.0);
-    lap(StudyStage::NewtonEuler, &mut timings);
-
-    progress(StudyStage::Lagrange, 0.0);
-    let tau_lagrange = joint_force_columns(model, &trajectory, lagrange_batch)?;
-    progress(StudyStage::Lagrange, 1.0);
-    lap(StudyStage::Lagrange, &mut timings);
-
-    progress(StudyStage::Simulation, 0.0);
-    let mut report_sim = |f: f64| progress(StudyStage::Simulation, f);
-    let simulation = simulate_study(model, spec, &reference, &trajectory, &mut report_sim)?;
-    progress(StudyStage::Simulation, 1.0);
-    lap(StudyStage::Simulation, &mut timings);
-
-    progress(StudyStage::Statistics, 0.0);
-    let sim_error = tracking_errors(&trajectory, &simulation);
-    let stats = study_statistics(n, &tau_rnea, &tau_lagrange, &sim_error);
-    progress(StudyStage::Statistics, 1.0);
-    lap(StudyStage::Statistics, &mut timings);
-    Ok(StudyReport::from_parts(
-        spec.clone(),
-        trajectory,
-        tau_rnea,
-        tau_lagrange,
-        simulation,
-        sim_error,
-        stats,
-        timings,
-    ))
+    let summary = run_study_observed(model, spec, whole_block(spec), &mut keep)?;
+    let block = keep
+        .block
+        .ok_or_else(|| Error::InvalidArgument("the study ended without its samples".into()))?;
+    // the pipeline has let go of the block: its buffers move, uncopied
+    let simulated = Arc::unwrap_or_clone(block.simulation);
+    Ok(StudyReport {
+        spec: summary.spec,
+        trajectory: Arc::unwrap_or_clone(block.trajectory),
+        tau_rnea: block.tau_rnea,
+        tau_lagrange: block.tau_lagrange,
+        simulation: SimResult {
+            dof: model.dof(),
+            times: simulated.times,
+            q: simulated.q,
+            qd: simulated.qd,
+            tau: simulated.tau,
+            events: summary.simulation.events,
+            stats: summary.simulation.stats,
+        },
+        sim_error: block.tracking_error,
+        stats: summary.stats,
+        timings: summary.timings,
+    })
 }
 
 /// The reference trajectory of a spec, evaluated exactly at any t (what the

@@ -104,16 +104,20 @@ fn invalid_studies_are_refused() {
     assert!(e.to_string().contains("duration"), "{e}");
 }
 
-/// The public stages, run by hand in another order (the simulation before
-/// the inverse dynamics, as `kinodyn study` overlaps them), give exactly
-/// `run_study`'s report.
+/// The study's numbers are those of the library's kernels called one by
+/// one, in another order (the simulation before the inverse dynamics, its
+/// output times given as the samples' times): sampling, RNEA, Euler–Lagrange,
+/// the feed-forward simulation, the tracking errors and the statistics.
 #[test]
-fn the_stages_by_hand_give_run_studys_report() {
-    use kinodyn::batch::{lagrange_batch, rnea_batch};
-    use kinodyn::study::{
-        StudyReport, check_study, joint_force_columns, plan_study, simulate_study,
-        study_statistics, tracking_errors,
+fn the_study_is_its_kernels_called_by_hand() {
+    use kinodyn::batch::{StatesMut, lagrange_batch, rnea_batch, trajectory_states};
+    use kinodyn::simulation::{
+        FeedForward, Integrator, Outputs, SimOptions, simulate_with_progress,
     };
+    use kinodyn::study::{
+        check_study, reference_trajectory, study_statistics, tracking_errors_into,
+    };
+    use kinodyn::trajectory::sample;
     let m = scara();
     let spec = StudySpec {
         samples: 501,
@@ -121,34 +125,49 @@ fn the_stages_by_hand_give_run_studys_report() {
     };
     let whole = run_study(&m, &spec, &mut |_, _| {}).expect("study runs");
     check_study(&m, &spec).expect("valid");
-    let (reference, trajectory) = plan_study(&spec).expect("plan");
+    let reference = reference_trajectory(&spec).expect("plan");
+    let trajectory = sample(&reference, spec.samples).expect("samples");
+    let mut options = SimOptions::new(
+        Integrator::dormand_prince(spec.rtol, spec.atol),
+        spec.duration,
+    );
+    options.outputs = Outputs::Times(trajectory.times().to_vec());
     let mut fractions = Vec::new();
-    let simulation = simulate_study(&m, &spec, &reference, &trajectory, &mut |f| {
-        fractions.push(f)
-    })
+    let mut report = |f: f64| fractions.push(f);
+    let simulation = simulate_with_progress(
+        &m,
+        &mut FeedForward::new(&reference),
+        spec.q_start.as_slice(),
+        &[0.0; 4],
+        &options,
+        Some(&mut report),
+    )
     .expect("simulates");
     assert!(!fractions.is_empty() && fractions.iter().all(|f| (0.0..=1.0).contains(f)));
-    let tau_lagrange = joint_force_columns(&m, &trajectory, lagrange_batch).expect("lagrange");
-    let tau_rnea = joint_force_columns(&m, &trajectory, rnea_batch).expect("rnea");
-    let sim_error = tracking_errors(&trajectory, &simulation);
+    let forces = |batch: kinodyn::batch::InverseDynamicsBatch| {
+        let mut tau = vec![0.0; 4 * trajectory.len()];
+        let [q, qd, qdd] = trajectory_states(&trajectory);
+        batch(&m, q, qd, qdd, StatesMut::joint_major(&mut tau, 4)).expect("forces");
+        tau
+    };
+    let tau_lagrange = forces(lagrange_batch);
+    let tau_rnea = forces(rnea_batch);
+    let mut sim_error = vec![0.0; 4 * trajectory.len()];
+    tracking_errors_into(&trajectory, &simulation.q, &mut sim_error);
     let stats = study_statistics(4, &tau_rnea, &tau_lagrange, &sim_error);
     assert_eq!(stats, whole.stats);
-    let r = StudyReport::from_parts(
-        spec.clone(),
-        trajectory,
-        tau_rnea,
-        tau_lagrange,
-        simulation,
-        sim_error,
-        stats,
-        Vec::new(),
-    );
-    assert_eq!(r.trajectory, whole.trajectory);
-    assert_eq!(r.simulation.q, whole.simulation.q);
+    assert_eq!(trajectory, whole.trajectory);
+    assert_eq!(simulation.times, whole.simulation.times);
+    assert_eq!(simulation.q, whole.simulation.q);
+    assert_eq!(simulation.qd, whole.simulation.qd);
+    assert_eq!(simulation.tau, whole.simulation.tau);
+    assert_eq!(simulation.stats, whole.simulation.stats);
+    assert_eq!(simulation.events, whole.simulation.events);
+    let n = trajectory.len();
     for j in 0..4 {
-        assert_eq!(r.tau_rnea(j), whole.tau_rnea(j));
-        assert_eq!(r.tau_lagrange(j), whole.tau_lagrange(j));
-        assert_eq!(r.tracking_error(j), whole.tracking_error(j));
+        assert_eq!(&tau_rnea[j * n..(j + 1) * n], whole.tau_rnea(j));
+        assert_eq!(&tau_lagrange[j * n..(j + 1) * n], whole.tau_lagrange(j));
+        assert_eq!(&sim_error[j * n..(j + 1) * n], whole.tracking_error(j));
     }
     let bad = StudySpec {
         samples: 1,
@@ -157,12 +176,102 @@ fn the_stages_by_hand_give_run_studys_report() {
     assert!(check_study(&m, &bad).is_err());
 }
 
+/// Checks every block the pipeline hands over against a whole run: in
+/// order, each sample once, the trajectory and forces told before the
+/// complete block, and every number equal to the whole run's.
+struct AgainstWhole<'a> {
+    whole: &'a kinodyn::study::StudyReport,
+    n: usize,
+    /// Samples told so far by each of the three calls.
+    seen: [usize; 3],
+    /// Blocks kept (their buffers stay shared with the observer).
+    kept: Vec<kinodyn::study::StudyBlock>,
+    keep: bool,
+}
+
+impl kinodyn::study::StudyObserver for AgainstWhole<'_> {
+    fn trajectory_block(&mut self, b: &kinodyn::study::TrajectoryBlock) -> kinodyn::Result<()> {
+        assert_eq!(b.first, self.seen[0], "trajectory blocks in order");
+        assert_eq!(self.seen[0], self.seen[2], "told before the block is done");
+        let range = b.first..b.first + b.len();
+        let w = &self.whole.trajectory;
+        assert_eq!(b.trajectory.times(), &w.times()[range.clone()]);
+        for j in 0..self.n {
+            assert_eq!(b.trajectory.q(j), &w.q(j)[range.clone()]);
+            assert_eq!(b.trajectory.qd(j), &w.qd(j)[range.clone()]);
+            assert_eq!(b.trajectory.qdd(j), &w.qdd(j)[range.clone()]);
+            assert_eq!(b.trajectory.jerk(j), &w.jerk(j)[range.clone()]);
+        }
+        self.seen[0] += b.len();
+        Ok(())
+    }
+    fn forces_block(&mut self, b: &kinodyn::study::ForcesBlock) -> kinodyn::Result<()> {
+        assert_eq!(b.first, self.seen[1], "force blocks in order");
+        assert_eq!(self.seen[0], self.seen[1] + b.len(), "after the trajectory");
+        let range = b.first..b.first + b.len();
+        assert_eq!(
+            b.trajectory.times(),
+            &self.whole.trajectory.times()[range.clone()]
+        );
+        for j in 0..self.n {
+            assert_eq!(
+                b.joint(&b.tau_rnea, j),
+                &self.whole.tau_rnea(j)[range.clone()]
+            );
+            assert_eq!(
+                b.joint(&b.tau_lagrange, j),
+                &self.whole.tau_lagrange(j)[range.clone()]
+            );
+        }
+        self.seen[1] += b.len();
+        Ok(())
+    }
+    fn block_done(&mut self, b: &kinodyn::study::StudyBlock) -> kinodyn::Result<()> {
+        let (whole, n) = (self.whole, self.n);
+        assert_eq!(b.first, self.seen[2], "blocks in order");
+        assert_eq!(self.seen[1], self.seen[2] + b.len(), "after the forces");
+        let range = b.first..b.first + b.len();
+        assert_eq!(
+            b.trajectory.times(),
+            &whole.trajectory.times()[range.clone()]
+        );
+        for j in 0..n {
+            assert_eq!(b.trajectory.q(j), &whole.trajectory.q(j)[range.clone()]);
+            assert_eq!(
+                b.trajectory.jerk(j),
+                &whole.trajectory.jerk(j)[range.clone()]
+            );
+            assert_eq!(b.joint(&b.tau_rnea, j), &whole.tau_rnea(j)[range.clone()]);
+            assert_eq!(
+                b.joint(&b.tau_lagrange, j),
+                &whole.tau_lagrange(j)[range.clone()]
+            );
+            assert_eq!(
+                b.joint(&b.tracking_error, j),
+                &whole.tracking_error(j)[range.clone()]
+            );
+        }
+        let flat = range.start * n..range.end * n;
+        assert_eq!(b.simulation.times, &whole.simulation.times[range.clone()]);
+        assert_eq!(b.simulation.q, &whole.simulation.q[flat.clone()]);
+        assert_eq!(b.simulation.qd, &whole.simulation.qd[flat.clone()]);
+        assert_eq!(b.simulation.tau, &whole.simulation.tau[flat]);
+        self.seen[2] += b.len();
+        if self.keep {
+            self.kept.push(b.clone());
+        }
+        Ok(())
+    }
+}
+
 /// The study in blocks gives `run_study`'s numbers bit for bit, whatever
 /// the block size (one sample, not dividing the samples, all of them), on
-/// the SCARA and on random arms; every sample is handed over once, in order.
+/// the SCARA and on random arms; every sample is handed over once, in order,
+/// and blocks an observer keeps are left as they were handed over while the
+/// study goes on.
 #[test]
 fn the_streamed_study_gives_run_studys_numbers_bit_for_bit() {
-    use kinodyn::study::{StudyBlock, run_study_streaming};
+    use kinodyn::study::{run_study_observed, whole_block};
     use kinodyn::trajectory::PolynomialProfile;
     let mut rng = crate::support::rng(71);
     let mut cases = vec![(
@@ -191,73 +300,92 @@ fn the_streamed_study_gives_run_studys_numbers_bit_for_bit() {
     for (m, spec) in &cases {
         let n = m.dof();
         let whole = run_study(m, spec, &mut |_, _| {}).expect("study runs");
-        for block in [1, 64, 97, spec.samples, spec.samples + 5] {
-            let mut seen = 0;
-            let mut check = |b: &StudyBlock<'_>| -> kinodyn::Result<()> {
-                assert_eq!(b.first, seen, "blocks in order");
-                let range = b.first..b.first + b.len();
-                assert_eq!(
-                    b.trajectory.times(),
-                    &whole.trajectory.times()[range.clone()]
-                );
-                for j in 0..n {
-                    assert_eq!(b.trajectory.q(j), &whole.trajectory.q(j)[range.clone()]);
-                    assert_eq!(
-                        b.trajectory.jerk(j),
-                        &whole.trajectory.jerk(j)[range.clone()]
-                    );
-                    assert_eq!(b.joint(b.tau_rnea, j), &whole.tau_rnea(j)[range.clone()]);
-                    assert_eq!(
-                        b.joint(b.tau_lagrange, j),
-                        &whole.tau_lagrange(j)[range.clone()]
-                    );
-                    assert_eq!(
-                        b.joint(b.tracking_error, j),
-                        &whole.tracking_error(j)[range.clone()]
-                    );
+        for block in [1, 64, 97, spec.samples, spec.samples + 5, whole_block(spec)] {
+            for keep in [false, true] {
+                let mut check = AgainstWhole {
+                    whole: &whole,
+                    n,
+                    seen: [0; 3],
+                    kept: Vec::new(),
+                    keep,
+                };
+                let summary =
+                    run_study_observed(m, spec, block, &mut check).expect("streamed study runs");
+                assert_eq!(check.seen, [spec.samples; 3], "block {block}");
+                assert_eq!(summary.samples, spec.samples);
+                assert_eq!(summary.stats, whole.stats, "block {block}");
+                assert_eq!(summary.simulation.stats, whole.simulation.stats);
+                assert_eq!(summary.simulation.events, whole.simulation.events);
+                // the kept blocks were not refilled by the blocks after them
+                let blocks = std::mem::take(&mut check.kept);
+                check.keep = false;
+                for b in &blocks {
+                    check.seen = [b.first + b.len(), b.first + b.len(), b.first];
+                    kinodyn::study::StudyObserver::block_done(&mut check, b).expect("same");
                 }
-                let flat = range.start * n..range.end * n;
-                assert_eq!(b.simulation.times, &whole.simulation.times[range.clone()]);
-                assert_eq!(b.simulation.q, &whole.simulation.q[flat.clone()]);
-                assert_eq!(b.simulation.qd, &whole.simulation.qd[flat.clone()]);
-                assert_eq!(b.simulation.tau, &whole.simulation.tau[flat]);
-                seen += b.len();
-                Ok(())
-            };
-            let summary = run_study_streaming(m, spec, block, &|_, _| {}, &mut check)
-                .expect("streamed study runs");
-            assert_eq!(seen, spec.samples, "block {block}");
-            assert_eq!(summary.samples, spec.samples);
-            assert_eq!(summary.stats, whole.stats, "block {block}");
-            assert_eq!(summary.simulation.stats, whole.simulation.stats);
-            assert_eq!(summary.simulation.events, whole.simulation.events);
+                let count = spec.samples.div_ceil(block.min(spec.samples));
+                assert_eq!(blocks.len(), if keep { count } else { 0 });
+            }
         }
     }
 }
 
-/// A sink's error stops the streamed study, and the simulation thread with
-/// it; a block size of 0 is refused.
+/// An observer's error stops the study, and the simulation thread with
+/// it, from any of its calls; a block size of 0 is refused.
 #[test]
-fn a_sink_error_stops_the_streamed_study() {
-    use kinodyn::study::run_study_streaming;
+fn an_observer_error_stops_the_streamed_study() {
+    use kinodyn::study::{
+        ForcesBlock, StudyBlock, StudyObserver, TrajectoryBlock, run_study_observed,
+    };
+    /// Fails at the `fail_at`-th call of kind `which` (0 trajectory, 1 forces, 2 done).
+    struct FailAt {
+        which: usize,
+        fail_at: usize,
+        calls: [usize; 3],
+    }
+    impl FailAt {
+        fn call(&mut self, which: usize) -> kinodyn::Result<()> {
+            self.calls[which] += 1;
+            if which == self.which && self.calls[which] == self.fail_at {
+                Err(kinodyn::Error::Interrupted)
+            } else {
+                Ok(())
+            }
+        }
+    }
+    impl StudyObserver for FailAt {
+        fn trajectory_block(&mut self, _: &TrajectoryBlock) -> kinodyn::Result<()> {
+            self.call(0)
+        }
+        fn forces_block(&mut self, _: &ForcesBlock) -> kinodyn::Result<()> {
+            self.call(1)
+        }
+        fn block_done(&mut self, _: &StudyBlock) -> kinodyn::Result<()> {
+            self.call(2)
+        }
+    }
     let m = scara();
     let spec = StudySpec {
         samples: 100_001,
         ..StudySpec::report()
     };
-    let mut blocks = 0;
-    let e = run_study_streaming(&m, &spec, 1000, &|_, _| {}, &mut |_| {
-        blocks += 1;
-        if blocks == 3 {
-            Err(kinodyn::Error::Interrupted)
-        } else {
-            Ok(())
-        }
-    })
-    .unwrap_err();
-    assert!(matches!(e, kinodyn::Error::Interrupted), "{e}");
-    assert_eq!(blocks, 3);
-    let e = run_study_streaming(&m, &spec, 0, &|_, _| {}, &mut |_| Ok(())).unwrap_err();
+    for which in 0..3 {
+        let mut observer = FailAt {
+            which,
+            fail_at: 3,
+            calls: [0; 3],
+        };
+        let e = run_study_observed(&m, &spec, 1000, &mut observer).unwrap_err();
+        assert!(matches!(e, kinodyn::Error::Interrupted), "{e}");
+        let want = [[3, 2, 2], [3, 3, 2], [3, 3, 3]][which];
+        assert_eq!(observer.calls, want, "failing call {which}");
+    }
+    let mut observer = FailAt {
+        which: 0,
+        fail_at: 0,
+        calls: [0; 3],
+    };
+    let e = run_study_observed(&m, &spec, 0, &mut observer).unwrap_err();
     assert_eq!(e.to_string(), "the study's block size must be > 0");
 }
 
