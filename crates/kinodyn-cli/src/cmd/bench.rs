@@ -1,7 +1,7 @@
 //! `kinodyn bench`: the time per call of each kernel on a robot.
 
 use super::load_robot;
-use super::study::progress_bar;
+use super::progress_bar;
 use crate::cli::BenchArgs;
 use crate::output::{Table, num, print};
 use kinodyn::bench::{BenchOptions, Kernel, time_kernels};

@@ -12,15 +12,25 @@ mod robots;
 mod sim_csv;
 mod simulate;
 mod study;
-mod study_folder;
-pub use study_folder::abandon_on_interrupt;
-mod study_stream;
+pub use study::abandon_on_interrupt;
 mod symbolic;
 mod traj;
 mod view;
 
 use crate::cli::{Cli, Command};
 use anyhow::Context;
+
+/// A progress bar on stderr (hidden when stderr is not a terminal).
+fn progress_bar() -> indicatif::ProgressBar {
+    let bar = indicatif::ProgressBar::new(1000);
+    let style = indicatif::ProgressStyle::with_template(
+        "{spinner} {msg:<12} [{bar:40}] {percent:>3}%  {elapsed_precise}",
+    )
+    .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar())
+    .progress_chars("=> ");
+    bar.set_style(style);
+    bar
+}
 
 /// Runs a parsed command line.
 pub fn run(cli: Cli) -> anyhow::Result<()> {

@@ -1,7 +1,7 @@
 //! Column names and the simulation CSV shared by `kinodyn study` and `kinodyn simulate`.
 
 use kinodyn::io::columns::{SharedColumns, write_columns_csv_shared};
-use kinodyn::simulation::SimResult;
+use kinodyn::simulation::{SimChunk, SimResult};
 use kinodyn::{JointKind, Model};
 use std::path::Path;
 
@@ -21,24 +21,38 @@ pub fn tau_name(j: usize, kind: JointKind) -> String {
     }
 }
 
-/// Writes a simulation as CSV (SI): `t [s]`, `q<i> <name> [unit]`,
+/// Every sample of `sim` as one [`SimChunk`] (for [`write_simulation_csv`]).
+pub fn all_samples(sim: &SimResult) -> SimChunk<'_> {
+    SimChunk {
+        first: 0,
+        times: &sim.times,
+        q: &sim.q,
+        qd: &sim.qd,
+        tau: &sim.tau,
+    }
+}
+
+/// Writes a simulation's samples as CSV (SI): `t [s]`, `q<i> <name> [unit]`,
 /// `qd<i> <name> [unit/s]`, `tau<i>|f<i> <name> applied [N m|N]` and, with
 /// `errors` (one column per joint), `error<i> <name> [unit]`. Refuses to
 /// replace `path` unless `overwrite`; written atomically. With `shared`, the
 /// time and applied-force columns' text comes from (or goes into) it.
 pub fn write_simulation_csv(
     model: &Model,
-    sim: &SimResult,
+    sim: SimChunk<'_>,
     errors: Option<&[&[f64]]>,
     path: &Path,
     overwrite: bool,
     shared: Option<&SharedColumns>,
 ) -> anyhow::Result<()> {
     let n = model.dof();
-    let q: Vec<Vec<f64>> = (0..n).map(|j| sim.joint_column(&sim.q, j)).collect();
-    let qd: Vec<Vec<f64>> = (0..n).map(|j| sim.joint_column(&sim.qd, j)).collect();
-    let tau: Vec<Vec<f64>> = (0..n).map(|j| sim.joint_column(&sim.tau, j)).collect();
-    let mut cols: Vec<&[f64]> = vec![&sim.times];
+    let len = sim.times.len();
+    let column =
+        |flat: &[f64], j: usize| -> Vec<f64> { (0..len).map(|k| flat[k * n + j]).collect() };
+    let q: Vec<Vec<f64>> = (0..n).map(|j| column(sim.q, j)).collect();
+    let qd: Vec<Vec<f64>> = (0..n).map(|j| column(sim.qd, j)).collect();
+    let tau: Vec<Vec<f64>> = (0..n).map(|j| column(sim.tau, j)).collect();
+    let mut cols: Vec<&[f64]> = vec![sim.times];
     cols.extend(q.iter().map(Vec::as_slice));
     cols.extend(qd.iter().map(Vec::as_slice));
     cols.extend(tau.iter().map(Vec::as_slice));

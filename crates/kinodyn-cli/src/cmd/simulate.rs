@@ -3,8 +3,8 @@
 
 use super::fk::header;
 use super::load_robot;
-use super::sim_csv::{effort_unit, write_simulation_csv};
-use super::study::progress_bar;
+use super::progress_bar;
+use super::sim_csv::{all_samples, effort_unit, write_simulation_csv};
 use crate::cli::{ControllerArg, IntegratorArg, SimulateArgs};
 use crate::output::{Display, Table, num, print, print_json, sci};
 use anyhow::{Context, bail};
@@ -344,7 +344,14 @@ pub fn run(args: &SimulateArgs) -> anyhow::Result<()> {
         let refs: Option<Vec<&[f64]>> = errors
             .as_ref()
             .map(|c| c.iter().map(Vec::as_slice).collect());
-        write_simulation_csv(&model, &sim, refs.as_deref(), path, args.force, None)?;
+        write_simulation_csv(
+            &model,
+            all_samples(&sim),
+            refs.as_deref(),
+            path,
+            args.force,
+            None,
+        )?;
     }
     let report = Report {
         model: &model,
