@@ -34,6 +34,7 @@ use crate::error::{Error, Result};
 use crate::model::Model;
 use crate::simulation::{
     FeedForward, Integrator, Outputs, SimChunk, SimOptions, SimSummary, simulate_chunked,
+    simulate_with_progress,
 };
 use crate::trajectory::{SampledTrajectory, sample_range_into};
 use std::collections::VecDeque;
@@ -51,7 +52,8 @@ pub fn whole_block(spec: &StudySpec) -> usize {
 
 /// Blocks of simulated samples in circulation between the simulation
 /// thread and the pipeline: the simulation runs at most this many blocks,
-/// less the one being studied, ahead.
+/// less the one being studied, ahead. (A study in one block simulates
+/// into the block's own buffers.)
 const SIMULATION_BLOCKS: usize = 4;
 
 /// What a study's observer is told, in this order for each block:
@@ -353,16 +355,45 @@ pub fn run_study_observed(
                     .send(FromSimulation::Block(c.first, b))
                     .map_err(|_| Error::Interrupted)
             };
-            let summary = simulate_chunked(
-                model,
-                &mut controller,
-                spec.q_start.as_slice(),
-                &vec![0.0; n],
-                options,
-                block,
-                Some(&mut report),
-                &mut send,
-            );
+            let summary = if block == samples {
+                // one block: the simulation's own buffers become it, uncopied
+                simulate_with_progress(
+                    model,
+                    &mut controller,
+                    spec.q_start.as_slice(),
+                    &vec![0.0; n],
+                    options,
+                    Some(&mut report),
+                )
+                .and_then(|r| {
+                    let summary = SimSummary {
+                        samples: r.len(),
+                        events: r.events,
+                        stats: r.stats,
+                    };
+                    let all = SimSamples {
+                        times: r.times,
+                        q: r.q,
+                        qd: r.qd,
+                        tau: r.tau,
+                    };
+                    to_pipeline
+                        .send(FromSimulation::Block(0, all))
+                        .map_err(|_| Error::Interrupted)?;
+                    Ok(summary)
+                })
+            } else {
+                simulate_chunked(
+                    model,
+                    &mut controller,
+                    spec.q_start.as_slice(),
+                    &vec![0.0; n],
+                    options,
+                    block,
+                    Some(&mut report),
+                    &mut send,
+                )
+            };
             summary.map(|s| (s, clock.elapsed().as_secs_f64()))
         });
 

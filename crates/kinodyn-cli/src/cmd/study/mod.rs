@@ -5,6 +5,14 @@
 //! PNG and SVG. Everything is written into `<out>.partial-<pid>` first and
 //! renamed to `<out>` at the end, so an interrupted run never leaves a
 //! half-written `<out>`.
+//!
+//! The study itself is the library's pipeline
+//! ([`kinodyn::study::run_study_observed`]); this command is one of two
+//! observers of it, which only write and report: `whole.rs` keeps the study
+//! as one block of every sample and writes the files and plots, `stream.rs`
+//! (`--no-plots`) appends each block of [`kinodyn::study::DEFAULT_BLOCK`]
+//! samples to the files in bounded memory. `folder.rs` stages the folder,
+//! `progress.rs` is the bar both observers advance.
 
 mod columns;
 mod folder;
