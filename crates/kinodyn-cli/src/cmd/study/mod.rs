@@ -81,6 +81,7 @@ fn spec_from_args(model: &Model, args: &StudyArgs) -> anyhow::Result<StudySpec> 
 pub fn run(args: &StudyArgs) -> anyhow::Result<()> {
     let started = Instant::now();
     let model = load_robot(&args.robot)?;
+    model.require_simple_joints("kinodyn study")?;
     let spec = spec_from_args(&model, args)?;
     let out = args.out.clone();
     if out.exists() && !out.is_dir() {
