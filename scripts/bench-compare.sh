@@ -18,10 +18,10 @@
 # Prints a table, algorithm x robot: Pinocchio ns per call, kinodyn ns per
 # call, the ratio kinodyn / Pinocchio and PASS when it is at most the target
 # (default 0.5, i.e. kinodyn at least twice as fast). The Pinocchio figure is
-# the call the cross-check makes (crba and aba in Pinocchio's default LOCAL
-# convention); the `pinocchio_world_ns` fields of --json give its WORLD
-# convention too. --json prints {"rounds", "target", "machine", "rows": [...]}
-# instead. See docs/PERFORMANCE.md. Not run by CI.
+# its fastest configuration: for crba and aba the faster of its LOCAL and
+# WORLD conventions in this run (named in the table; both in the
+# `pinocchio_local_ns` and `pinocchio_world_ns` fields of --json).
+# --json prints {"rounds", "target", "machine", "rows": [...]} instead. See docs/PERFORMANCE.md. Not run by CI.
 #
 # Exit status: 0 every row passes, 1 some row fails the target, 2 setup
 # failed (environment, builds, a benchmark that does not run).
@@ -136,12 +136,21 @@ rows = []
 for alg in algorithms:
     for robot in robots:
         pin_ns, pin_rounds = load(robot, "pin", alg)
+        convention = None
+        if alg in ("crba", "aba"):
+            # Pinocchio's fastest convention for this call in this run
+            local_ns, world_ns = pin_ns, load(robot, "pin", alg + "_world")[0]
+            if world_ns < local_ns:
+                pin_ns, pin_rounds = load(robot, "pin", alg + "_world")
+            convention = "WORLD" if world_ns < local_ns else "LOCAL"
         kd_ns, kd_rounds = load(robot, "kinodyn", alg)
         row = {"robot": robot, "algorithm": alg, "pinocchio_ns": pin_ns, "kinodyn_ns": kd_ns,
                "ratio": kd_ns / pin_ns, "pass": kd_ns / pin_ns <= target,
                "pinocchio_rounds_ns": pin_rounds, "kinodyn_rounds_ns": kd_rounds}
-        if alg in ("crba", "aba"):
-            row["pinocchio_world_ns"] = load(robot, "pin", alg + "_world")[0]
+        if convention:
+            row["pinocchio_convention"] = convention
+            row["pinocchio_local_ns"] = local_ns
+            row["pinocchio_world_ns"] = world_ns
         # the same Pinocchio runs by the thread's CPU time (not counting time
         # spent waiting for a core: close to the wall clock on an idle machine)
         cpu = []
@@ -158,7 +167,8 @@ if as_json:
     print(json.dumps(doc, indent=1))
 else:
     head = ["algorithm", "robot", "Pinocchio ns", "kinodyn ns", "kinodyn/Pinocchio", f"target <= {target:g}"]
-    body = [[r["algorithm"], r["robot"], f"{r['pinocchio_ns']:.1f}", f"{r['kinodyn_ns']:.1f}",
+    body = [[r["algorithm"] + (f" ({r['pinocchio_convention']})" if "pinocchio_convention" in r else ""),
+             r["robot"], f"{r['pinocchio_ns']:.1f}", f"{r['kinodyn_ns']:.1f}",
              f"{r['ratio']:.2f}", "PASS" if r["pass"] else "FAIL"] for r in rows]
     width = [max(len(x[i]) for x in [head] + body) for i in range(len(head))]
     right = [False, False, True, True, True, False]

@@ -33,7 +33,7 @@
 use super::{OutBlock, States, Worker};
 use crate::math::{Mat3, Vec3, sin_cos_lanes};
 use crate::model::Model;
-use crate::model::kin::{Axis, Fixed, FixedRotation, KinJoint};
+use crate::model::kin::{Fixed, FixedRotation, KinJoint};
 use crate::spatial::Se3;
 use multiversion::multiversion;
 
@@ -94,15 +94,6 @@ impl V3 {
             z: add(self.z, o.z),
         }
     }
-    /// `self * s` (a vector times a lane scalar).
-    #[inline(always)]
-    fn times(self, s: Lane) -> V3 {
-        V3 {
-            x: mul(self.x, s),
-            y: mul(self.y, s),
-            z: mul(self.z, s),
-        }
-    }
     /// `self * c` (a vector times a constant).
     #[inline(always)]
     fn times_c(self, c: f64) -> V3 {
@@ -140,12 +131,6 @@ fn c_cross(c: &Vec3, v: V3) -> V3 {
         y: sub(scale(c.z, v.x), scale(c.x, v.z)),
         z: sub(scale(c.x, v.y), scale(c.y, v.x)),
     }
-}
-
-/// `c . v` for a constant `c`: `(c_x v_x + c_y v_y) + c_z v_z`.
-#[inline(always)]
-fn c_dot(c: &Vec3, v: V3) -> Lane {
-    add(add(scale(c.x, v.x), scale(c.y, v.y)), scale(c.z, v.z))
 }
 
 /// `c * v` for a constant matrix: the columns summed in order.
@@ -203,8 +188,6 @@ impl M3 {
         }
     }
 }
-
-impl M3 {}
 
 /// `r * rot(e, theta)` for a coordinate axis, as `kin::turn`: column I ->
 /// `c col_I + s col_K`, column K -> `c col_K - s col_I`.
@@ -274,18 +257,6 @@ impl Pose {
         t.translation = Vec3::new(self.p.x[l], self.p.y[l], self.p.z[l]);
         t
     }
-    /// Sets lane `l` to `t`.
-    #[inline(always)]
-    fn set(&mut self, l: usize, t: &Se3) {
-        for (j, col) in self.r.c.iter_mut().enumerate() {
-            col.x[l] = t.rotation[(0, j)];
-            col.y[l] = t.rotation[(1, j)];
-            col.z[l] = t.rotation[(2, j)];
-        }
-        self.p.x[l] = t.translation.x;
-        self.p.y[l] = t.translation.y;
-        self.p.z[l] = t.translation.z;
-    }
     /// `self * t` (`Se3`'s product) for a constant `t`.
     #[inline(always)]
     fn times(&self, t: &Se3) -> Pose {
@@ -318,35 +289,18 @@ impl Pose {
         Pose { r, p }
     }
     /// `KinJoint::moved(self, q)` lane by lane: the body pose from the joint
-    /// frame's. A general axis is the per-state scalar fallback. `[s, c]`
-    /// are the joint's [`joint_sin_cos`], computed up front.
+    /// frame's (a turn about or a slide along the kernel z). `[s, c]` are the
+    /// joint's [`joint_sin_cos`], computed up front.
     #[inline(always)]
     fn moved(&self, k: &KinJoint, q: Lane, [s, c]: [Lane; 2]) -> Pose {
         let theta = lanes(|l| k.sign * q[l] + k.offset);
         if k.revolute {
-            let axis = match k.axis {
-                Axis::General(_) => {
-                    let mut out = *self;
-                    for l in 0..LANES {
-                        out.set(l, &k.moved(&self.get(l), q[l]));
-                    }
-                    return out;
-                }
-                a => a,
-            };
-            let r = match axis {
-                Axis::X => turn::<1, 2>(&self.r, c, s),
-                Axis::Y => turn::<2, 0>(&self.r, c, s),
-                _ => turn::<0, 1>(&self.r, c, s),
-            };
-            Pose { r, p: self.p }
+            Pose {
+                r: turn::<0, 1>(&self.r, c, s),
+                p: self.p,
+            }
         } else {
-            let a = match k.axis {
-                Axis::X => self.r.c[0],
-                Axis::Y => self.r.c[1],
-                Axis::Z => self.r.c[2],
-                Axis::General(a) => mul_c(&self.r, &a),
-            };
+            let a = self.r.c[2];
             let p = V3 {
                 x: add(self.p.x, mul(a.x, theta)),
                 y: add(self.p.y, mul(a.y, theta)),
@@ -357,14 +311,14 @@ impl Pose {
     }
 }
 
-/// `sin_cos(theta)` lane by lane for a revolute joint about a coordinate
-/// axis (what `KinJoint::moved` computes), zeros otherwise. Computed for all
+/// `sin_cos(theta)` lane by lane for a revolute joint (what
+/// `KinJoint::moved` computes), zeros otherwise. Computed for all
 /// joints before the arithmetic pass (`math::sin_cos` is inline, but its
 /// branches and the arithmetic pass's vector registers do not mix well).
 #[inline(always)]
 fn joint_sin_cos(k: &KinJoint, q: Lane) -> [Lane; 2] {
     let (mut s, mut c) = ([0.0; LANES], [0.0; LANES]);
-    if k.revolute && !matches!(k.axis, Axis::General(_)) {
+    if k.revolute {
         let theta = lanes(|l| k.sign * q[l] + k.offset);
         (s, c) = sin_cos_lanes(theta);
     }
@@ -559,28 +513,16 @@ fn rnea_lanes(model: &Model, ws: &mut LaneWorkspace) {
         };
         let (rate, acc) = (scale(k.sign, qdi), scale(k.sign, qddi));
         let (mut w, mut dw, mut dv) = (w_in, dw_in, dv_in);
-        match (k.revolute, k.axis) {
-            (true, Axis::Z) => {
-                w.z = add(w.z, rate);
-                dw.x = add(dw.x, mul(w_in.y, rate));
-                dw.y = sub(dw.y, mul(w_in.x, rate));
-                dw.z = add(dw.z, acc);
-            }
-            (true, _) => {
-                let sr = V3::splat(&k.s).times(qdi);
-                w = w.add(sr);
-                dw = dw.add(w_in.cross(sr).add(V3::splat(&k.s).times(qddi)));
-            }
-            (false, Axis::Z) => {
-                let r2 = scale(2.0, rate);
-                dv.x = add(dv.x, mul(w_in.y, r2));
-                dv.y = sub(dv.y, mul(w_in.x, r2));
-                dv.z = add(dv.z, acc);
-            }
-            (false, _) => {
-                let sq = V3::splat(&k.s).times(qdi);
-                dv = dv.add(w_in.cross(sq).times_c(2.0).add(V3::splat(&k.s).times(qddi)));
-            }
+        if k.revolute {
+            w.z = add(w.z, rate);
+            dw.x = add(dw.x, mul(w_in.y, rate));
+            dw.y = sub(dw.y, mul(w_in.x, rate));
+            dw.z = add(dw.z, acc);
+        } else {
+            let r2 = scale(2.0, rate);
+            dv.x = add(dv.x, mul(w_in.y, r2));
+            dv.y = sub(dv.y, mul(w_in.x, r2));
+            dv.z = add(dv.z, acc);
         }
         let ib = &k.inertia;
         let f = dv
@@ -602,11 +544,10 @@ fn rnea_lanes(model: &Model, ws: &mut LaneWorkspace) {
     for i in (0..n).rev() {
         let k = &kin[i];
         let (f, nm) = (bodies[i].f, bodies[i].n);
-        let along = match (k.revolute, k.axis) {
-            (true, Axis::Z) => scale(k.sign, nm.z),
-            (false, Axis::Z) => scale(k.sign, f.z),
-            (true, _) => c_dot(&k.s, nm),
-            (false, _) => c_dot(&k.s, f),
+        let along = if k.revolute {
+            scale(k.sign, nm.z)
+        } else {
+            scale(k.sign, f.z)
         };
         let (qdi, qddi) = (ws.qd[i], ws.qdd[i]);
         let drive = add(along, scale(k.armature, qddi));

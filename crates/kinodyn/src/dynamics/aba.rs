@@ -12,37 +12,30 @@ use super::{crba, nonlinear_effects};
 use crate::data::Data;
 use crate::math::{DVec, Vec3};
 use crate::model::Model;
-use crate::model::kin::{Axis, KinJoint};
+use crate::model::kin::KinJoint;
 use crate::spatial::elementary::{ArticulatedInertia, Pair, Step, Transport, with_transport};
 use crate::spatial::motion::{
     M6, V6, ang, cross_force, cross_motion, force_to_parent, inertia_matrix, inertia_to_parent,
     lin, motion_to_body, v6,
 };
 
-/// `(U, S^T U)` with `U = I S` for joint `k`'s motion subspace `S`: for a
-/// revolute joint `(A s, B^T s)`, for a prismatic one `(B s, C s)`; for a
-/// z-axis revolute joint `sign` times column z of A and row z of B.
+/// `(U, S^T U)` with `U = I S` for joint `k`'s motion subspace `S` (its
+/// kernel z, signed): for a revolute joint `sign` times column z of A and
+/// row z of B, for a prismatic one `(B s, C s)`.
 #[inline(always)]
 fn subspace_force(k: &KinJoint, ia: &ArticulatedInertia) -> (Pair, f64) {
-    match (k.revolute, k.axis) {
-        (true, Axis::Z) => {
-            let b = &ia.b[2];
-            (
-                [
-                    ia.a.column(2) * k.sign,
-                    Vec3::new(b[0], b[1], b[2]) * k.sign,
-                ],
-                ia.a.get(2, 2),
-            )
-        }
-        (true, _) => {
-            let u0 = ia.a.mul(&k.s);
-            ([u0, ia.bt_mul(&k.s)], k.s.dot(&u0))
-        }
-        (false, _) => {
-            let u1 = ia.c.mul(&k.s);
-            ([ia.b_mul(&k.s), u1], k.s.dot(&u1))
-        }
+    if k.revolute {
+        let b = &ia.b[2];
+        (
+            [
+                ia.a.column(2) * k.sign,
+                Vec3::new(b[0], b[1], b[2]) * k.sign,
+            ],
+            ia.a.get(2, 2),
+        )
+    } else {
+        let u1 = ia.c.mul(&k.s);
+        ([ia.b_mul(&k.s), u1], k.s.dot(&u1))
     }
 }
 
@@ -90,26 +83,18 @@ pub fn aba<'a>(model: &Model, data: &'a mut Data, q: &[f64], qd: &[f64], tau: &[
             None => [zero, zero],
         };
         // c = v x vJ (Featherstone eq 2.31 with vJ = S qd)
-        let c = match (k.revolute, k.axis) {
-            (true, Axis::Z) => {
-                let r = sq.z;
-                let c = [
-                    Vec3::new(v[0].y * r, -v[0].x * r, 0.0),
-                    Vec3::new(v[1].y * r, -v[1].x * r, 0.0),
-                ];
-                v[0].z += r;
-                c
-            }
-            (true, _) => {
-                let c = [v[0].cross(&sq), v[1].cross(&sq)];
-                v[0] += sq;
-                c
-            }
-            (false, _) => {
-                let c = [zero, v[0].cross(&sq)];
-                v[1] += sq;
-                c
-            }
+        let c = if k.revolute {
+            let r = sq.z;
+            let c = [
+                Vec3::new(v[0].y * r, -v[0].x * r, 0.0),
+                Vec3::new(v[1].y * r, -v[1].x * r, 0.0),
+            ];
+            v[0].z += r;
+            c
+        } else {
+            let c = [zero, v[0].cross(&sq)];
+            v[1] += sq;
+            c
         };
         // aba_a holds velocities during this pass; accelerations in pass 3
         data.aba_a[i] = v;
@@ -137,7 +122,7 @@ pub fn aba<'a>(model: &Model, data: &'a mut Data, q: &[f64], qd: &[f64], tau: &[
             // Ia = IA - U U^T / d, pa = pA + Ia c + U u / d (eqs 7.40-7.41)
             let ia2 = ia.minus_outer(&uvec, inv);
             let cc = data.aba_c[i];
-            let ic = if k.revolute && k.axis == Axis::Z {
+            let ic = if k.revolute {
                 ia2.mul_planar(&cc)
             } else {
                 ia2.mul(&cc)

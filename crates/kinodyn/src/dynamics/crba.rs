@@ -9,11 +9,10 @@
 //! four 2-component turns and a cross product; the force column of a
 //! z-axis revolute joint is a column of the composite inertia.
 
-use super::joint_step::subspace_dot;
 use crate::data::Data;
 use crate::math::{DMat, Vec3, sin_cos_unbranched};
 use crate::model::Model;
-use crate::model::kin::{Axis, KinJoint, Shape};
+use crate::model::kin::{KinJoint, Shape};
 use crate::spatial::elementary::{
     CompactInertia, Pair, Step, TWIST_ANY, TWIST_NONE, TWIST_QUARTER, Transport, ZxStep,
 };
@@ -39,8 +38,6 @@ trait Subspace {
 struct RevoluteZ;
 /// Prismatic along z: `F = sign (h x e_z, m e_z)`, `S^T f = sign f_z`.
 struct PrismaticZ;
-/// Any axis: `(I s, s x h)` or `(h x s, m s)`.
-struct AnyAxis;
 
 impl Subspace for RevoluteZ {
     #[inline(always)]
@@ -80,23 +77,6 @@ impl Subspace for PrismaticZ {
     #[inline(always)]
     fn dot_moved<T: Transport>(k: &KinJoint, t: &T, f: &Pair) -> f64 {
         k.sign * t.rotate(&f[1]).z
-    }
-}
-
-impl Subspace for AnyAxis {
-    #[inline(always)]
-    fn column(k: &KinJoint, ic: &CompactInertia) -> Pair {
-        let h = &ic.h;
-        match (k.revolute, k.axis) {
-            (true, Axis::Z) => RevoluteZ::column(k, ic),
-            (false, Axis::Z) => PrismaticZ::column(k, ic),
-            (true, _) => [ic.i.mul(&k.s), k.s.cross(h)],
-            (false, _) => [h.cross(&k.s), k.s * ic.mass],
-        }
-    }
-    #[inline(always)]
-    fn dot(k: &KinJoint, f: &Pair) -> f64 {
-        subspace_dot(k, f)
     }
 }
 
@@ -283,9 +263,18 @@ fn crba_kernel(model: &Model, data: &mut Data, q: &[f64]) {
                     sc[i],
                     Lift::<Root<PrismaticZ>>(body, kp, PhantomData),
                 ),
-                Shape::General => {
-                    with_step(k, q[i], sc[i], Lift::<Root<AnyAxis>>(body, kp, PhantomData))
-                }
+                Shape::General if kp.revolute => with_step(
+                    k,
+                    q[i],
+                    sc[i],
+                    Lift::<Root<RevoluteZ>>(body, kp, PhantomData),
+                ),
+                Shape::General => with_step(
+                    k,
+                    q[i],
+                    sc[i],
+                    Lift::<Root<PrismaticZ>>(body, kp, PhantomData),
+                ),
             };
             continue;
         }
@@ -322,7 +311,8 @@ fn with_step<V: Visit>(k: &KinJoint, q: f64, sc: (f64, f64), v: V) -> CompactIne
             v.visit::<PrismaticZ, _>(&zx_step::<TWIST_QUARTER, false>(k, q, sc))
         }
         Shape::PrismaticZ(_) => v.visit::<PrismaticZ, _>(&zx_step::<TWIST_ANY, false>(k, q, sc)),
-        Shape::General => v.visit::<AnyAxis, _>(&Step::of_joint(k, q)),
+        Shape::General if k.revolute => v.visit::<RevoluteZ, _>(&Step::of_joint(k, q)),
+        Shape::General => v.visit::<PrismaticZ, _>(&Step::of_joint(k, q)),
     }
 }
 
@@ -352,7 +342,8 @@ impl Body<'_> {
         match self.k.shape {
             Shape::RevoluteZ(_) => self.root_as::<RevoluteZ>(),
             Shape::PrismaticZ(_) => self.root_as::<PrismaticZ>(),
-            Shape::General => self.root_as::<AnyAxis>(),
+            Shape::General if self.k.revolute => self.root_as::<RevoluteZ>(),
+            Shape::General => self.root_as::<PrismaticZ>(),
         }
     }
 

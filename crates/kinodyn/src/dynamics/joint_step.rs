@@ -3,20 +3,18 @@
 //! subspace's projection `S^T f`: what CRBA and ABA read off the model's
 //! per-joint records (kept here, so `spatial` does not import `model`).
 
-use crate::math::sin_cos;
-use crate::model::kin::{Axis, FixedRotation, KinJoint};
+use crate::math::{Vec3, sin_cos};
+use crate::model::kin::{FixedRotation, KinJoint};
 use crate::spatial::elementary::{Pair, Step, Turn};
-use crate::spatial::rotation_about;
 
 /// `S^T f` for joint `k`'s motion subspace `S` (a force's component along
 /// the joint: the joint force of CRBA's entries and ABA's `u`).
 #[inline(always)]
 pub(crate) fn subspace_dot(k: &KinJoint, f: &Pair) -> f64 {
-    match (k.revolute, k.axis) {
-        (true, Axis::Z) => k.sign * f[0].z,
-        (false, Axis::Z) => k.sign * f[1].z,
-        (true, _) => k.s.dot(&f[0]),
-        (false, _) => k.s.dot(&f[1]),
+    if k.revolute {
+        k.sign * f[0].z
+    } else {
+        k.sign * f[1].z
     }
 }
 
@@ -36,14 +34,8 @@ impl Step {
         };
         if k.revolute {
             let (s, c) = sin_cos(theta);
-            let motion = match k.axis {
-                Axis::X => Turn::X { c, s },
-                Axis::Y => Turn::Y { c, s },
-                Axis::Z => Turn::Z { c, s },
-                Axis::General(a) => Turn::General(rotation_about(&a, theta)),
-            };
             Step {
-                motion,
+                motion: Turn::Z { c, s },
                 fixed,
                 p: k.t_pj.t.translation,
             }
@@ -51,7 +43,7 @@ impl Step {
             Step {
                 motion: Turn::Identity,
                 fixed,
-                p: k.t_pj.t.translation + fixed.apply(&(k.axis.unit() * theta)),
+                p: k.t_pj.t.translation + fixed.apply(&(Vec3::z() * theta)),
             }
         }
     }

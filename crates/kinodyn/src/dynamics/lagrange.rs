@@ -334,7 +334,7 @@ fn body_step(k: &KinJoint, bodies: &[Se3], q: f64) -> (Se3, Vec3) {
                 Some(p) => k.t_pj.after(&bodies[p]),
                 None => k.t_pj.t,
             };
-            let z = k.axis.rotated(&t_world_joint.rotation) * k.sign;
+            let z = t_world_joint.rotation.column(2) * k.sign;
             (k.moved(&t_world_joint, q), z)
         }
     }

@@ -11,7 +11,6 @@ use crate::data::Data;
 use crate::kinematics::fk;
 use crate::math::{DVec, Vec3, Vec6};
 use crate::model::Model;
-use crate::model::kin::Axis;
 use crate::spatial::motion::{
     V6, ang, cross_force, cross_motion, force_to_parent, lin, motion_to_body, v6,
 };
@@ -104,30 +103,18 @@ fn rnea_impl(
         };
         let (rate, acc) = (k.sign * qd[i], k.sign * qdd[i]);
         let (mut w, mut dw, mut dv) = (w_in, dw_in, dv_in);
-        match (k.revolute, k.axis) {
-            (true, Axis::Z) => {
-                // w += rate z; dw += w_in x (rate z) + acc z
-                w.z += rate;
-                dw.x += w_in.y * rate;
-                dw.y -= w_in.x * rate;
-                dw.z += acc;
-            }
-            (true, _) => {
-                // s already carries the sign
-                let sr = k.s * qd[i];
-                w += sr;
-                dw += w_in.cross(&sr) + k.s * qdd[i];
-            }
-            (false, Axis::Z) => {
-                // dv += 2 w_in x (rate z) + acc z
-                let r2 = 2.0 * rate;
-                dv.x += w_in.y * r2;
-                dv.y -= w_in.x * r2;
-                dv.z += acc;
-            }
-            (false, _) => {
-                dv += w_in.cross(&(k.s * qd[i])) * 2.0 + k.s * qdd[i];
-            }
+        if k.revolute {
+            // w += rate z; dw += w_in x (rate z) + acc z
+            w.z += rate;
+            dw.x += w_in.y * rate;
+            dw.y -= w_in.x * rate;
+            dw.z += acc;
+        } else {
+            // dv += 2 w_in x (rate z) + acc z
+            let r2 = 2.0 * rate;
+            dv.x += w_in.y * r2;
+            dv.y -= w_in.x * r2;
+            dv.z += acc;
         }
         let b = &k.inertia;
         // Newton-Euler about the body origin: f = m a_c, n = i_o dw + w x i_o w + h x dv.
@@ -152,11 +139,10 @@ fn rnea_impl(
     for i in (0..n).rev() {
         let k = &kin[i];
         let (f, nm) = (data.f[i], data.n[i]);
-        let along = match (k.revolute, k.axis) {
-            (true, Axis::Z) => k.sign * nm.z,
-            (false, Axis::Z) => k.sign * f.z,
-            (true, _) => k.s.dot(&nm),
-            (false, _) => k.s.dot(&f),
+        let along = if k.revolute {
+            k.sign * nm.z
+        } else {
+            k.sign * f.z
         };
         data.tau[i] = along + k.armature * qdd[i] + k.friction(qd[i]);
         if let Some(p) = k.parent {

@@ -47,7 +47,7 @@ pub fn fk<'a>(model: &Model, data: &'a mut Data, q: &[f64]) -> &'a Se3 {
             None => k.t_pj.t,
         };
         let body = k.moved(&t_world_joint, qi);
-        data.axis_world[i] = k.axis.rotated(&t_world_joint.rotation) * k.axis_sign;
+        data.axis_world[i] = t_world_joint.rotation.column(2) * k.axis_sign;
         data.t_world_link[i] = match &k.t_jl {
             Some(t) => t.after(&body),
             None => body,

@@ -68,7 +68,7 @@ fn chain_jacobian(
                 } else {
                     k.t_pj.t
                 };
-                let z = k.axis.rotated(&t_world_joint.rotation) * k.sign;
+                let z = t_world_joint.rotation.column(2) * k.sign;
                 (k.moved(&t_world_joint, q[i]), z)
             }
         };

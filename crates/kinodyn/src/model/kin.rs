@@ -9,7 +9,7 @@
 //! Each body carries a kernel frame `K_i = B_i D_i`: its body frame `B_i`
 //! turned by a constant rotation `D_i`, so the origin stays on joint i's axis
 //! and `D_i` maps z onto the axis: the joint always moves about or along its
-//! kernel z (`Axis::Z`). `D_i`'s x is chosen perpendicular to the axis of the
+//! kernel z. `D_i`'s x is chosen perpendicular to the axis of the
 //! body's child on the tool's path (or its first child), and the rotation
 //! about the joint axis that carries the parent's kernel x onto the child's
 //! joint-frame x is folded into the joint offset. The constant placement of a
@@ -24,7 +24,7 @@
 
 use super::{Inertial, JointKind, ModelParts};
 use crate::math::{Mat3, Vec3, sin_cos};
-use crate::spatial::{RigidInertia, Se3, rotation_about};
+use crate::spatial::{RigidInertia, Se3};
 
 /// A deviation from a structured rotation (a coordinate axis, an `Rx`, an
 /// `Rz Rx`) at most this large is rounding and taken as exact.
@@ -36,40 +36,6 @@ const PARALLEL: f64 = 1e-15;
 /// usable perpendicular direction.
 const DEGENERATE: f64 = 1e-9;
 
-/// The axis of a joint in its joint frame, after folding a negative unit
-/// axis into the sign (`-z` becomes `z` with the sign and offset negated).
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub(crate) enum Axis {
-    X,
-    Y,
-    Z,
-    /// Any other unit axis.
-    General(Vec3),
-}
-
-impl Axis {
-    /// The unit vector.
-    #[inline]
-    pub(crate) fn unit(self) -> Vec3 {
-        match self {
-            Axis::X => Vec3::x(),
-            Axis::Y => Vec3::y(),
-            Axis::Z => Vec3::z(),
-            Axis::General(a) => a,
-        }
-    }
-    /// `r * unit`, a column of `r` for a coordinate axis.
-    #[inline]
-    pub(crate) fn rotated(self, r: &Mat3) -> Vec3 {
-        match self {
-            Axis::X => r.column(0).into_owned(),
-            Axis::Y => r.column(1).into_owned(),
-            Axis::Z => r.column(2).into_owned(),
-            Axis::General(a) => r * a,
-        }
-    }
-}
-
 /// One joint as the kernels need it.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub(crate) struct KinJoint {
@@ -77,19 +43,14 @@ pub(crate) struct KinJoint {
     /// How the kernels step across this joint, classified once (see [`Shape`]).
     pub shape: Shape,
     pub revolute: bool,
-    /// Motion axis in the kernel frame (`Axis::Z` in canonical kernel frames).
-    pub axis: Axis,
-    /// Motion value `theta = sign * q + offset` about/along `axis`.
+    /// Motion value `theta = sign * q + offset` about/along the kernel z axis.
     pub sign: f64,
     pub offset: f64,
-    /// The motion subspace direction in kernel axes, `sign * axis` (the same
+    /// The motion subspace direction in kernel axes, `sign * z` (the same
     /// vector as the user's `flip`-signed axis).
     pub s: Vec3,
-    /// `+1`, or `-1` when the user's axis was the negative of `axis`: the
-    /// user's axis is `axis_sign * axis`.
+    /// `+1`, or `-1` when the user's axis is the kernel `-z`.
     pub axis_sign: f64,
-    /// The user's sign (`-1` for a flipped joint).
-    pub user_sign: f64,
     /// The kernel frame at `theta = 0` in the parent's kernel frame
     /// (`D_p^T t_joint_link[parent] t_parent_joint D_i Rz(beta_i)`), in the
     /// world frame for a root joint (`t_world_base t_parent_joint D_i`).
@@ -136,28 +97,21 @@ impl KinJoint {
     }
 
     /// `t_a_joint * motion(q)`: the body pose in frame `a` from the joint
-    /// frame's pose in `a`. A rotation about a coordinate axis turns two
-    /// columns of the rotation; a translation adds one scaled column.
+    /// frame's pose in `a`. A rotation about the kernel z turns two columns
+    /// of the rotation; a translation along it adds the scaled third column.
     #[inline(always)]
     pub(crate) fn moved(&self, t: &Se3, q: f64) -> Se3 {
         let theta = self.sign * q + self.offset;
         if self.revolute {
             let (s, c) = sin_cos(theta);
-            let r = &t.rotation;
-            let rotation = match self.axis {
-                Axis::X => turn::<1, 2>(r, c, s),
-                Axis::Y => turn::<2, 0>(r, c, s),
-                Axis::Z => turn::<0, 1>(r, c, s),
-                Axis::General(a) => r * rotation_about(&a, theta),
-            };
             Se3 {
-                rotation,
+                rotation: turn::<0, 1>(&t.rotation, c, s),
                 translation: t.translation,
             }
         } else {
             Se3 {
                 rotation: t.rotation,
-                translation: t.translation + self.axis.rotated(&t.rotation) * theta,
+                translation: t.translation + t.rotation.column(2) * theta,
             }
         }
     }
@@ -165,7 +119,7 @@ impl KinJoint {
 
 /// `r * rot(e, theta)` for the coordinate axis e whose rotation turns
 /// column I towards column K: column I -> c col_I + s col_K, column K ->
-/// c col_K - s col_I (z: I, K = 0, 1; x: 1, 2; y: 2, 0).
+/// c col_K - s col_I (z: I, K = 0, 1; x: 1, 2).
 #[inline(always)]
 fn turn<const I: usize, const K: usize>(r: &Mat3, c: f64, s: f64) -> Mat3 {
     let ci = r.fixed_view::<3, 1>(0, I).into_owned();
@@ -213,13 +167,13 @@ pub(crate) enum Shape {
     RevoluteZ(u8),
     /// Prismatic along the kernel z axis, placed as [`Shape::RevoluteZ`].
     PrismaticZ(u8),
-    /// Any other axis or placement.
+    /// Any other placement (the motion still about or along the kernel z).
     General,
 }
 
 impl Shape {
-    /// The shape of a joint moving about/along `axis`, placed by `kind`.
-    pub(crate) fn of(revolute: bool, axis: Axis, kind: FixedRotation) -> Shape {
+    /// The shape of a joint placed by `kind`.
+    pub(crate) fn of(revolute: bool, kind: FixedRotation) -> Shape {
         use crate::spatial::elementary::{TWIST_ANY, TWIST_NONE, TWIST_QUARTER};
         let twist = match kind {
             FixedRotation::Identity => TWIST_NONE,
@@ -228,10 +182,10 @@ impl Shape {
             FixedRotation::X { .. } => TWIST_ANY,
             _ => return Shape::General,
         };
-        match (axis, revolute) {
-            (Axis::Z, true) => Shape::RevoluteZ(twist),
-            (Axis::Z, false) => Shape::PrismaticZ(twist),
-            _ => Shape::General,
+        if revolute {
+            Shape::RevoluteZ(twist)
+        } else {
+            Shape::PrismaticZ(twist)
         }
     }
 }
@@ -383,21 +337,6 @@ fn signed_axes(r: &Mat3) -> Option<([usize; 3], [f64; 3])> {
     Some((cols, signs))
 }
 
-/// A coordinate axis (or its negative) as `(Axis, +-1)`, anything else general.
-fn classify_axis(a: &Vec3) -> (Axis, f64) {
-    for (k, ax) in [(0, Axis::X), (1, Axis::Y), (2, Axis::Z)] {
-        let mut e = Vec3::zeros();
-        e[k] = 1.0;
-        if *a == e {
-            return (ax, 1.0);
-        }
-        if *a == -e {
-            return (ax, -1.0);
-        }
-    }
-    (Axis::General(*a), 1.0)
-}
-
 /// The kernel records of a model's joints, and the tool frame in the tool
 /// link's kernel frame (see the module docs, "Kernel frames").
 pub(crate) fn kernel_joints(
@@ -478,23 +417,16 @@ pub(crate) fn kernel_joints(
             translation: d[i].tr_mul(&links[i].t_joint_link.translation),
         };
         let t_jl = if keep { links[i].t_joint_link } else { t_jl };
-        // +-z (classified as z): the joint moves about its kernel z
-        let axis = if keep {
-            classify_axis(&j.axis).0
-        } else {
-            Axis::Z
-        };
+        // the joint moves about or along its kernel z (D-H tables: +-z)
         let inertia = RigidInertia::from_inertial(&link_inertials[i]).transformed(&t_jl);
         out.push(KinJoint {
             parent: j.parent,
-            shape: Shape::of(revolute, axis, placement.kind),
+            shape: Shape::of(revolute, placement.kind),
             revolute,
-            axis,
             sign,
             offset,
-            s: axis.unit() * sign,
+            s: Vec3::z() * sign,
             axis_sign,
-            user_sign: j.sign(),
             t_pj: placement,
             t_jl: (t_jl != Se3::identity()).then(|| Fixed::new(t_jl)),
             inertia,

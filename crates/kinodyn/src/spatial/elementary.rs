@@ -140,7 +140,6 @@ impl std::ops::AddAssign for Sym3 {
 pub(crate) enum Turn {
     Identity,
     X { c: f64, s: f64 },
-    Y { c: f64, s: f64 },
     Z { c: f64, s: f64 },
     General(Mat3),
 }
@@ -181,7 +180,6 @@ impl Turn {
         match *self {
             Turn::Identity => *v,
             Turn::X { c, s } => turn_vec::<1, 2>(v, c, s),
-            Turn::Y { c, s } => turn_vec::<2, 0>(v, c, s),
             Turn::Z { c, s } => turn_vec::<0, 1>(v, c, s),
             Turn::General(r) => r * v,
         }
@@ -193,7 +191,6 @@ impl Turn {
         match *self {
             Turn::Identity => *v,
             Turn::X { c, s } => turn_vec::<1, 2>(v, c, -s),
-            Turn::Y { c, s } => turn_vec::<2, 0>(v, c, -s),
             Turn::Z { c, s } => turn_vec::<0, 1>(v, c, -s),
             Turn::General(r) => r.tr_mul(v),
         }
@@ -205,7 +202,6 @@ impl Turn {
         match *self {
             Turn::Identity => *m,
             Turn::X { c, s } => m.turned::<1, 2, 0>(c, s),
-            Turn::Y { c, s } => m.turned::<2, 0, 1>(c, s),
             Turn::Z { c, s } => m.turned::<0, 1, 2>(c, s),
             Turn::General(r) => m.rotated_by(&r),
         }
@@ -217,7 +213,6 @@ impl Turn {
         match *self {
             Turn::Identity => *b,
             Turn::X { c, s } => turn_general::<1, 2>(b, c, s),
-            Turn::Y { c, s } => turn_general::<2, 0>(b, c, s),
             Turn::Z { c, s } => turn_general::<0, 1>(b, c, s),
             Turn::General(r) => {
                 let m = r * Mat3::from_fn(|i, j| b[i][j]) * r.transpose();
@@ -670,13 +665,6 @@ mod tests {
             (
                 Vec3::x(),
                 Turn::X {
-                    c: 0.7f64.cos(),
-                    s: 0.7f64.sin(),
-                },
-            ),
-            (
-                Vec3::y(),
-                Turn::Y {
                     c: 0.7f64.cos(),
                     s: 0.7f64.sin(),
                 },
