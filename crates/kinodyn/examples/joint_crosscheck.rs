@@ -17,10 +17,9 @@
 //! conventions, and kinodyn's tool pose, tool Jacobian (world axes at the
 //! tool point), M, RNEA and forward dynamics (ABA, or the Cholesky route
 //! with mimic joints).
-#![allow(clippy::print_stdout, clippy::print_stderr)]
+#![allow(clippy::print_stdout, clippy::print_stderr, clippy::expect_used)]
 
 #[path = "../tests/support.rs"]
-#[allow(dead_code)]
 mod support;
 
 use kinodyn::dynamics::{aba, crba, rnea};

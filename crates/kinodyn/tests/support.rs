@@ -530,5 +530,5 @@ pub fn random_mixed_robot(
         frames: Vec::new(),
         base_visuals: Vec::new(),
     })
-    .unwrap()
+    .expect("random mixed robots are valid")
 }
