@@ -7,6 +7,22 @@ use crate::model::Model;
 use crate::spatial::Se3;
 use crate::spatial::elementary::{ArticulatedInertia, CompactInertia, Pair, Step};
 use crate::spatial::motion::{M6, V6};
+use crate::spatial::real::{M3, V3};
+
+/// One body of the one-coordinate RNEA over any scalar ([`Real`]): its pose
+/// in its parent's kernel frame, angular velocity and acceleration, the
+/// classical acceleration of its origin, and the force and moment (about
+/// the origin) its parent exerts on it, all in body axes.
+#[derive(Clone, Copy, Debug, Default)]
+pub(crate) struct NeBody<T> {
+    pub r: M3<T>,
+    pub p: V3<T>,
+    pub w: V3<T>,
+    pub dw: V3<T>,
+    pub dv: V3<T>,
+    pub f: V3<T>,
+    pub n: V3<T>,
+}
 
 /// Per-state results of the algorithms, sized for one [`Model`]. Algorithms
 /// are free functions that write into the fields named in their docs.
@@ -47,10 +63,9 @@ pub struct Data {
     pub(crate) t_parent_body: Vec<Se3>,
     pub(crate) w: Vec<Vec3>,
     pub(crate) v: Vec<Vec3>,
-    pub(crate) dw: Vec<Vec3>,
-    pub(crate) dv: Vec<Vec3>,
-    pub(crate) f: Vec<Vec3>,
-    pub(crate) n: Vec<Vec3>,
+    /// RNEA's bodies and the joints' sines and cosines (one-coordinate kernels).
+    pub(crate) ne_bodies: Vec<NeBody<f64>>,
+    pub(crate) ne_sc: Vec<[f64; 2]>,
     // Branch `crba`: scratch of `crba` and `aba` in body frames (per joint):
     // composite inertias, force columns, parent-to-body steps, articulated inertias.
     pub(crate) crba_ic: Vec<CompactInertia>,
@@ -130,10 +145,8 @@ impl Data {
             t_parent_body: vec![Se3::identity(); n],
             w: vec![Vec3::zeros(); n],
             v: vec![Vec3::zeros(); n],
-            dw: vec![Vec3::zeros(); n],
-            dv: vec![Vec3::zeros(); n],
-            f: vec![Vec3::zeros(); n],
-            n: vec![Vec3::zeros(); n],
+            ne_bodies: vec![NeBody::default(); n],
+            ne_sc: vec![[0.0; 2]; n],
             crba_ic: vec![CompactInertia::default(); n],
             crba_f: vec![[Vec3::zeros(); 2]; n],
             crba_sc: vec![(0.0, 1.0); n],

@@ -30,7 +30,7 @@ mod crba;
 mod energy;
 mod joint_step;
 pub mod lagrange;
-mod rnea;
+pub(crate) mod rnea;
 
 pub use aba::{aba, forward_dynamics_cholesky};
 pub use crba::crba;

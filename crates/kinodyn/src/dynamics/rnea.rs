@@ -7,13 +7,15 @@
 //! force and moment (about the origin) that the parent exerts through joint i.
 //! Gravity enters as a base acceleration `-g` (Featherstone sec. 5.3).
 
-use crate::data::Data;
+use crate::data::{Data, NeBody};
 use crate::kinematics::fk;
 use crate::math::{DVec, Vec3, Vec6};
 use crate::model::Model;
+use crate::model::kin::KinJoint;
 use crate::spatial::motion::{
     V6, ang, cross_force, cross_motion, force_to_parent, lin, motion_to_body, v6,
 };
+use crate::spatial::real::{Pose, Real, V3, c_cross, c_mul};
 
 /// Inverse dynamics `tau = M(q) qdd + C(q, qd) qd + g(q) + friction(qd)` by
 /// the recursive Newton–Euler algorithm.
@@ -84,46 +86,16 @@ fn rnea_impl(
     }
     let n = model.dof();
     let kin = &model.kin[..n];
-    let g = model.gravity();
-    // forward: velocities and accelerations (classical, of the body origin;
-    // the linear velocity is not needed), then the force each body needs.
-    for i in 0..n {
-        let k = &kin[i];
-        let t = k.moved(&k.t_pj.t, q[i]);
-        data.t_parent_body[i] = t;
-        let r = &t.rotation;
-        let (w_in, dw_in, dv_in) = match k.parent {
-            Some(p) => {
-                let (wp, dwp) = (data.w[p], data.dw[p]);
-                let pp = t.translation;
-                let a = data.dv[p] + dwp.cross(&pp) + wp.cross(&wp.cross(&pp));
-                (r.tr_mul(&wp), r.tr_mul(&dwp), r.tr_mul(&a))
-            }
-            None => (Vec3::zeros(), Vec3::zeros(), r.tr_mul(&-g)),
-        };
-        let (rate, acc) = (k.sign * qd[i], k.sign * qdd[i]);
-        let (mut w, mut dw, mut dv) = (w_in, dw_in, dv_in);
-        if k.revolute {
-            // w += rate z; dw += w_in x (rate z) + acc z
-            w.z += rate;
-            dw.x += w_in.y * rate;
-            dw.y -= w_in.x * rate;
-            dw.z += acc;
-        } else {
-            // dv += 2 w_in x (rate z) + acc z
-            let r2 = 2.0 * rate;
-            dv.x += w_in.y * r2;
-            dv.y -= w_in.x * r2;
-            dv.z += acc;
-        }
-        let b = &k.inertia;
-        // Newton-Euler about the body origin: f = m a_c, n = i_o dw + w x i_o w + h x dv.
-        data.f[i] = dv * b.mass + dw.cross(&b.h) + w.cross(&w.cross(&b.h));
-        data.n[i] = b.i_o * dw + w.cross(&(b.i_o * w)) + b.h.cross(&dv);
-        data.w[i] = w;
-        data.dw[i] = dw;
-        data.dv[i] = dv;
-    }
+    let bodies = &mut data.ne_bodies[..n];
+    rnea_forward(
+        kin,
+        &model.gravity(),
+        q,
+        qd,
+        qdd,
+        &mut data.ne_sc[..n],
+        bodies,
+    );
     if let Some(wr) = wrench {
         fk::fk(model, data, q);
         let b = model.tool_link();
@@ -132,25 +104,129 @@ fn rnea_impl(
         let moment = Vec3::new(wr[3], wr[4], wr[5]);
         let r = data.t_world_tool.translation - body.translation;
         let rt = body.rotation.transpose();
-        data.f[b] -= rt * force;
-        data.n[b] -= rt * (moment + r.cross(&force));
+        let nb = &mut data.ne_bodies[b];
+        nb.f = V3::splat(&(nb.f.to_vec3() - rt * force));
+        nb.n = V3::splat(&(nb.n.to_vec3() - rt * (moment + r.cross(&force))));
     }
-    // backward: joint forces, and each body's force passed to its parent
-    for i in (0..n).rev() {
+    rnea_backward(
+        kin,
+        qd,
+        qdd,
+        &mut data.ne_bodies[..n],
+        &mut data.tau.as_mut_slice()[..n],
+    );
+}
+
+/// RNEA's forward pass over one state (`T = f64`) or a lane group: each
+/// body's velocity and accelerations from its parent's (gravity as the base
+/// acceleration `-g`), then the force it needs, Newton–Euler about the body
+/// origin: `f = m dv + dw x h + w x (w x h)`, `n = I_o dw + w x I_o w + h x
+/// dv`. `sc` receives the joints' sines and cosines, formed first.
+#[inline(always)]
+pub(crate) fn rnea_forward<T: Real>(
+    kin: &[KinJoint],
+    gravity: &Vec3,
+    q: &[T],
+    qd: &[T],
+    qdd: &[T],
+    sc: &mut [[T; 2]],
+    bodies: &mut [NeBody<T>],
+) {
+    for ((k, q), sc) in kin.iter().zip(q).zip(sc.iter_mut()) {
+        *sc = k.sin_cos_of(*q);
+    }
+    let minus_g = -gravity;
+    let zero = V3::default();
+    for i in 0..kin.len() {
         let k = &kin[i];
-        let (f, nm) = (data.f[i], data.n[i]);
-        let along = if k.revolute {
-            k.sign * nm.z
-        } else {
-            k.sign * f.z
+        let (qi, qdi, qddi) = (q[i], qd[i], qdd[i]);
+        let Pose { r, p } = k.moved_pose(&Pose::splat(&k.t_pj.t), qi, sc[i]);
+        let (w_in, dw_in, dv_in) = match k.parent {
+            Some(pi) => {
+                let b = &bodies[pi];
+                let (wp, dwp) = (b.w, b.dw);
+                let a = b.dv.add(dwp.cross(p)).add(wp.cross(wp.cross(p)));
+                (r.tr_mul(wp), r.tr_mul(dwp), r.tr_mul(a))
+            }
+            None => (zero, zero, r.tr_mul(V3::splat(&minus_g))),
         };
-        data.tau[i] = along + k.armature * qdd[i] + k.friction(qd[i]);
-        if let Some(p) = k.parent {
-            let t = &data.t_parent_body[i];
-            let rf = t.rotation * f;
-            let rn = t.rotation * nm + t.translation.cross(&rf);
-            data.f[p] += rf;
-            data.n[p] += rn;
+        let (rate, acc) = (qdi.scale(k.sign), qddi.scale(k.sign));
+        let (mut w, mut dw, mut dv) = (w_in, dw_in, dv_in);
+        if k.revolute {
+            // w += rate z; dw += w_in x (rate z) + acc z
+            w.z = w.z.add(rate);
+            dw.x = dw.x.add(w_in.y.mul(rate));
+            dw.y = dw.y.sub(w_in.x.mul(rate));
+            dw.z = dw.z.add(acc);
+        } else {
+            // dv += 2 w_in x (rate z) + acc z
+            let r2 = rate.scale(2.0);
+            dv.x = dv.x.add(w_in.y.mul(r2));
+            dv.y = dv.y.sub(w_in.x.mul(r2));
+            dv.z = dv.z.add(acc);
+        }
+        let ib = &k.inertia;
+        let f = dv
+            .times_c(ib.mass)
+            .add(dw.cross_c(&ib.h))
+            .add(w.cross(w.cross_c(&ib.h)));
+        let nm = c_mul(&ib.i_o, dw)
+            .add(w.cross(c_mul(&ib.i_o, w)))
+            .add(c_cross(&ib.h, dv));
+        bodies[i] = NeBody {
+            r,
+            p,
+            w,
+            dw,
+            dv,
+            f,
+            n: nm,
+        };
+    }
+}
+
+/// RNEA's backward pass: each joint's force `S^T f` plus its drive's
+/// armature and friction into `tau`, and each body's force and moment moved
+/// to its parent.
+#[inline(always)]
+pub(crate) fn rnea_backward<T: Real>(
+    kin: &[KinJoint],
+    qd: &[T],
+    qdd: &[T],
+    bodies: &mut [NeBody<T>],
+    tau: &mut [T],
+) {
+    for i in (0..kin.len()).rev() {
+        let k = &kin[i];
+        let (f, nm) = (bodies[i].f, bodies[i].n);
+        let along = if k.revolute {
+            nm.z.scale(k.sign)
+        } else {
+            f.z.scale(k.sign)
+        };
+        let drive = along.add(qdd[i].scale(k.armature));
+        tau[i] = if k.friction {
+            drive.zip(qd[i], |d, x| {
+                let sign = if x > 0.0 {
+                    1.0
+                } else if x < 0.0 {
+                    -1.0
+                } else {
+                    0.0
+                };
+                d + (k.viscous * x + k.coulomb * sign)
+            })
+        } else {
+            // an ideal drive's friction is 0.0 (which turns -0 into +0)
+            drive.map(|d| d + 0.0)
+        };
+        if let Some(pi) = k.parent {
+            let b = &bodies[i];
+            let rf = b.r.mul(f);
+            let rn = b.r.mul(nm).add(b.p.cross(rf));
+            let parent = &mut bodies[pi];
+            parent.f = parent.f.add(rf);
+            parent.n = parent.n.add(rn);
         }
     }
 }

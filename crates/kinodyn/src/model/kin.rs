@@ -24,6 +24,7 @@
 
 use super::{Inertial, JointKind, ModelParts};
 use crate::math::{Mat3, Vec3, sin_cos};
+use crate::spatial::real::{self, M3, Pose, Real, V3};
 use crate::spatial::{RigidInertia, Se3};
 
 /// A deviation from a structured rotation (a coordinate axis, an `Rx`, an
@@ -112,6 +113,45 @@ impl KinJoint {
             Se3 {
                 rotation: t.rotation,
                 translation: t.translation + t.rotation.column(2) * theta,
+            }
+        }
+    }
+}
+
+impl KinJoint {
+    /// `sin_cos(sign q + offset)` of a revolute joint (what [`KinJoint::moved`]
+    /// computes), zeros otherwise: formed for every joint before a kernel's
+    /// arithmetic pass (the inline `sin_cos`'s branches and the pass's
+    /// vector registers do not mix well).
+    #[inline(always)]
+    pub(crate) fn sin_cos_of<T: Real>(&self, q: T) -> [T; 2] {
+        if self.revolute {
+            let (s, c) = q.map(|x| self.sign * x + self.offset).sin_cos();
+            [s, c]
+        } else {
+            [T::default(), T::default()]
+        }
+    }
+
+    /// [`KinJoint::moved`] over any scalar: the body pose from the joint
+    /// frame's, `[s, c]` from [`KinJoint::sin_cos_of`].
+    #[inline(always)]
+    pub(crate) fn moved_pose<T: Real>(&self, t: &Pose<T>, q: T, [s, c]: [T; 2]) -> Pose<T> {
+        if self.revolute {
+            Pose {
+                r: real::turn::<T, 0, 1>(&t.r, c, s),
+                p: t.p,
+            }
+        } else {
+            let theta = q.map(|x| self.sign * x + self.offset);
+            let a = t.r.c[2];
+            Pose {
+                r: t.r,
+                p: V3 {
+                    x: t.p.x.add(a.x.mul(theta)),
+                    y: t.p.y.add(a.y.mul(theta)),
+                    z: t.p.z.add(a.z.mul(theta)),
+                },
             }
         }
     }
@@ -318,6 +358,33 @@ impl Fixed {
             ]),
             FixedRotation::General => r * self.t.rotation,
         }
+    }
+}
+
+impl Fixed {
+    /// [`Fixed::after`] over any scalar: `a * self` with the rotation formed
+    /// by its kind.
+    #[inline(always)]
+    pub(crate) fn after_pose<T: Real>(&self, a: &Pose<T>) -> Pose<T> {
+        let p = if self.moves {
+            real::mul_c(&a.r, &self.t.translation).add(a.p)
+        } else {
+            a.p
+        };
+        let r = match self.kind {
+            FixedRotation::Identity => a.r,
+            FixedRotation::X { c, s } => real::turn::<T, 1, 2>(&a.r, T::splat(c), T::splat(s)),
+            FixedRotation::ZX { cz, sz, cx, sx } => real::turn::<T, 1, 2>(
+                &real::turn::<T, 0, 1>(&a.r, T::splat(cz), T::splat(sz)),
+                T::splat(cx),
+                T::splat(sx),
+            ),
+            FixedRotation::Axes { cols, signs } => M3 {
+                c: [0, 1, 2].map(|j| a.r.c[cols[j]].times_c(signs[j])),
+            },
+            FixedRotation::General => real::mul_cm(&a.r, &self.t.rotation),
+        };
+        Pose { r, p }
     }
 }
 

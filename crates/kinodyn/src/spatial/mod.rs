@@ -6,6 +6,7 @@
 pub(crate) mod elementary;
 mod inertia;
 pub(crate) mod motion;
+pub(crate) mod real;
 mod rotation;
 mod se3;
 
