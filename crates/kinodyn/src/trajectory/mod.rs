@@ -33,8 +33,8 @@ pub use polynomial::{PolynomialProfile, PolynomialTrajectory};
 pub use sampled::{
     SampledTrajectory, TrajectoryPeaks, even_time, sample, sample_into, sample_range_into,
 };
-pub use time_scaling::{lspb_min_duration, polynomial_min_duration, velocity_limits};
-pub use trapezoid::{LspbTrajectory, lspb_profile};
+pub use time_scaling::{polynomial_min_duration, velocity_limits};
+pub use trapezoid::{LspbTrajectory, lspb_min_duration, lspb_profile};
 pub use via::ViaPointPath;
 
 use crate::error::{Error, Result};

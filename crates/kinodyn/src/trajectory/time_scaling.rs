@@ -10,13 +10,13 @@
 //!
 //! with the exact peaks of [`PolynomialProfile::peak_velocity`] and
 //! [`PolynomialProfile::peak_acceleration`]; the binding joint meets its
-//! limit exactly. For the synchronised LSPB see [`lspb_min_duration`].
+//! limit exactly. For the synchronised LSPB see [`super::lspb_min_duration`].
 //! Source: Biagiotti & Melchiorri, *Trajectory Planning for Automatic
 //! Machines and Robots*, ch. 3 (trajectory scaling in time).
 
 use super::check_endpoints;
 use super::polynomial::PolynomialProfile;
-use super::trapezoid::{binding_ratios, check_finite_acceleration, check_limits, lspb_times};
+use super::trapezoid::check_limits;
 use crate::error::{Error, Result};
 use crate::math::DVec;
 use crate::model::Model;
@@ -72,30 +72,4 @@ pub fn polynomial_min_duration(
         ));
     }
     Ok(tt)
-}
-
-/// The shortest duration (s) of the synchronised trapezoidal profile
-/// ([`super::LspbTrajectory`]): with `D_v = max_i |dq_i| / v_i` and
-/// `D_a = max_i |dq_i| / a_i`, `T = D_v + D_a / D_v` when `D_v >= sqrt(D_a)`
-/// (the cruise speed is reached), else `T = 2 sqrt(D_a)` (triangular).
-/// Acceleration limits must be finite; speed limits may be infinite.
-///
-/// ```
-/// use kinodyn::trajectory::lspb_min_duration;
-/// // one joint: T = h / v + v / a
-/// assert_eq!(lspb_min_duration(&[0.0], &[2.0], &[1.0], &[2.0])?, 2.5);
-/// # Ok::<(), kinodyn::Error>(())
-/// ```
-pub fn lspb_min_duration(
-    q_start: &[f64],
-    q_end: &[f64],
-    max_velocity: &[f64],
-    max_acceleration: &[f64],
-) -> Result<f64> {
-    check_endpoints(q_start, q_end)?;
-    check_limits(q_start.len(), max_velocity, max_acceleration)?;
-    check_finite_acceleration(max_acceleration)?;
-    let delta: Vec<f64> = q_end.iter().zip(q_start).map(|(b, a)| b - a).collect();
-    let ((dv, _), (da, _)) = binding_ratios(&delta, max_velocity, max_acceleration);
-    Ok(lspb_times(dv, da)?.0)
 }

@@ -80,7 +80,7 @@ pub(crate) fn check_limits(n: usize, max_velocity: &[f64], max_acceleration: &[f
 }
 
 /// LSPB blends need a finite acceleration limit on every joint.
-pub(crate) fn check_finite_acceleration(max_acceleration: &[f64]) -> Result<()> {
+fn check_finite_acceleration(max_acceleration: &[f64]) -> Result<()> {
     match max_acceleration.iter().position(|a| !a.is_finite()) {
         Some(i) => Err(Error::InvalidArgument(format!(
             "the trapezoidal profile needs a finite acceleration limit for every joint; joint {} has none",
@@ -91,11 +91,7 @@ pub(crate) fn check_finite_acceleration(max_acceleration: &[f64]) -> Result<()> 
 }
 
 /// `(max_i |dq_i| / v_i, joint)` and `(max_i |dq_i| / a_i, joint)` (0-based joints).
-pub(crate) fn binding_ratios(
-    delta: &[f64],
-    vmax: &[f64],
-    amax: &[f64],
-) -> ((f64, usize), (f64, usize)) {
+fn binding_ratios(delta: &[f64], vmax: &[f64], amax: &[f64]) -> ((f64, usize), (f64, usize)) {
     let mut dv = (0.0, 0);
     let mut da = (0.0, 0);
     for i in 0..delta.len() {
@@ -122,7 +118,7 @@ impl LspbTrajectory {
     /// Errors ([`Error::InvalidArgument`]): limits that are not > 0 or of the
     /// wrong length; a duration that is not > 0; limits that cannot reach
     /// within `duration` (the message gives the shortest duration they allow,
-    /// [`super::lspb_min_duration`]).
+    /// [`lspb_min_duration`]).
     ///
     /// ```
     /// use kinodyn::trajectory::{JointTrajectory, LspbTrajectory, TrajectoryPoint};
@@ -151,13 +147,8 @@ impl LspbTrajectory {
         let tt = duration;
         let a_req = da / (tt * tt);
         let too_short = || {
-            let t_min = super::time_scaling::lspb_min_duration(
-                q_start,
-                q_end,
-                max_velocity,
-                max_acceleration,
-            )
-            .unwrap_or(f64::NAN);
+            let t_min = lspb_min_duration(q_start, q_end, max_velocity, max_acceleration)
+                .unwrap_or(f64::NAN);
             Error::InvalidArgument(format!(
                 "the trapezoidal profile cannot reach q_end within {tt} s under the given velocity and acceleration limits; \
                  the shortest duration they allow is {t_min} s"
@@ -184,7 +175,7 @@ impl LspbTrajectory {
     }
 
     /// The fastest synchronised LSPB under the limits: duration from
-    /// [`super::lspb_min_duration`]; the velocity-binding joint cruises at its
+    /// [`lspb_min_duration`]; the velocity-binding joint cruises at its
     /// speed limit and the acceleration-binding joint blends at its
     /// acceleration limit (a triangular profile, `beta = 1/2`, when the speed
     /// limits are not reached).
@@ -217,7 +208,7 @@ impl LspbTrajectory {
 
 /// Shortest `(T, beta)` for the ratios `dv = max |dq|/v`, `da = max |dq|/a`:
 /// cruise time `T - t_b = max(dv, sqrt(da))`, blend `t_b = da / (T - t_b)`.
-pub(crate) fn lspb_times(dv: f64, da: f64) -> Result<(f64, f64)> {
+fn lspb_times(dv: f64, da: f64) -> Result<(f64, f64)> {
     if da == 0.0 {
         return Err(Error::InvalidArgument(
             "no duration to scale: nothing moves (q_end = q_start)".into(),
@@ -234,6 +225,32 @@ pub(crate) fn lspb_times(dv: f64, da: f64) -> Result<(f64, f64)> {
     // dv >= sqrt(da) gives tb <= tc; else triangular: tb = tc exactly
     let beta = if dv > da.sqrt() { tb / tt } else { 0.5 };
     Ok((tt, beta))
+}
+
+/// The shortest duration (s) of the synchronised trapezoidal profile
+/// ([`LspbTrajectory`]): with `D_v = max_i |dq_i| / v_i` and
+/// `D_a = max_i |dq_i| / a_i`, `T = D_v + D_a / D_v` when `D_v >= sqrt(D_a)`
+/// (the cruise speed is reached), else `T = 2 sqrt(D_a)` (triangular).
+/// Acceleration limits must be finite; speed limits may be infinite.
+///
+/// ```
+/// use kinodyn::trajectory::lspb_min_duration;
+/// // one joint: T = h / v + v / a
+/// assert_eq!(lspb_min_duration(&[0.0], &[2.0], &[1.0], &[2.0])?, 2.5);
+/// # Ok::<(), kinodyn::Error>(())
+/// ```
+pub fn lspb_min_duration(
+    q_start: &[f64],
+    q_end: &[f64],
+    max_velocity: &[f64],
+    max_acceleration: &[f64],
+) -> Result<f64> {
+    check_endpoints(q_start, q_end)?;
+    check_limits(q_start.len(), max_velocity, max_acceleration)?;
+    check_finite_acceleration(max_acceleration)?;
+    let delta: Vec<f64> = q_end.iter().zip(q_start).map(|(b, a)| b - a).collect();
+    let ((dv, _), (da, _)) = binding_ratios(&delta, max_velocity, max_acceleration);
+    Ok(lspb_times(dv, da)?.0)
 }
 
 impl JointTrajectory for LspbTrajectory {
