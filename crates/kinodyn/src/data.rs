@@ -1,7 +1,6 @@
 //! `Data`: every per-state result and scratch buffer of the algorithms,
 //! allocated once by [`Data::new`] for one model.
 
-use crate::dynamics::lagrange::JointRates;
 use crate::math::{DMat, DVec, Mat3, Vec3};
 use crate::model::Model;
 use crate::spatial::Se3;
@@ -142,6 +141,46 @@ impl Data {
             ancestor: ancestors(model),
             // branch `lagrange`
             lag_rates: vec![JointRates::default(); n],
+        }
+    }
+}
+
+/// Velocity-level terms of one joint j for the O(n^2) Euler–Lagrange inverse
+/// dynamics (`dynamics::lagrange::inverse_dynamics`, world axes): `w_j`,
+/// `u_j` (`J_v col_j = w_j x c + u_j` at a point c moved by j), the prefix
+/// sums along the chain `W_j`, `U_j`, `Alpha_j`, `B_j`, those of j's parent,
+/// `d(J_w col_j)/dt = W_p(j) x w_j` and `w_j x W_j` (Spong, Hutchinson &
+/// Vidyasagar 2e sec. 6.3).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) struct JointRates {
+    pub(crate) revolute: bool,
+    pub(crate) w: Vec3,
+    pub(crate) u: Vec3,
+    pub(crate) wsum: Vec3,
+    pub(crate) usum: Vec3,
+    pub(crate) alpha: Vec3,
+    pub(crate) bsum: Vec3,
+    pub(crate) wparent: Vec3,
+    pub(crate) uparent: Vec3,
+    pub(crate) wdot: Vec3,
+    pub(crate) wxw: Vec3,
+}
+
+impl Default for JointRates {
+    fn default() -> Self {
+        let z = Vec3::zeros();
+        JointRates {
+            revolute: true,
+            w: z,
+            u: z,
+            wsum: z,
+            usum: z,
+            alpha: z,
+            bsum: z,
+            wparent: z,
+            uparent: z,
+            wdot: z,
+            wxw: z,
         }
     }
 }

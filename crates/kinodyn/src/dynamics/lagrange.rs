@@ -21,7 +21,7 @@
 //! [`inverse_dynamics_christoffel`] is the O(n^4) route through C.
 //! No allocation after `Data::new`.
 
-use crate::data::Data;
+use crate::data::{Data, JointRates};
 use crate::kinematics::fk;
 use crate::kinematics::jacobian::zx_step;
 use crate::math::{DMat, DVec, Vec3, skew};
@@ -222,45 +222,6 @@ fn gravity_from_jacobians(model: &Model, data: &mut Data) {
         let mg = g * model.link_inertial(i).mass;
         for &j in &data.support[i] {
             data.gravity[j] -= mg.dot(&data.lag_jv[i][j]);
-        }
-    }
-}
-
-/// Velocity-level terms of one joint j for [`inverse_dynamics`] (world axes):
-/// `w_j`, `u_j` (`J_v col_j = w_j x c + u_j` at a point c moved by j), the
-/// prefix sums along the chain `W_j`, `U_j`, `Alpha_j`, `B_j`, those of j's
-/// parent, `d(J_w col_j)/dt = W_p(j) x w_j` and `w_j x W_j`
-/// (Spong, Hutchinson & Vidyasagar 2e sec. 6.3; see [`inverse_dynamics`]).
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub(crate) struct JointRates {
-    revolute: bool,
-    w: Vec3,
-    u: Vec3,
-    wsum: Vec3,
-    usum: Vec3,
-    alpha: Vec3,
-    bsum: Vec3,
-    wparent: Vec3,
-    uparent: Vec3,
-    wdot: Vec3,
-    wxw: Vec3,
-}
-
-impl Default for JointRates {
-    fn default() -> Self {
-        let z = Vec3::zeros();
-        JointRates {
-            revolute: true,
-            w: z,
-            u: z,
-            wsum: z,
-            usum: z,
-            alpha: z,
-            bsum: z,
-            wparent: z,
-            uparent: z,
-            wdot: z,
-            wxw: z,
         }
     }
 }
