@@ -9,7 +9,7 @@ use std::sync::OnceLock;
 
 fn scara() -> &'static kinodyn::Model {
     static MODEL: OnceLock<kinodyn::Model> = OnceLock::new();
-    MODEL.get_or_init(kinodyn::model::library::scara)
+    MODEL.get_or_init(kinodyn::library::scara)
 }
 
 fuzz_target!(|data: &[u8]| {

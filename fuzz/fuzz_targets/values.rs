@@ -27,7 +27,7 @@ const DIMENSIONS: [Dimension; 13] = [
 
 fn scara() -> &'static kinodyn::Model {
     static MODEL: OnceLock<kinodyn::Model> = OnceLock::new();
-    MODEL.get_or_init(kinodyn::model::library::scara)
+    MODEL.get_or_init(kinodyn::library::scara)
 }
 
 fuzz_target!(|data: &[u8]| {

@@ -2,10 +2,11 @@
 //! frame by frame (the viewer page) and its pose at one time (still pictures).
 
 use anyhow::Context;
-use kinodyn::geometry::{TriMesh, link_meshes};
+use kinodyn::geometry::TriMesh;
 use kinodyn::kinematics::fk;
 use kinodyn::math::Vec3;
 use kinodyn::trajectory::{SampledTrajectory, TrajectoryPoint};
+use kinodyn::visuals::link_meshes;
 use kinodyn::{Data, Model, Se3};
 use kinodyn_viz::{
     Camera, Ground, Scene, SceneMesh, ViewerJoint, ViewerMesh, ViewerPlot, ViewerScene, frame_lines,
@@ -22,7 +23,7 @@ pub type LinkMeshes = Vec<Vec<(TriMesh, [f32; 3])>>;
 pub fn robot_meshes(model: &Model, base_dir: Option<&Path>) -> anyhow::Result<LinkMeshes> {
     let mut m = link_meshes(model, base_dir).context("building the robot's geometry")?;
     m.push(
-        kinodyn::geometry::base_meshes_in(model, base_dir)
+        kinodyn::visuals::base_meshes_in(model, base_dir)
             .context("building the base's geometry")?,
     );
     Ok(m)

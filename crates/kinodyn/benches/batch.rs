@@ -246,7 +246,7 @@ fn same_thread(model: &kinodyn::Model, traj: &SampledTrajectory, rounds: usize) 
 }
 
 fn batch(c: &mut Criterion) {
-    let model = kinodyn::model::library::scara();
+    let model = kinodyn::library::scara();
     let traj = study_samples();
     let len = traj.len();
     same_thread(&model, &traj, 15);

@@ -31,8 +31,8 @@ fn states<const N: usize>(seed: u64) -> Vec<([f64; N], [f64; N], [f64; N])> {
 }
 
 fn bench(c: &mut Criterion) {
-    let scara = kinodyn::model::library::scara();
-    let puma = kinodyn::model::library::builtin("puma560").expect("built-in");
+    let scara = kinodyn::library::scara();
+    let puma = kinodyn::library::builtin("puma560").expect("built-in");
     let s4 = states::<4>(1);
     let s6 = states::<6>(2);
     let mut g = c.benchmark_group("inverse_dynamics");

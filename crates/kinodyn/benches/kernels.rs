@@ -20,7 +20,7 @@ fn state(n: usize, k: f64) -> Vec<f64> {
 
 fn kernels(c: &mut Criterion) {
     for name in ["scara", "ur5", "panda"] {
-        let model = kinodyn::model::library::builtin(name).expect("a built-in robot");
+        let model = kinodyn::library::builtin(name).expect("a built-in robot");
         let n = model.dof();
         let mut d = Data::new(&model);
         let (q, qd, qdd, tau) = (state(n, 1.0), state(n, 2.0), state(n, 3.0), state(n, -1.5));

@@ -16,7 +16,7 @@ use kinodyn::trajectory::{SampledTrajectory, TrajectoryPoint, sample, sample_int
 use std::hint::black_box;
 
 fn stages(c: &mut Criterion) {
-    let model = kinodyn::model::library::scara();
+    let model = kinodyn::library::scara();
     let spec = StudySpec::report();
     let reference = kinodyn::study::reference_trajectory(&spec).expect("valid");
     let traj = sample(&reference, spec.samples).expect("valid");

@@ -25,8 +25,8 @@
 use kinodyn::dynamics::{aba, crba, rnea};
 use kinodyn::io::urdf::{UrdfOptions, model_to_urdf, read_urdf};
 use kinodyn::kinematics::{fk, tool_jacobian};
+use kinodyn::library::builtin;
 use kinodyn::math::Vec3;
-use kinodyn::model::library::builtin;
 use kinodyn::{Data, Model, ReferenceFrame};
 use serde_json::Value;
 use std::path::{Path, PathBuf};

@@ -7,7 +7,7 @@ use std::f64::consts::FRAC_PI_2;
 
 #[allow(clippy::print_stdout)]
 fn main() -> kinodyn::Result<()> {
-    let model = kinodyn::model::library::scara();
+    let model = kinodyn::library::scara();
     let targets = [[FRAC_PI_2, 0.4, -0.1577, 1.05], [0.3, 0.45, -0.2, 0.9]];
     for (task, method) in targets
         .iter()

@@ -26,7 +26,7 @@ fn main() {
         eprintln!("usage: kernel_profile ROBOT KERNEL ITERATIONS");
         std::process::exit(2);
     }
-    let Some(model) = kinodyn::model::library::builtin(&args[1]).or_else(|| urdf(&args[1])) else {
+    let Some(model) = kinodyn::library::builtin(&args[1]).or_else(|| urdf(&args[1])) else {
         eprintln!("unknown robot {}", args[1]);
         std::process::exit(2);
     };

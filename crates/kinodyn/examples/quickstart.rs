@@ -3,7 +3,7 @@
 use kinodyn::prelude::*;
 
 fn main() -> kinodyn::Result<()> {
-    let model = kinodyn::model::library::scara();
+    let model = kinodyn::library::scara();
     let mut data = Data::new(&model);
     let q = [0.8, 0.0, std::f64::consts::FRAC_PI_2, 0.1];
     let t = fk(&model, &mut data, &q);

@@ -15,7 +15,7 @@ fn main() -> kinodyn::Result<()> {
         names
     };
     for name in &names {
-        let m = kinodyn::io::load_robot(name)?;
+        let m = kinodyn::library::load_robot(name)?;
         for symbolic in [false, true] {
             let mut s = if symbolic {
                 Symbols::symbolic()

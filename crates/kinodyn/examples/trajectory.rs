@@ -9,7 +9,7 @@ use std::f64::consts::{FRAC_PI_3, FRAC_PI_6};
 use std::time::Instant;
 
 fn main() -> kinodyn::Result<()> {
-    let model = kinodyn::model::library::scara();
+    let model = kinodyn::library::scara();
     let q_end = [0.5, FRAC_PI_3, -FRAC_PI_6, -0.05];
     let traj = PolynomialTrajectory::new(PolynomialProfile::Septic4567, &[0.0; 4], &q_end, 1.0)?;
     let t0 = Instant::now();

@@ -9,6 +9,7 @@ pub mod error;
 pub mod geometry;
 pub mod io;
 pub mod kinematics;
+pub mod library;
 pub mod math;
 pub mod model;
 pub mod simulation;
@@ -17,15 +18,15 @@ pub mod study;
 pub mod symbolic;
 pub mod trajectory;
 pub mod units;
+pub mod visuals;
 
 pub use data::Data;
 pub use error::{Error, Result};
 pub use kinematics::ReferenceFrame;
 pub use model::{
-    DhConvention, DhTable, Drive, Frame, Inertial, Joint, JointKind, Limits, Link, Model,
-    ModelParts,
+    DhConvention, DhTable, Drive, Frame, Joint, JointKind, Limits, Link, Model, ModelParts,
 };
-pub use spatial::{AngleAxis, Quaternion, Rpy, Se3};
+pub use spatial::{AngleAxis, Inertial, Quaternion, Rpy, Se3};
 
 /// The names most programs need: `use kinodyn::prelude::*;`.
 pub mod prelude {

@@ -1,8 +1,9 @@
-//! Default link shapes drawn from the kinematics, and every link's meshes in
-//! its link frame.
+//! What a model looks like: default link shapes drawn from the kinematics,
+//! and every link's (and the base's) meshes in its own frame, for viewers.
+//! The shapes, meshes and their mass properties are [`crate::geometry`]'s.
 
-use super::{Shape, TriMesh, Visual};
 use crate::error::Result;
+use crate::geometry::{Shape, TriMesh, Visual};
 use crate::math::{Mat3, Vec3};
 use crate::model::{JointKind, Model};
 use crate::spatial::{Se3, rotation_about};

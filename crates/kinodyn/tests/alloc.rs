@@ -68,7 +68,7 @@ fn kernels_do_not_allocate() {
 }
 
 fn kernels_do_not_allocate_on(name: &str) {
-    let model = kinodyn::model::library::builtin(name).unwrap();
+    let model = kinodyn::library::builtin(name).unwrap();
     let n = model.dof();
     let mut d = Data::new(&model);
     let (q, qd, qdd, tau) = (state(n, 1.0), state(n, 2.0), state(n, 3.0), state(n, -1.5));
@@ -242,7 +242,7 @@ fn simulation_steps_and_controllers_do_not_allocate() {
             out.jerk.fill(0.0);
         }
     }
-    let model = kinodyn::model::library::scara();
+    let model = kinodyn::library::scara();
     let reference = Hold(vec![0.3, 0.4, -0.2, 0.05]);
     let mut sys = RobotSystem::new(&model).unwrap();
     let (q, qd) = ([0.3, 0.4, -0.2, 0.05], [0.1, -0.5, 0.2, 0.3]);
@@ -294,7 +294,7 @@ fn batch_lane_kernels_do_not_allocate() {
         LaneWorkspace, States, StatesMut, aba_batch_with, fk_batch_with, rnea_batch_with,
     };
     for name in ["scara", "ur5", "panda"] {
-        let model = kinodyn::model::library::builtin(name).unwrap();
+        let model = kinodyn::library::builtin(name).unwrap();
         let n = model.dof();
         let mut ws = LaneWorkspace::new(&model);
         for len in [64, 37] {

@@ -10,7 +10,7 @@ use kinodyn::{Data, Model, Se3};
 use rand::Rng;
 
 fn builtin(name: &str) -> Model {
-    kinodyn::model::library::builtin(name).expect("a built-in model")
+    kinodyn::library::builtin(name).expect("a built-in model")
 }
 
 /// The built-in Puma 560 (standard D-H, Corke's `mdl_puma560` limits).

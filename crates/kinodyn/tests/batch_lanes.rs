@@ -202,7 +202,7 @@ fn lanes_equal_scalar_rnea_on_random_trees() {
 #[test]
 fn lanes_equal_scalar_rnea_on_the_built_in_robots() {
     for name in ["scara", "ur5", "panda", "puma560"] {
-        let model = kinodyn::model::library::builtin(name).unwrap();
+        let model = kinodyn::library::builtin(name).unwrap();
         check_lanes_equal_scalar(&model, &[7, 1024 + 3], 5, name);
     }
 }
@@ -268,8 +268,8 @@ fn the_parallel_lane_path_equals_scalar_rnea_in_local_pools() {
 
 #[test]
 fn a_workspace_of_another_model_is_refused() {
-    let scara = kinodyn::model::library::scara();
-    let ur5 = kinodyn::model::library::builtin("ur5").unwrap();
+    let scara = kinodyn::library::scara();
+    let ur5 = kinodyn::library::builtin("ur5").unwrap();
     let mut ws = LaneWorkspace::new(&ur5);
     assert_eq!(ws.dof(), 6);
     let x = vec![0.0; 8];

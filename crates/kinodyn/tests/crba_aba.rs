@@ -78,7 +78,7 @@ fn check(m: &Model, r: &mut impl Rng, what: &str) {
 fn builtin_arms_match_lagrange_and_cholesky() {
     let mut r = rng(71);
     for name in ["scara", "ur5", "panda", "puma560", "stanford", "planar2r"] {
-        let m = kinodyn::model::library::builtin(name).expect("built in");
+        let m = kinodyn::library::builtin(name).expect("built in");
         for case in 0..40 {
             check(&m, &mut r, &format!("{name} case {case}"));
         }

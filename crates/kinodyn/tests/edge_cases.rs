@@ -13,7 +13,7 @@ use std::f64::consts::PI;
 
 /// The SCARA's task vector (phi, x, y, z) at q.
 fn scara_task(q: &[f64]) -> Vec<f64> {
-    let model = kinodyn::model::library::scara();
+    let model = kinodyn::library::scara();
     let mut d = Data::new(&model);
     kinodyn::kinematics::task_coordinates(&model, &mut d, q)
         .unwrap()
@@ -26,7 +26,7 @@ fn scara_task(q: &[f64]) -> Vec<f64> {
 /// merge), next to it, and with the arm stretched.
 #[test]
 fn scara_closed_form_at_and_near_its_singularity() {
-    let model = kinodyn::model::library::scara();
+    let model = kinodyn::library::scara();
     for q in [
         [0.8, 0.0, PI / 2.0, 0.1],
         [0.8, 1e-9, PI / 2.0, 0.1],
@@ -65,7 +65,7 @@ fn scara_closed_form_at_and_near_its_singularity() {
 /// returns the stretched arm; a micrometre beyond it is `OutOfReach`.
 #[test]
 fn scara_closed_form_on_and_beyond_the_boundary() {
-    let model = kinodyn::model::library::scara();
+    let model = kinodyn::library::scara();
     let on = scara_task(&[0.4, 0.0, 0.3, 0.02]);
     let sols = scara_ik(&model, &on).unwrap();
     let back = scara_task(sols[0].q.as_slice());
@@ -96,7 +96,7 @@ fn numeric_ik_at_singular_poses_converges_or_says_so() {
         ),
         ("puma560", vec![vec![0.2, 0.4, -0.3, 0.5, 0.0, 0.3]]),
     ] {
-        let model = kinodyn::model::library::builtin(name).unwrap();
+        let model = kinodyn::library::builtin(name).unwrap();
         let mut d = Data::new(&model);
         for q in qs {
             let target = *fk(&model, &mut d, &q);
@@ -315,7 +315,7 @@ fn angles_at_and_across_pi() {
     use kinodyn::trajectory::{
         JointTrajectory, PolynomialProfile, PolynomialTrajectory, TrajectoryPoint,
     };
-    let model = kinodyn::model::library::ur5();
+    let model = kinodyn::library::ur5();
     let mut d = Data::new(&model);
     let base = [0.3, -1.0, 1.2, -0.4, 0.5, 0.7];
     for j in 0..6 {

@@ -523,7 +523,7 @@ fn assert_rx_chain(m: &Model, what: &str) {
 fn ur5_and_panda_urdf_chains_get_rx_placements() {
     // the built-in arms exported as URDF (rpy origins, body = link frames)
     for name in ["ur5", "panda", "puma560"] {
-        let m = kinodyn::model::library::builtin(name).unwrap();
+        let m = kinodyn::library::builtin(name).unwrap();
         let text = model_to_urdf(&m);
         let back = parse_urdf_str(&text, None, &UrdfOptions::default())
             .unwrap()
@@ -564,8 +564,8 @@ fn ur5_and_panda_urdf_chains_get_rx_placements() {
 fn dh_models_keep_their_frames() {
     // A D-H table's body frames already have the structure: the kernel
     // frames are the body frames (the kernels' D-H fast path is unchanged).
-    for b in kinodyn::model::library::BUILTINS {
-        let m = kinodyn::model::library::builtin(b.name).unwrap();
+    for b in kinodyn::library::BUILTINS {
+        let m = kinodyn::library::builtin(b.name).unwrap();
         if m.dh_table().is_none() {
             continue;
         }

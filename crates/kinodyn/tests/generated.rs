@@ -24,7 +24,7 @@ mod puma560_closed;
 
 /// The header the checked-in files start with.
 fn file_text(robot: &str) -> String {
-    let m = kinodyn::model::library::builtin(robot).unwrap();
+    let m = kinodyn::library::builtin(robot).unwrap();
     let code = generate(
         &m,
         Language::Rust,
@@ -65,7 +65,7 @@ fn generated_rust_equals_fk_and_rnea() {
     let mut rng = rng(811);
     let close = |a: f64, b: f64| (a - b).abs() <= 1e-11 * b.abs().max(1.0);
     for robot in ["scara", "puma560"] {
-        let m = kinodyn::model::library::builtin(robot).unwrap();
+        let m = kinodyn::library::builtin(robot).unwrap();
         let mut data = Data::new(&m);
         for _ in 0..200 {
             let q = random_q(&mut rng, &m);
@@ -143,7 +143,7 @@ fn generated_rust_equals_fk_and_rnea() {
 /// Python runs, and both give RNEA's forces at a state.
 #[test]
 fn generated_c_python_and_matlab_equal_rnea() {
-    let m = kinodyn::model::library::builtin("puma560").unwrap();
+    let m = kinodyn::library::builtin("puma560").unwrap();
     let q = [0.3, -0.7, 1.1, 0.2, -0.4, 0.9];
     let qd = [0.5, -0.2, 0.1, 0.7, -1.1, 0.3];
     let qdd = [-0.4, 0.8, 0.2, -0.3, 0.6, 1.2];

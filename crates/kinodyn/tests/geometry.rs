@@ -1,11 +1,12 @@
 //! Geometry: tessellation, STL, mass properties against closed forms, default shapes.
 
 use kinodyn::geometry::{
-    MassProperties, Shape, TriMesh, check_closed, default_visuals, link_meshes, mass_properties,
-    read_stl, stl_binary_bytes, tessellate,
+    MassProperties, Shape, TriMesh, check_closed, mass_properties, read_stl, stl_binary_bytes,
+    tessellate,
 };
 use kinodyn::math::{Mat3, Vec3};
 use kinodyn::spatial::rotation_about;
+use kinodyn::visuals::{default_visuals, link_meshes};
 use kinodyn::{Error, Se3};
 use std::f64::consts::PI;
 
@@ -244,7 +245,7 @@ fn scara_defaults_show_rail_arms_and_quill() {
     assert_eq!(v.len(), 4);
     // the carriage slides on a fixed rail on the base, as long as joint 1's
     // travel (1.7 m) plus the carriage (3 r, r = 5 % of the 400 mm link)
-    let rail = kinodyn::geometry::default_base_visuals(&m);
+    let rail = kinodyn::visuals::default_base_visuals(&m);
     assert_eq!(rail.len(), 1);
     assert!(
         matches!(rail[0].shape, Shape::Box { size } if (size.z - (1.7 + 3.0 * 0.02)).abs() < 1e-12),
@@ -263,7 +264,7 @@ fn scara_defaults_show_rail_arms_and_quill() {
             .any(|x| matches!(x.shape, Shape::Box { size } if (size.z - 0.3).abs() < 1e-12))
     );
     assert!(
-        kinodyn::geometry::base_meshes(&m)
+        kinodyn::visuals::base_meshes(&m)
             .unwrap()
             .iter()
             .all(|(mesh, _)| check_closed(mesh).is_ok())

@@ -8,7 +8,7 @@ use kinodyn::kinematics::ik::{
 };
 use kinodyn::math::{DVec, wrap_angle};
 use kinodyn::model::dh::{DhConvention, DhExtras, DhRow, DhTable};
-use kinodyn::model::library::scara_task_space;
+use kinodyn::model::scara_task_space;
 use kinodyn::{Data, Error, JointKind, Limits, Model, Se3};
 use rand::Rng;
 use std::f64::consts::{FRAC_PI_2, PI};
@@ -540,7 +540,7 @@ fn the_reach_bound_holds_and_refuses_targets_beyond_it() {
     let mut rng = rng(4242);
     let mut models: Vec<Model> = ["scara", "puma560", "stanford", "ur5", "panda", "planar2r"]
         .iter()
-        .map(|n| kinodyn::model::library::builtin(n).unwrap())
+        .map(|n| kinodyn::library::builtin(n).unwrap())
         .collect();
     for n in 1..=7 {
         for convention in [DhConvention::Standard, DhConvention::Modified] {

@@ -1,8 +1,9 @@
 //! Command-line values against models loaded from files.
 
 use kinodyn::Data;
-use kinodyn::io::{load_robot, parse_joint_vector, parse_task_target};
+use kinodyn::io::{parse_joint_vector, parse_task_target};
 use kinodyn::kinematics::fk;
+use kinodyn::library::load_robot;
 use std::f64::consts::FRAC_PI_2;
 
 #[test]
@@ -20,7 +21,7 @@ fn report_pose_from_text_arguments() {
 
 #[test]
 fn malformed_numbers_and_nameless_task_items_are_named() {
-    let m = kinodyn::model::library::scara();
+    let m = kinodyn::library::scara();
     for bad in ["1.2.3", "1 2", "1e", "1e+", "0x10", "1-2"] {
         let e = parse_joint_vector(&format!("{bad},0,0,0"), &m)
             .unwrap_err()

@@ -173,10 +173,7 @@ fn geometric_jacobians_match_finite_differences_on_random_robots() {
 fn task_jacobian_matches_finite_differences() {
     let mut r = rng(8);
     for _ in 0..200 {
-        let mut table = kinodyn::model::library::scara()
-            .dh_table()
-            .expect("dh")
-            .clone();
+        let mut table = kinodyn::library::scara().dh_table().expect("dh").clone();
         table.rows[1].a = r.random_range(0.1..0.8);
         table.rows[2].a = r.random_range(0.1..0.8);
         table.rows[1].d = r.random_range(-0.5..0.5);
@@ -186,7 +183,7 @@ fn task_jacobian_matches_finite_differences() {
         }
         table.rows[1].theta = r.random_range(-PI..PI);
         table.rows[3].d = r.random_range(-0.3..0.3);
-        let base = kinodyn::model::library::scara();
+        let base = kinodyn::library::scara();
         let extras = kinodyn::model::dh::DhExtras {
             name: "scara-like".into(),
             task: base.task_space().cloned(),

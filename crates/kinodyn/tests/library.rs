@@ -5,10 +5,11 @@
 
 use crate::support::rng;
 use kinodyn::dynamics::{crba, gravity_torques, lagrange, rnea};
-use kinodyn::io::{load_robot, model_to_toml, parse_model_str};
+use kinodyn::io::{model_to_toml, parse_model_str};
 use kinodyn::kinematics::fk;
+use kinodyn::library::load_robot;
+use kinodyn::library::{self, BUILTINS};
 use kinodyn::math::{DMat, Mat3, Vec3};
-use kinodyn::model::library::{self, BUILTINS};
 use kinodyn::{Data, JointKind, Model};
 use rand::Rng;
 use std::f64::consts::{FRAC_PI_2, PI};

@@ -2,7 +2,8 @@
 //! and every error message.
 
 use crate::support::{self, rng};
-use kinodyn::io::{load_robot, model_to_toml, parse_model_str, read_model_file, write_model_file};
+use kinodyn::io::{model_to_toml, parse_model_str, read_model_file, write_model_file};
+use kinodyn::library::load_robot;
 use kinodyn::math::{Mat3, Vec3};
 use kinodyn::model::DhConvention;
 use kinodyn::{Error, Inertial, Model, Rpy, Se3};
@@ -62,8 +63,8 @@ fn builtin_scara_round_trips() {
 #[test]
 fn hand_written_scara_file_equals_the_builtin() {
     let m = read_model_file(&workspace_file("models/scara.toml")).unwrap();
-    assert_eq!(m, kinodyn::model::library::scara());
-    assert_eq!(m.dh_table(), kinodyn::model::library::scara().dh_table());
+    assert_eq!(m, kinodyn::library::scara());
+    assert_eq!(m.dh_table(), kinodyn::library::scara().dh_table());
     let path = workspace_file("models/scara.toml");
     assert_eq!(load_robot(path.to_str().unwrap()).unwrap(), m);
 }

@@ -127,7 +127,7 @@ pub fn random_q(rng: &mut impl Rng, model: &Model) -> Vec<f64> {
 
 /// The built-in SCARA.
 pub fn scara() -> Model {
-    kinodyn::model::library::scara()
+    kinodyn::library::scara()
 }
 
 /// Random limits for a joint of `kind` (each part present or not).

@@ -199,7 +199,7 @@ fn assert_fk_matches(
 fn closed_form_fk_of_the_built_in_arms() {
     let mut rng = rng(809);
     for name in ["scara", "puma560", "stanford", "ur5", "panda", "planar2r"] {
-        let m = kinodyn::model::library::builtin(name).unwrap();
+        let m = kinodyn::library::builtin(name).unwrap();
         let chain = sym_chain(&m, &mut Symbols::numeric()).unwrap();
         assert_fk_matches(&m, &chain, &mut rng, 50, 1e-12, name);
     }
@@ -212,7 +212,7 @@ fn closed_form_fk_of_the_built_in_arms() {
 fn closed_form_dynamics_of_the_built_in_arms() {
     let mut rng = rng(810);
     for name in ["scara", "puma560", "stanford", "ur5", "planar2r"] {
-        let m = kinodyn::model::library::builtin(name).unwrap();
+        let m = kinodyn::library::builtin(name).unwrap();
         assert_dynamics_match(name, &m, Symbols::numeric(), &mut rng);
     }
 }
@@ -494,7 +494,7 @@ fn closed_form_dynamics_hold_their_identities_exactly() {
         .map(|n| {
             (
                 n.to_string(),
-                kinodyn::model::library::builtin(n).unwrap(),
+                kinodyn::library::builtin(n).unwrap(),
                 Symbols::numeric(),
             )
         })

@@ -11,7 +11,7 @@ use kinodyn::io::trajectory_csv::{
 };
 use kinodyn::kinematics::ik::IkOptions;
 use kinodyn::kinematics::{fk, task_coordinates};
-use kinodyn::model::library::scara;
+use kinodyn::library::scara;
 use kinodyn::trajectory::{
     JointTrajectory, LspbTrajectory, PolynomialProfile, PolynomialTrajectory, SampledTrajectory,
     TrajectoryPoint, ViaPointPath, cartesian_line, lspb_min_duration, polynomial_min_duration,

@@ -322,7 +322,7 @@ fn fixture_merges_fixed_links_keeps_frames_and_selects_the_chain() {
         imp.warnings
     );
     // meshes load for the viewer
-    kinodyn::geometry::link_meshes(m, None).unwrap();
+    kinodyn::visuals::link_meshes(m, None).unwrap();
     // the same robot written and read back
     let mut r = support::rng(9);
     round_trip(m, &mut r, "fixture");
@@ -641,11 +641,11 @@ fn write_urdf_file_refuses_to_overwrite_and_load_robot_reads_it() {
     assert!(kinodyn::io::write_urdf_file(&m, &path, false).is_err());
     kinodyn::io::write_urdf_file(&m, &path, true).unwrap();
     let spec = path.display().to_string();
-    let back = kinodyn::io::load_robot(&spec).unwrap();
+    let back = kinodyn::library::load_robot(&spec).unwrap();
     assert_eq!(back.dof(), 4);
-    let (_, warnings) = kinodyn::io::load_robot_with(
+    let (_, warnings) = kinodyn::library::load_robot_with(
         &fixture("branched.urdf").display().to_string(),
-        &kinodyn::io::LoadOptions {
+        &kinodyn::library::LoadOptions {
             urdf: fixture_opts(Some("flange")),
         },
     )
@@ -657,8 +657,8 @@ fn write_urdf_file_refuses_to_overwrite_and_load_robot_reads_it() {
 #[test]
 fn every_builtin_round_trips_through_urdf() {
     let mut r = support::rng(11);
-    for b in kinodyn::model::library::BUILTINS {
-        let m = kinodyn::model::library::builtin(b.name).unwrap();
+    for b in kinodyn::library::BUILTINS {
+        let m = kinodyn::library::builtin(b.name).unwrap();
         round_trip(&m, &mut r, b.name);
     }
 }
@@ -670,7 +670,7 @@ fn models_scara_urdf_is_the_export_of_the_builtin() {
     let text = std::fs::read_to_string(&path).unwrap();
     assert_eq!(
         text,
-        model_to_urdf(&kinodyn::model::library::scara()),
+        model_to_urdf(&kinodyn::library::scara()),
         "regenerate with `kinodyn convert scara models/scara.urdf --force`"
     );
     let back = read_urdf(&path, &UrdfOptions::default()).unwrap();

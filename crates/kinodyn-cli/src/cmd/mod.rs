@@ -92,17 +92,17 @@ pub fn load_robot_showing(
         };
         package_paths.push((name.to_string(), std::path::PathBuf::from(dir)));
     }
-    let opts = kinodyn::io::LoadOptions {
+    let opts = kinodyn::library::LoadOptions {
         urdf: kinodyn::io::urdf::UrdfOptions {
             base_link: args.base_link.clone(),
             tip_link: args.tip_link.clone(),
             package_paths,
         },
     };
-    let (mut model, warnings) = match kinodyn::io::load_robot_with(spec, &opts) {
+    let (mut model, warnings) = match kinodyn::library::load_robot_with(spec, &opts) {
         // a file's validation error names the link and field; say which file too
         Err(e @ kinodyn::Error::InvalidModel { .. })
-            if kinodyn::model::library::builtin(spec).is_none()
+            if kinodyn::library::builtin(spec).is_none()
                 && !matches!(&e, kinodyn::Error::InvalidModel { location, .. } if location.starts_with(spec)) =>
         {
             return Err(anyhow::Error::new(e).context(spec.to_string()));

@@ -3,7 +3,7 @@
 use crate::cli::RobotsArgs;
 use crate::output::{Table, print, print_json};
 use kinodyn::JointKind;
-use kinodyn::model::library::BUILTINS;
+use kinodyn::library::BUILTINS;
 
 /// One row of the listing.
 struct Row {

@@ -20,7 +20,7 @@
 use super::TriMesh;
 use crate::error::{Error, Result};
 use crate::math::{Mat3, Vec3};
-use crate::model::Inertial;
+use crate::spatial::Inertial;
 use std::collections::HashMap;
 
 /// Volume, mass, centre of mass and inertia about the centre of mass of a

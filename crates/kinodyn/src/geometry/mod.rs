@@ -1,24 +1,21 @@
 //! Link geometry: primitive shapes and STL meshes placed in link frames,
-//! their triangle meshes, default shapes drawn from the kinematics, and mass
-//! properties from geometry ([`mass_properties`]).
+//! their triangle meshes, and mass properties from geometry
+//! ([`mass_properties`]). Default shapes drawn from a model's kinematics and
+//! the meshes a viewer draws are in [`crate::visuals`].
 //!
 //! Every mesh is in metres, in the frame named by its function; a closed mesh
 //! is consistently oriented with outward normals (counter-clockwise seen from
 //! outside), which is what [`check_closed`] verifies.
 
-mod defaults;
 mod mass;
 mod stl;
 
-pub use defaults::{
-    base_meshes, base_meshes_in, default_base_visuals, default_visuals, link_meshes, palette_color,
-};
 pub use mass::{MassProperties, check_closed, mass_properties};
-pub use stl::{read_stl, read_stl_bytes, stl_binary_bytes, write_stl_binary};
+pub use stl::{read_stl, read_stl_bytes, stl_binary_bytes};
 
 use crate::error::{Error, Result};
 use crate::math::{Mat3, Vec3};
-use crate::model::Inertial;
+use crate::spatial::Inertial;
 use crate::spatial::Se3;
 use std::f64::consts::{PI, TAU};
 use std::path::Path;

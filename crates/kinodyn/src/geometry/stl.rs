@@ -341,19 +341,6 @@ pub fn stl_binary_bytes(mesh: &TriMesh) -> Vec<u8> {
     out
 }
 
-/// Writes `mesh` to `path` as binary STL ([`stl_binary_bytes`]), through a
-/// temporary file moved into place; refuses to replace an existing file
-/// unless `overwrite`.
-pub fn write_stl_binary(mesh: &TriMesh, path: &Path, overwrite: bool) -> Result<()> {
-    let bytes = stl_binary_bytes(mesh);
-    crate::io::write_atomically(path, overwrite, |w, name| {
-        w.write_all(&bytes).map_err(|cause| crate::Error::Io {
-            path: name.to_string(),
-            cause,
-        })
-    })
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -1,9 +1,10 @@
 //! Input and output at the edges: the TOML model format ([`model_file`]),
-//! URDF import and export ([`urdf`]),
-//! command-line values with units ([`values`]), trajectory and time-series
-//! CSV files ([`trajectory_csv`]) and [`load_robot`], which resolves a
-//! `--robot` argument. These produce models or errors; they never
-//! call algorithms.
+//! URDF import and export ([`urdf`]), command-line values with units
+//! ([`values`]), trajectory and time-series CSV files ([`trajectory_csv`],
+//! [`columns`]) and files written atomically. These produce models, values
+//! or errors; the only kinematics they use is a joint's motion transform
+//! (URDF export places each joint at its offset), no algorithm.
+//! [`crate::library::load_robot`] resolves a `--robot` argument.
 
 pub mod columns;
 pub mod model_file;
@@ -24,72 +25,7 @@ pub use values::{
 };
 
 use crate::error::{Error, Result};
-use crate::model::Model;
-use crate::model::library::{BUILTINS, builtin};
 use std::path::Path;
-
-/// Options of [`load_robot_with`].
-#[derive(Clone, Debug, Default, PartialEq)]
-pub struct LoadOptions {
-    /// Options for `.urdf` files (base and tip links, package paths).
-    pub urdf: UrdfOptions,
-}
-
-/// Resolves a robot given by name or path: a built-in model
-/// ([`crate::model::library::BUILTINS`]), a `.toml` model file or a `.urdf`
-/// file (with default [`UrdfOptions`]). Warnings of a URDF import are dropped;
-/// use [`load_robot_with`] to get them.
-///
-/// ```
-/// let m = kinodyn::io::load_robot("scara").unwrap();
-/// assert_eq!(m.dof(), 4);
-/// ```
-///
-/// Errors: those of [`load_robot_with`].
-pub fn load_robot(spec: &str) -> Result<Model> {
-    load_robot_with(spec, &LoadOptions::default()).map(|(m, _)| m)
-}
-
-/// [`load_robot`] with options, returning the model and the warnings of a
-/// URDF import (empty for the other kinds).
-///
-/// Errors: a file with an extension other than `.toml` or `.urdf`
-/// ([`Error::Unsupported`]); anything else that is neither a built-in nor an
-/// existing file ([`Error::InvalidArgument`], naming the built-ins and
-/// suggesting the nearest); the errors of [`read_model_file`] and
-/// [`read_urdf`].
-pub fn load_robot_with(spec: &str, opts: &LoadOptions) -> Result<(Model, Vec<String>)> {
-    if let Some(m) = builtin(spec) {
-        return Ok((m, Vec::new()));
-    }
-    let path = Path::new(spec);
-    let ext = path
-        .extension()
-        .and_then(|e| e.to_str())
-        .map(str::to_ascii_lowercase);
-    match ext.as_deref() {
-        Some("urdf") => {
-            let imp = read_urdf(path, &opts.urdf)?;
-            return Ok((imp.model, imp.warnings));
-        }
-        Some("toml") => return read_model_file(path).map(|m| (m, Vec::new())),
-        _ => {}
-    }
-    let names: Vec<&str> = BUILTINS.iter().map(|b| b.name).collect();
-    if path.is_file() {
-        return Err(Error::Unsupported(format!(
-            "{spec}: unknown model file type (expected a .toml model file or a .urdf file; built-ins: {})",
-            names.join(", ")
-        )));
-    }
-    let hint = crate::units::nearest(spec, names.iter().copied())
-        .map(|s| format!("; did you mean \"{s}\"?"))
-        .unwrap_or_default();
-    Err(Error::InvalidArgument(format!(
-        "unknown robot \"{spec}\": not a built-in ({}) and no file of that name{hint}",
-        names.join(", ")
-    )))
-}
 
 /// Writes a file through `write` (given a buffered writer and the file's
 /// name for errors) into a temporary file in the same directory, then moves
@@ -111,6 +47,23 @@ pub(crate) fn write_atomically(
 pub fn write_text_file(path: &Path, text: &str, overwrite: bool) -> Result<()> {
     write_atomically(path, overwrite, |w, name| {
         w.write_all(text.as_bytes()).map_err(|cause| Error::Io {
+            path: name.to_string(),
+            cause,
+        })
+    })
+}
+
+/// Writes `mesh` to `path` as binary STL ([`crate::geometry::stl_binary_bytes`]), through a
+/// temporary file moved into place; refuses to replace an existing file
+/// unless `overwrite`.
+pub fn write_stl_binary(
+    mesh: &crate::geometry::TriMesh,
+    path: &Path,
+    overwrite: bool,
+) -> Result<()> {
+    let bytes = crate::geometry::stl_binary_bytes(mesh);
+    write_atomically(path, overwrite, |w, name| {
+        w.write_all(&bytes).map_err(|cause| Error::Io {
             path: name.to_string(),
             cause,
         })
@@ -253,34 +206,5 @@ impl Drop for AtomicFile {
         if let Some(i) = list.iter().position(|p| *p == self.tmp) {
             list.swap_remove(i);
         }
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn load_robot_resolves_builtins_and_explains_the_rest() {
-        assert_eq!(load_robot("scara").unwrap(), crate::model::library::scara());
-        assert_eq!(load_robot("puma560").unwrap().dof(), 6);
-        assert_eq!(
-            load_robot("scar").unwrap_err().to_string(),
-            "unknown robot \"scar\": not a built-in (scara, puma560, stanford, ur5, panda, planar2r) and no file of that name; did you mean \"scara\"?"
-        );
-        assert_eq!(
-            load_robot("puma600").unwrap_err().to_string(),
-            "unknown robot \"puma600\": not a built-in (scara, puma560, stanford, ur5, panda, planar2r) and no file of that name; did you mean \"puma560\"?"
-        );
-        assert_eq!(
-            load_robot("kuka").unwrap_err().to_string(),
-            "unknown robot \"kuka\": not a built-in (scara, puma560, stanford, ur5, panda, planar2r) and no file of that name"
-        );
-        let e = load_robot("/nonexistent/robots/arm.urdf").unwrap_err();
-        assert!(matches!(e, Error::Io { .. }), "{e}");
-        assert!(e.to_string().starts_with("/nonexistent/robots/arm.urdf: "));
-        let e = load_robot("/nonexistent/dir/arm.toml").unwrap_err();
-        assert!(matches!(e, Error::Io { .. }), "{e}");
-        assert!(e.to_string().starts_with("/nonexistent/dir/arm.toml: "));
     }
 }

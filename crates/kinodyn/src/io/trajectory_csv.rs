@@ -74,7 +74,7 @@ pub fn write_trajectory_csv_to(
 /// ```
 /// use kinodyn::trajectory::{sample, PolynomialProfile, PolynomialTrajectory};
 /// use kinodyn::io::trajectory_csv::{read_trajectory_csv, write_trajectory_csv};
-/// let m = kinodyn::model::library::scara();
+/// let m = kinodyn::library::scara();
 /// let tr = PolynomialTrajectory::new(PolynomialProfile::Septic4567, &[0.0; 4], &[0.5, 1.0, -0.5, -0.05], 1.0)?;
 /// let s = sample(&tr, 11)?;
 /// let path = std::env::temp_dir().join(format!("kinodyn-doc-{}.csv", std::process::id()));
@@ -472,7 +472,7 @@ mod tests {
     #[test]
     fn joint_number_zero_is_an_unknown_column_not_an_overflow() {
         // found by the trajectory_csv fuzz target: `qdd0` subtracted 1 from 0
-        let m = crate::model::library::scara();
+        let m = crate::library::scara();
         let text = "t [s],q1 b1 [m],qdd0 b1 [m/s^2]\n0,0,0\n1,0,0\n";
         let e = parse_trajectory_csv(text, "t.csv", &m)
             .unwrap_err()

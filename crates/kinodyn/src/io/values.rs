@@ -116,7 +116,7 @@ fn joint_values(
 /// length (prismatic) or an angle (revolute); bare numbers are SI.
 ///
 /// ```
-/// let m = kinodyn::model::library::scara();
+/// let m = kinodyn::library::scara();
 /// let q = kinodyn::io::parse_joint_vector("800mm,0,90deg,100mm", &m).unwrap();
 /// assert_eq!(q.as_slice(), &[0.8, 0.0, std::f64::consts::FRAC_PI_2, 0.1]);
 /// ```
@@ -135,7 +135,7 @@ pub fn parse_joint_vector(input: &str, model: &Model) -> Result<DVec> {
 /// unlimited where the caller allows it.
 ///
 /// ```
-/// let m = kinodyn::model::library::scara();
+/// let m = kinodyn::library::scara();
 /// let v = kinodyn::io::parse_joint_rates("1m/s,180deg/s,180deg/s,500mm/s", &m, 1).unwrap();
 /// assert_eq!(v.as_slice(), &[1.0, std::f64::consts::PI, std::f64::consts::PI, 0.5]);
 /// ```
@@ -302,7 +302,7 @@ pub fn parse_vec3(input: &str, dim: Dimension) -> Result<Vec3> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::model::library::scara;
+    use crate::library::scara;
     use std::f64::consts::FRAC_PI_2;
 
     fn err(r: Result<impl std::fmt::Debug>) -> String {

@@ -1,4 +1,6 @@
-//! Built-in robot models, each citing where its parameters come from.
+//! Robots by name or file: the built-in models, each citing where its
+//! parameters come from, and [`load_robot`], which takes a built-in's name,
+//! a TOML model file or a URDF.
 //!
 //! The SCARA of the seed report is built in Rust (`scara.rs`); the classic
 //! arms are model files in this directory (`puma560.toml`, `stanford.toml`,
@@ -9,9 +11,73 @@
 
 mod scara;
 
-pub use scara::scara_task_space;
+use crate::error::{Error, Result};
+use crate::io::{UrdfOptions, read_model_file, read_urdf};
+use crate::model::Model;
+use std::path::Path;
 
-use super::Model;
+/// Options of [`load_robot_with`].
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct LoadOptions {
+    /// Options for `.urdf` files (base and tip links, package paths).
+    pub urdf: UrdfOptions,
+}
+
+/// Resolves a robot given by name or path: a built-in model
+/// ([`BUILTINS`]), a `.toml` model file or a `.urdf`
+/// file (with default [`UrdfOptions`]). Warnings of a URDF import are dropped;
+/// use [`load_robot_with`] to get them.
+///
+/// ```
+/// let m = kinodyn::library::load_robot("scara").unwrap();
+/// assert_eq!(m.dof(), 4);
+/// ```
+///
+/// Errors: those of [`load_robot_with`].
+pub fn load_robot(spec: &str) -> Result<Model> {
+    load_robot_with(spec, &LoadOptions::default()).map(|(m, _)| m)
+}
+
+/// [`load_robot`] with options, returning the model and the warnings of a
+/// URDF import (empty for the other kinds).
+///
+/// Errors: a file with an extension other than `.toml` or `.urdf`
+/// ([`Error::Unsupported`]); anything else that is neither a built-in nor an
+/// existing file ([`Error::InvalidArgument`], naming the built-ins and
+/// suggesting the nearest); the errors of [`crate::io::read_model_file`] and
+/// [`crate::io::read_urdf`].
+pub fn load_robot_with(spec: &str, opts: &LoadOptions) -> Result<(Model, Vec<String>)> {
+    if let Some(m) = builtin(spec) {
+        return Ok((m, Vec::new()));
+    }
+    let path = Path::new(spec);
+    let ext = path
+        .extension()
+        .and_then(|e| e.to_str())
+        .map(str::to_ascii_lowercase);
+    match ext.as_deref() {
+        Some("urdf") => {
+            let imp = read_urdf(path, &opts.urdf)?;
+            return Ok((imp.model, imp.warnings));
+        }
+        Some("toml") => return read_model_file(path).map(|m| (m, Vec::new())),
+        _ => {}
+    }
+    let names: Vec<&str> = BUILTINS.iter().map(|b| b.name).collect();
+    if path.is_file() {
+        return Err(Error::Unsupported(format!(
+            "{spec}: unknown model file type (expected a .toml model file or a .urdf file; built-ins: {})",
+            names.join(", ")
+        )));
+    }
+    let hint = crate::units::nearest(spec, names.iter().copied())
+        .map(|s| format!("; did you mean \"{s}\"?"))
+        .unwrap_or_default();
+    Err(Error::InvalidArgument(format!(
+        "unknown robot \"{spec}\": not a built-in ({}) and no file of that name{hint}",
+        names.join(", ")
+    )))
+}
 
 /// A built-in model: its name, a one-line description, a short source and a
 /// constructor.
@@ -136,11 +202,37 @@ pub fn planar2r() -> Model {
 
 #[cfg(test)]
 mod tests {
+    use super::*;
+
     #[test]
     fn every_builtin_builds() {
         for b in super::BUILTINS {
             let m = (b.build)();
             assert_eq!(m.name(), b.name);
         }
+    }
+
+    #[test]
+    fn load_robot_resolves_builtins_and_explains_the_rest() {
+        assert_eq!(load_robot("scara").unwrap(), scara());
+        assert_eq!(load_robot("puma560").unwrap().dof(), 6);
+        assert_eq!(
+            load_robot("scar").unwrap_err().to_string(),
+            "unknown robot \"scar\": not a built-in (scara, puma560, stanford, ur5, panda, planar2r) and no file of that name; did you mean \"scara\"?"
+        );
+        assert_eq!(
+            load_robot("puma600").unwrap_err().to_string(),
+            "unknown robot \"puma600\": not a built-in (scara, puma560, stanford, ur5, panda, planar2r) and no file of that name; did you mean \"puma560\"?"
+        );
+        assert_eq!(
+            load_robot("kuka").unwrap_err().to_string(),
+            "unknown robot \"kuka\": not a built-in (scara, puma560, stanford, ur5, panda, planar2r) and no file of that name"
+        );
+        let e = load_robot("/nonexistent/robots/arm.urdf").unwrap_err();
+        assert!(matches!(e, Error::Io { .. }), "{e}");
+        assert!(e.to_string().starts_with("/nonexistent/robots/arm.urdf: "));
+        let e = load_robot("/nonexistent/dir/arm.toml").unwrap_err();
+        assert!(matches!(e, Error::Io { .. }), "{e}");
+        assert!(e.to_string().starts_with("/nonexistent/dir/arm.toml: "));
     }
 }

@@ -8,7 +8,7 @@
 
 use crate::math::{Mat3, Vec3};
 use crate::model::dh::{DhConvention, DhExtras, DhRow, DhTable};
-use crate::model::{Inertial, JointKind, Limits, Model, TaskCoord, TaskEntry, TaskSpace};
+use crate::model::{Inertial, JointKind, Limits, Model, scara_task_space};
 use crate::spatial::Se3;
 use std::f64::consts::{FRAC_PI_2, PI};
 
@@ -89,29 +89,6 @@ pub fn scara_table() -> DhTable {
                 limits(-0.1, 0.2),
                 inertial(0.15, [0.0, 0.0, -0.1], [5.04e-4, 5.04e-4, 7.5e-6]),
             ),
-        ],
-    }
-}
-
-/// The SCARA's task space `(phi, x, y, z)` in the order of the report's eq 16.
-pub fn scara_task_space() -> TaskSpace {
-    let pos = |name: &str, axis| TaskEntry {
-        name: name.into(),
-        coord: TaskCoord::Position(axis),
-    };
-    TaskSpace {
-        coords: vec![
-            TaskEntry {
-                name: "phi".into(),
-                coord: TaskCoord::Angle {
-                    axis: -Vec3::y(),
-                    reference: Vec3::x(),
-                    tool_axis: Vec3::x(),
-                },
-            },
-            pos("x", 0),
-            pos("y", 1),
-            pos("z", 2),
         ],
     }
 }

@@ -36,7 +36,7 @@ pub struct ModelParts {
     /// URDF); their names are unique among the frames and the link names.
     pub frames: Vec<Frame>,
     /// Shapes fixed to the base, in the base frame; empty for the shapes
-    /// derived from the kinematics ([`crate::geometry::default_base_visuals`]).
+    /// derived from the kinematics ([`crate::visuals::default_base_visuals`]).
     pub base_visuals: Vec<crate::geometry::Visual>,
 }
 

@@ -18,16 +18,17 @@
 mod builder;
 pub mod dh;
 pub(crate) mod kin;
-pub mod library;
 mod task;
 
 pub use builder::ModelParts;
 pub(crate) use builder::check_inertial;
 pub use dh::{DhConvention, DhRow, DhTable};
-pub use task::{TaskCoord, TaskEntry, TaskSpace};
+pub use task::{TaskCoord, TaskEntry, TaskSpace, scara_task_space};
+// A link's mass properties are the model's vocabulary too (`Link::inertial`).
+pub use crate::spatial::Inertial;
 
 use crate::error::{Error, Result};
-use crate::math::{DVec, Mat3, Vec3};
+use crate::math::{DVec, Vec3};
 use crate::spatial::{RigidInertia, Se3};
 use serde::{Deserialize, Serialize};
 
@@ -156,75 +157,6 @@ impl Joint {
     }
 }
 
-/// Mass properties of a rigid link: mass, centre of mass and inertia tensor
-/// about the centre of mass, both in the link frame.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Inertial {
-    /// Mass, kg.
-    pub mass: f64,
-    /// Centre of mass in the link frame, m.
-    pub com: Vec3,
-    /// Inertia tensor about the centre of mass, link-frame axes, kg m^2.
-    pub inertia: Mat3,
-}
-
-impl Inertial {
-    /// Mass properties given in another frame `c` (a CAD frame) fixed to the
-    /// link at `t_link_c`: `r = R r_c + p` and `I = R I_c R^T` (report eqs 22-23;
-    /// the inertia about the centre of mass only rotates).
-    pub fn from_frame(mass: f64, com_c: Vec3, inertia_c: Mat3, t_link_c: &Se3) -> Self {
-        let r = &t_link_c.rotation;
-        Inertial {
-            mass,
-            com: t_link_c.transform_point(&com_c),
-            inertia: r * inertia_c * r.transpose(),
-        }
-    }
-
-    /// Zero mass (a massless link).
-    pub fn zero() -> Self {
-        Inertial {
-            mass: 0.0,
-            com: Vec3::zeros(),
-            inertia: Mat3::zeros(),
-        }
-    }
-
-    /// A point mass at `com`.
-    pub fn point_mass(mass: f64, com: Vec3) -> Self {
-        Inertial {
-            mass,
-            com,
-            inertia: Mat3::zeros(),
-        }
-    }
-
-    /// The same body expressed in frame `a`, given `t_a_self` (its frame in `a`).
-    pub fn transformed(&self, t_a_self: &Se3) -> Self {
-        Inertial::from_frame(self.mass, self.com, self.inertia, t_a_self)
-    }
-
-    /// Two rigidly joined bodies in the same frame: masses add, the centre of
-    /// mass is the mass-weighted mean, inertias add about it (parallel axes,
-    /// `I += m (|d|^2 1 - d d^T)`). Zero total mass gives [`Inertial::zero`].
-    pub fn combined(&self, other: &Inertial) -> Self {
-        let m = self.mass + other.mass;
-        if m == 0.0 {
-            return Inertial::zero();
-        }
-        let c = (self.com * self.mass + other.com * other.mass) / m;
-        let shifted = |b: &Inertial| {
-            let d = b.com - c;
-            b.inertia + (Mat3::identity() * d.norm_squared() - d * d.transpose()) * b.mass
-        };
-        Inertial {
-            mass: m,
-            com: c,
-            inertia: shifted(self) + shifted(other),
-        }
-    }
-}
-
 /// A rigid link, moved by the joint of the same index.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Link {
@@ -235,7 +167,7 @@ pub struct Link {
     /// Mass properties in the link frame; `None` when not given (massless).
     pub inertial: Option<Inertial>,
     /// Shapes in the link frame; empty for the defaults
-    /// ([`crate::geometry::default_visuals`]).
+    /// ([`crate::visuals::default_visuals`]).
     pub visuals: Vec<crate::geometry::Visual>,
 }
 

@@ -58,3 +58,27 @@ impl TaskSpace {
         matches!(self.coords[k].coord, TaskCoord::Angle { .. })
     }
 }
+
+/// The task space `(phi, x, y, z)` of the seed report's SCARA, in the order
+/// of its eq 16 (the one [`crate::kinematics::scara_ik`] solves for).
+pub fn scara_task_space() -> TaskSpace {
+    let pos = |name: &str, axis| TaskEntry {
+        name: name.into(),
+        coord: TaskCoord::Position(axis),
+    };
+    TaskSpace {
+        coords: vec![
+            TaskEntry {
+                name: "phi".into(),
+                coord: TaskCoord::Angle {
+                    axis: -Vec3::y(),
+                    reference: Vec3::x(),
+                    tool_axis: Vec3::x(),
+                },
+            },
+            pos("x", 0),
+            pos("y", 1),
+            pos("z", 2),
+        ],
+    }
+}

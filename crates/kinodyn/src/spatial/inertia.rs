@@ -1,9 +1,80 @@
-//! Rigid-body inertia about a frame's origin: mass, first moment and
-//! rotational inertia (the 10 inertial parameters), and its 6 x 6 spatial form.
+//! Rigid-body inertia: mass properties about the centre of mass
+//! ([`Inertial`]), and about a frame's origin (mass, first moment and
+//! rotational inertia, the 10 inertial parameters) with its 6 x 6 spatial
+//! form ([`RigidInertia`]).
 
 use crate::math::{Mat3, Vec3, skew};
-use crate::model::Inertial;
 use crate::spatial::Se3;
+
+/// Mass properties of a rigid body: mass, centre of mass and inertia tensor
+/// about the centre of mass, both in the body's frame (for a model's link,
+/// the link frame).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Inertial {
+    /// Mass, kg.
+    pub mass: f64,
+    /// Centre of mass in the body's frame, m.
+    pub com: Vec3,
+    /// Inertia tensor about the centre of mass, the body frame's axes, kg m^2.
+    pub inertia: Mat3,
+}
+
+impl Inertial {
+    /// Mass properties given in another frame `c` (a CAD frame) fixed to the
+    /// body (a link) at `t_link_c`: `r = R r_c + p` and `I = R I_c R^T` (report eqs 22-23;
+    /// the inertia about the centre of mass only rotates).
+    pub fn from_frame(mass: f64, com_c: Vec3, inertia_c: Mat3, t_link_c: &Se3) -> Self {
+        let r = &t_link_c.rotation;
+        Inertial {
+            mass,
+            com: t_link_c.transform_point(&com_c),
+            inertia: r * inertia_c * r.transpose(),
+        }
+    }
+
+    /// Zero mass (a massless link).
+    pub fn zero() -> Self {
+        Inertial {
+            mass: 0.0,
+            com: Vec3::zeros(),
+            inertia: Mat3::zeros(),
+        }
+    }
+
+    /// A point mass at `com`.
+    pub fn point_mass(mass: f64, com: Vec3) -> Self {
+        Inertial {
+            mass,
+            com,
+            inertia: Mat3::zeros(),
+        }
+    }
+
+    /// The same body expressed in frame `a`, given `t_a_self` (its frame in `a`).
+    pub fn transformed(&self, t_a_self: &Se3) -> Self {
+        Inertial::from_frame(self.mass, self.com, self.inertia, t_a_self)
+    }
+
+    /// Two rigidly joined bodies in the same frame: masses add, the centre of
+    /// mass is the mass-weighted mean, inertias add about it (parallel axes,
+    /// `I += m (|d|^2 1 - d d^T)`). Zero total mass gives [`Inertial::zero`].
+    pub fn combined(&self, other: &Inertial) -> Self {
+        let m = self.mass + other.mass;
+        if m == 0.0 {
+            return Inertial::zero();
+        }
+        let c = (self.com * self.mass + other.com * other.mass) / m;
+        let shifted = |b: &Inertial| {
+            let d = b.com - c;
+            b.inertia + (Mat3::identity() * d.norm_squared() - d * d.transpose()) * b.mass
+        };
+        Inertial {
+            mass: m,
+            com: c,
+            inertia: shifted(self) + shifted(other),
+        }
+    }
+}
 
 /// A rigid body's inertia about the origin of the frame it is expressed in:
 /// mass `m`, first moment `h = m c` (c the centre of mass) and rotational

@@ -8,7 +8,7 @@ mod inertia;
 mod rotation;
 mod se3;
 
-pub use inertia::RigidInertia;
+pub use inertia::{Inertial, RigidInertia};
 
 pub use rotation::{AngleAxis, Quaternion, Rpy, rotation_about};
 pub use se3::Se3;

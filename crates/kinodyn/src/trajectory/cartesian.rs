@@ -115,7 +115,7 @@ fn jacobian(model: &Model, data: &mut Data, q: &[f64], task: bool) -> Result<DMa
 /// ```
 /// use kinodyn::trajectory::{cartesian_line, PolynomialProfile};
 /// use kinodyn::kinematics::ik::IkOptions;
-/// let m = kinodyn::model::library::scara();
+/// let m = kinodyn::library::scara();
 /// let (a, b) = ([0.5, 0.6, 0.9, 0.0], [0.8, 0.9, 0.7, 0.05]);
 /// let path = cartesian_line(&m, &a, &b, PolynomialProfile::Quintic345, 1.0, 11, &IkOptions::default())?;
 /// assert_eq!(path.len(), 11);

@@ -111,7 +111,7 @@ impl TrajectorySpec {
 /// ```
 /// use kinodyn::trajectory::{plan, ProfileKind, PolynomialProfile, TrajectorySpec};
 /// use kinodyn::math::DVec;
-/// let m = kinodyn::model::library::scara();
+/// let m = kinodyn::library::scara();
 /// let spec = TrajectorySpec::new(
 ///     DVec::zeros(4),
 ///     DVec::from_column_slice(&[0.5, std::f64::consts::FRAC_PI_3, -std::f64::consts::FRAC_PI_6, -0.05]),

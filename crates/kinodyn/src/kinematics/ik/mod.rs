@@ -160,7 +160,7 @@ impl Default for IkOptions {
 /// ```
 /// use kinodyn::kinematics::ik::{solve, IkMethod, IkOptions, IkTarget};
 /// use kinodyn::{Data, kinematics::fk};
-/// let model = kinodyn::model::library::scara();
+/// let model = kinodyn::library::scara();
 /// let mut data = Data::new(&model);
 /// let target = *fk(&model, &mut data, &[0.6, 0.9, -1.2, 0.05]);
 /// for method in [IkMethod::Auto, IkMethod::Numeric] {

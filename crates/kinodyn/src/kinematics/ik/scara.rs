@@ -31,7 +31,7 @@ use crate::data::Data;
 use crate::error::{Error, Result};
 use crate::kinematics::fk::{fk, task_coordinates, task_value};
 use crate::math::{DVec, sin_cos, wrap_angle};
-use crate::model::library::scara_task_space;
+use crate::model::scara_task_space;
 use crate::model::{JointKind, Model};
 use crate::spatial::Se3;
 use std::f64::consts::{FRAC_PI_2, PI};
@@ -144,7 +144,7 @@ pub fn scara_applies(model: &Model) -> Result<()> {
 ///
 /// ```
 /// use kinodyn::kinematics::ik::scara_ik;
-/// let model = kinodyn::model::library::scara();
+/// let model = kinodyn::library::scara();
 /// // The report's target: phi = 90 deg, x = 400 mm, y = -157.7 mm, z = 1050 mm.
 /// let sols = scara_ik(&model, &[std::f64::consts::FRAC_PI_2, 0.4, -0.1577, 1.05])?;
 /// assert_eq!(sols.len(), 1); // the arm is stretched: one branch
