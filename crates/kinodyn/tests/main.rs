@@ -21,6 +21,7 @@ mod lagrange_fast;
 mod library;
 mod model;
 mod model_file;
+mod module_cycles;
 mod simulation;
 mod study;
 mod symbolic;
