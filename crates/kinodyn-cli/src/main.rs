@@ -26,7 +26,7 @@ fn main() -> ExitCode {
             let code = exit_code(&err);
             #[allow(clippy::print_stderr)]
             {
-                eprintln!("error: {err:#}");
+                eprintln!("error: {}", one_line(&err));
                 if let Some(hint) = cmd::hint(&err) {
                     eprintln!("hint: {hint}");
                 }
@@ -34,6 +34,25 @@ fn main() -> ExitCode {
             ExitCode::from(code)
         }
     }
+}
+
+/// The error and its causes on one line, `a: b: c` as anyhow's `{:#}` prints
+/// them, without a cause whose text already ends the message before it
+/// (kinodyn's errors show their cause in their own message as well).
+fn one_line(err: &anyhow::Error) -> String {
+    let mut out = String::new();
+    let mut prev = String::new();
+    for e in err.chain() {
+        let text = e.to_string();
+        if out.is_empty() {
+            out.clone_from(&text);
+        } else if !prev.ends_with(&text) {
+            out += ": ";
+            out += &text;
+        }
+        prev = text;
+    }
+    out
 }
 
 /// 1 when the input was valid but has no solution, else 2.

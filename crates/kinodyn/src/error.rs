@@ -1,5 +1,11 @@
 //! The crate's one error type. Every variant says what was wrong, where, and
 //! (where one exists) what to do instead.
+//!
+//! Each message is complete on its own: a variant that wraps another error
+//! (`cause`) shows it in its message and also returns it from
+//! [`std::error::Error::source`], so a program can inspect it as a value. A
+//! printer that walks the source chain should skip a source whose text ends
+//! the message before it (`kinodyn`'s command line does).
 
 /// Result alias for kinodyn.
 pub type Result<T, E = Error> = std::result::Result<T, E>;
@@ -114,6 +120,7 @@ pub enum Error {
         /// The target of that sample, e.g. `tool at x = 0.4 m, ...` (SI).
         pose: String,
         /// Why inverse kinematics failed there.
+        #[source]
         cause: Box<Error>,
     },
     /// An adaptive integrator's step-size controller asked for a step below
@@ -148,10 +155,30 @@ pub enum Error {
     NonFiniteState {
         /// Time of the step (or evaluation) that produced it, s.
         t: f64,
-        /// Which component, e.g. `x[3]`, `qd2`, `tau1`.
-        what: String,
+        /// Which component.
+        what: StateComponent,
         /// The value (NaN or infinite).
         value: f64,
+    },
+    /// A time-series file with the wrong number of value columns.
+    #[error(
+        "{file}:{line}: expected `t [s]` and {expected} value columns, found {found}: {header}{}",
+        columns.as_ref().map(|c| format!(" ({c})")).unwrap_or_default()
+    )]
+    ColumnCount {
+        /// File name (or `<string>`).
+        file: String,
+        /// 1-based line of the header.
+        line: usize,
+        /// Value columns expected (not counting the time).
+        expected: usize,
+        /// Value columns found.
+        found: usize,
+        /// The header as written, cells joined by commas.
+        header: String,
+        /// What the value columns stand for, when the caller says (e.g.
+        /// `one torque column per joint: q1, q2`); shown in parentheses.
+        columns: Option<String>,
     },
     /// The requested operation does not apply to this model.
     #[error("{0}")]
@@ -169,8 +196,55 @@ pub enum Error {
         /// The file.
         path: String,
         /// The OS error.
+        #[source]
         cause: std::io::Error,
     },
+}
+
+/// A component of an integrated state that stopped being finite
+/// ([`Error::NonFiniteState`]). Indices are 0-based; the message numbers
+/// joints from 1.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[non_exhaustive]
+pub enum StateComponent {
+    /// Entry `i` of the integrator's state `x` (`x[i]`).
+    State(usize),
+    /// Entry `i` of the state's derivative (`f(t, x)[i]`).
+    Derivative(usize),
+    /// The position of joint `i` (`q{i+1} (joint {i+1})`).
+    Position(usize),
+    /// The velocity of joint `i` (`qd{i+1} (joint {i+1})`).
+    Velocity(usize),
+    /// The acceleration of joint `i` (`qdd{i+1} (joint {i+1})`).
+    Acceleration(usize),
+}
+
+impl StateComponent {
+    /// The component of a mechanical system with `n` joints, whose state is
+    /// `x = [q; qd]` (so `x' = [qd; qdd]`), named by joint.
+    pub fn of_joints(self, n: usize) -> Self {
+        use StateComponent::*;
+        match self {
+            State(i) if i < n => Position(i),
+            State(i) => Velocity(i - n),
+            Derivative(i) if i < n => Velocity(i),
+            Derivative(i) => Acceleration(i - n),
+            joint => joint,
+        }
+    }
+}
+
+impl std::fmt::Display for StateComponent {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let (name, j) = match *self {
+            StateComponent::State(i) => return write!(f, "x[{i}]"),
+            StateComponent::Derivative(i) => return write!(f, "f(t, x)[{i}]"),
+            StateComponent::Position(j) => ("q", j + 1),
+            StateComponent::Velocity(j) => ("qd", j + 1),
+            StateComponent::Acceleration(j) => ("qdd", j + 1),
+        };
+        write!(f, "{name}{j} (joint {j})")
+    }
 }
 
 impl Error {

@@ -100,10 +100,9 @@ pub fn load_robot_showing(
         },
     };
     let (mut model, warnings) = match kinodyn::library::load_robot_with(spec, &opts) {
-        // a file's validation error names the link and field; say which file too
+        // a model file's validation error names the link and field; say which file too
         Err(e @ kinodyn::Error::InvalidModel { .. })
-            if kinodyn::library::builtin(spec).is_none()
-                && !matches!(&e, kinodyn::Error::InvalidModel { location, .. } if location.starts_with(spec)) =>
+            if kinodyn::library::RobotSpec::of(spec) == kinodyn::library::RobotSpec::ModelFile =>
         {
             return Err(anyhow::Error::new(e).context(spec.to_string()));
         }

@@ -156,16 +156,24 @@ pub fn run(args: &SimulateArgs) -> anyhow::Result<()> {
     let input = if let Some(path) = &args.torques {
         let series = read_time_series_csv(path, n).map_err(|e| match e {
             // name the joints the columns stand for
-            kinodyn::Error::Parse { file, line, msg } if msg.starts_with("expected `t [s]`") => {
-                kinodyn::Error::Parse {
-                    file,
-                    line,
-                    msg: format!(
-                        "{msg} (one torque column per joint: {})",
-                        model.joint_names()
-                    ),
-                }
-            }
+            kinodyn::Error::ColumnCount {
+                file,
+                line,
+                expected,
+                found,
+                header,
+                ..
+            } => kinodyn::Error::ColumnCount {
+                file,
+                line,
+                expected,
+                found,
+                header,
+                columns: Some(format!(
+                    "one torque column per joint: {}",
+                    model.joint_names()
+                )),
+            },
             e => e,
         })?;
         let interpolation = if args.hold {

@@ -436,12 +436,16 @@ pub fn parse_time_series_csv(
 ) -> Result<TimeSeries> {
     let table = parse_table(text, file)?;
     table.check_time_column()?;
-    let got = table.header.len() - 1;
-    if got != expected_columns {
-        return Err(table.err(format!(
-            "expected `t [s]` and {expected_columns} value columns, found {got}: {}",
-            table.header.join(",")
-        )));
+    let found = table.header.len() - 1;
+    if found != expected_columns {
+        return Err(Error::ColumnCount {
+            file: file.to_string(),
+            line: table.header_line,
+            expected: expected_columns,
+            found,
+            header: table.header.join(","),
+            columns: None,
+        });
     }
     let names = table.header[1..].iter().map(|s| s.to_string()).collect();
     let mut columns = table.columns.into_iter();
@@ -454,8 +458,9 @@ pub fn parse_time_series_csv(
 /// `t`) followed by exactly `expected_columns` value columns (any names, SI
 /// values; e.g. one torque per joint, `tau1 [N],tau2 [N m],...`), then rows.
 ///
-/// Errors: those of [`read_trajectory_csv`] for rows, cells and times, plus
-/// a wrong number of columns or a first column that is not the time.
+/// Errors: those of [`read_trajectory_csv`] for rows, cells and times, a
+/// first column that is not the time, and a wrong number of value columns
+/// ([`Error::ColumnCount`]).
 pub fn read_time_series_csv(path: &Path, expected_columns: usize) -> Result<TimeSeries> {
     let name = path.display().to_string();
     let text = std::fs::read_to_string(path).map_err(|cause| Error::Io {

@@ -16,6 +16,39 @@ use crate::io::{UrdfOptions, read_model_file, read_urdf};
 use crate::model::Model;
 use std::path::Path;
 
+/// What a robot argument names, by the rule [`load_robot_with`] follows:
+/// a built-in's name first, then a file by its extension.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum RobotSpec {
+    /// A built-in model ([`BUILTINS`]).
+    Builtin,
+    /// A TOML model file (`.toml`); its validation errors
+    /// ([`Error::InvalidModel`]) name the link and field, not the file.
+    ModelFile,
+    /// A URDF file (`.urdf`); its validation errors name the file too.
+    Urdf,
+    /// Anything else (an unknown name, or a file of another type).
+    Other,
+}
+
+impl RobotSpec {
+    /// The kind of `spec` (not checking that a file exists).
+    pub fn of(spec: &str) -> Self {
+        if BUILTINS.iter().any(|b| b.name == spec) {
+            return RobotSpec::Builtin;
+        }
+        let ext = Path::new(spec)
+            .extension()
+            .and_then(|e| e.to_str())
+            .map(str::to_ascii_lowercase);
+        match ext.as_deref() {
+            Some("toml") => RobotSpec::ModelFile,
+            Some("urdf") => RobotSpec::Urdf,
+            _ => RobotSpec::Other,
+        }
+    }
+}
+
 /// Options of [`load_robot_with`].
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct LoadOptions {
@@ -47,21 +80,19 @@ pub fn load_robot(spec: &str) -> Result<Model> {
 /// suggesting the nearest); the errors of [`crate::io::read_model_file`] and
 /// [`crate::io::read_urdf`].
 pub fn load_robot_with(spec: &str, opts: &LoadOptions) -> Result<(Model, Vec<String>)> {
-    if let Some(m) = builtin(spec) {
-        return Ok((m, Vec::new()));
-    }
     let path = Path::new(spec);
-    let ext = path
-        .extension()
-        .and_then(|e| e.to_str())
-        .map(str::to_ascii_lowercase);
-    match ext.as_deref() {
-        Some("urdf") => {
+    match RobotSpec::of(spec) {
+        RobotSpec::Builtin => {
+            if let Some(m) = builtin(spec) {
+                return Ok((m, Vec::new()));
+            }
+        }
+        RobotSpec::Urdf => {
             let imp = read_urdf(path, &opts.urdf)?;
             return Ok((imp.model, imp.warnings));
         }
-        Some("toml") => return read_model_file(path).map(|m| (m, Vec::new())),
-        _ => {}
+        RobotSpec::ModelFile => return read_model_file(path).map(|m| (m, Vec::new())),
+        RobotSpec::Other => {}
     }
     let names: Vec<&str> = BUILTINS.iter().map(|b| b.name).collect();
     if path.is_file() {

@@ -23,7 +23,7 @@
 // Stage formulas read best as indexed sums over the state.
 #![allow(clippy::needless_range_loop)]
 
-use crate::error::{Error, Result};
+use crate::error::{Error, Result, StateComponent};
 
 /// A first-order system `xdot = f(t, x)` of fixed dimension.
 pub trait OdeSystem {
@@ -174,7 +174,7 @@ fn check_finite(t: f64, x: &[f64]) -> Result<()> {
         None => Ok(()),
         Some(i) => Err(Error::NonFiniteState {
             t,
-            what: format!("x[{i}]"),
+            what: StateComponent::State(i),
             value: x[i],
         }),
     }
@@ -200,14 +200,14 @@ fn eval(
 ) -> Result<()> {
     stats.evaluations += 1;
     sys.rhs(t, x, xdot)?;
-    check_finite(t, xdot).map_err(|e| match e {
-        Error::NonFiniteState { t, what, value } => Error::NonFiniteState {
+    match xdot.iter().position(|v| !v.is_finite()) {
+        None => Ok(()),
+        Some(i) => Err(Error::NonFiniteState {
             t,
-            what: format!("f(t, x){}", what.trim_start_matches('x')),
-            value,
-        },
-        e => e,
-    })
+            what: StateComponent::Derivative(i),
+            value: xdot[i],
+        }),
+    }
 }
 
 /// Shared state of the fixed-step methods: the grid, both ends of the last

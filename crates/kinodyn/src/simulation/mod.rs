@@ -554,7 +554,8 @@ fn robot_system<'m>(
 /// is called with the fraction of time done (0..=1) about every 1 %.
 ///
 /// A state that stops being finite is an [`Error::NonFiniteState`] naming the
-/// joint (`q3`, `qd3` for the state, `qd3'`/`qdd3` for its derivative).
+/// joint ([`crate::error::StateComponent`]: the position, velocity or
+/// acceleration of a joint).
 pub fn simulate_system(
     system: &mut dyn MechanicalSystem,
     controller: &mut dyn Controller,
@@ -697,7 +698,7 @@ fn simulate_named(
     simulate_inner(system, controller, q0, qd0, options, progress, recorder).map_err(|e| match e {
         Error::NonFiniteState { t, what, value } => Error::NonFiniteState {
             t,
-            what: name_state_component(&what, n),
+            what: what.of_joints(n),
             value,
         },
         e => e,
@@ -796,23 +797,6 @@ impl Recorder for Blocks<'_> {
     }
     fn finish(&mut self, plant: &mut Plant<'_, '_>) -> Result<()> {
         self.flush(plant)
-    }
-}
-
-/// `x[i]` -> `q{i+1}` or `qd{i-n+1}`; `f(t, x)[i]` -> `qd{i+1}` or `qdd{i-n+1}`.
-fn name_state_component(what: &str, n: usize) -> String {
-    let parse = |s: &str| s.strip_suffix(']').and_then(|s| s.parse::<usize>().ok());
-    let (names, index) = if let Some(i) = what.strip_prefix("x[").and_then(parse) {
-        (["q", "qd"], i)
-    } else if let Some(i) = what.strip_prefix("f(t, x)[").and_then(parse) {
-        (["qd", "qdd"], i)
-    } else {
-        return what.to_string();
-    };
-    if index < n {
-        format!("{}{} (joint {})", names[0], index + 1, index + 1)
-    } else {
-        format!("{}{} (joint {})", names[1], index - n + 1, index - n + 1)
     }
 }
 
