@@ -1,24 +1,16 @@
-//! Forward kinematics and the task Jacobian of the built-in SCARA at the
-//! report's initial pose.
+//! Loads the SCARA from its URDF and computes the joint forces of one
+//! state by RNEA.
 use kinodyn::prelude::*;
 
 fn main() -> kinodyn::Result<()> {
-    let model = kinodyn::library::scara();
+    let urdf = concat!(env!("CARGO_MANIFEST_DIR"), "/../../models/scara.urdf");
+    let model = load(urdf)?;
     let mut data = Data::new(&model);
-    let q = [0.8, 0.0, std::f64::consts::FRAC_PI_2, 0.1];
-    let t = fk(&model, &mut data, &q);
-    let h = t.to_homogeneous();
-    for r in 0..4 {
-        let row: Vec<String> = (0..4).map(|c| format!("{:>9.4}", h[(r, c)])).collect();
-        #[allow(clippy::print_stdout)]
-        {
-            println!("{}", row.join(" "));
-        }
-    }
-    let jt = task_jacobian(&model, &mut data, &q)?;
+    let (q, qd, qdd) = ([0.8, 0.0, 1.5708, 0.1], [0.1; 4], [0.5; 4]);
+    let tau = rnea(&model, &mut data, &q, &qd, &qdd);
     #[allow(clippy::print_stdout)]
     {
-        println!("task Jacobian (phi, x, y, z):\n{jt}");
+        println!("tau = {}", tau.transpose());
     }
     Ok(())
 }

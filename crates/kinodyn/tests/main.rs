@@ -10,6 +10,7 @@ mod dynamics;
 mod edge_cases;
 mod fk;
 mod frames;
+mod front_door;
 mod generated;
 mod geometry;
 mod ik;
