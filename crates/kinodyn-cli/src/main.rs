@@ -4,6 +4,7 @@
 //! not converged, a Cartesian path through an unreachable pose); 2 invalid input or any other error;
 //! 130 interrupted (Ctrl-C, SIGTERM, SIGHUP: no file is left changed). A broken pipe exits 0.
 
+mod bench;
 mod cli;
 mod cmd;
 mod interrupt;

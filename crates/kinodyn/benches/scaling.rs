@@ -1,19 +1,23 @@
 //! How the recursive algorithms grow with the number of joints: random
 //! chains (revolute and prismatic joints, random D-H parameters and
 //! inertias, `tests/support.rs`) of 4, 8, 16, 32 and 64 joints. Prints a
-//! table of the median ns per call (`kinodyn::bench`, as `kinodyn bench`
-//! measures) and the fitted exponent of each algorithm, the least-squares
+//! table of the median ns per call (`kinodyn bench`'s timer,
+//! `crates/kinodyn-cli/src/bench.rs`) and the fitted exponent of each algorithm, the least-squares
 //! slope of log t against log n (RNEA and ABA should be ~1, CRBA ~2), with
 //! the ns per joint of the linear ones (slope of t against n); then
 //! criterion's figures. `cargo bench -p kinodyn --bench scaling`
 #![allow(clippy::expect_used, clippy::print_stdout)]
 
+/// The kernel timer of `kinodyn bench`.
+#[path = "../../kinodyn-cli/src/bench.rs"]
+#[allow(dead_code, unused_imports)]
+mod bench;
 #[path = "../tests/support.rs"]
 mod support;
 
+use bench::{BenchOptions, BenchStates, Kernel, time_selected};
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
 use kinodyn::Data;
-use kinodyn::bench::{BenchOptions, BenchStates, Kernel, time_selected};
 use kinodyn::dynamics::{aba, crba, rnea};
 use kinodyn::model::DhConvention;
 use std::hint::black_box;

@@ -6,7 +6,6 @@ use kinodyn::batch::{
     BLOCK, Layout, PARALLEL_MIN, States, StatesMut, aba_batch, fk_batch, lagrange_batch,
     rnea_batch, trajectory_states,
 };
-use kinodyn::bench::{BenchOptions, Kernel, time_kernels, time_selected};
 use kinodyn::dynamics::{aba, lagrange, rnea};
 use kinodyn::kinematics::fk;
 use kinodyn::model::DhConvention;
@@ -14,7 +13,6 @@ use kinodyn::study::{StudySpec, run_study};
 use kinodyn::trajectory::{TrajectoryPoint, sample};
 use kinodyn::{Data, Model, Se3};
 use rand::Rng;
-use std::time::Duration;
 
 /// `len` random states, state-major.
 fn states(model: &Model, len: usize, seed: u64) -> (Vec<f64>, Vec<f64>, Vec<f64>) {
@@ -239,42 +237,4 @@ fn the_study_forces_are_the_per_sample_kernels() {
         (q.len(), qd.len(), qdd.len()),
         (traj.len(), traj.len(), traj.len())
     );
-}
-
-#[test]
-fn kernel_timer_gives_positive_times_for_every_kernel() {
-    let model = scara();
-    let options = BenchOptions {
-        batches: 3,
-        batch_time: Duration::from_millis(2),
-        warmup: Duration::from_millis(2),
-        states: 16,
-        seed: 5,
-    };
-    let mut calls = Vec::new();
-    let t = time_kernels(&model, &options, &mut |k, done, total| {
-        calls.push((k, done, total))
-    })
-    .unwrap();
-    assert_eq!(t.dof, 4);
-    for k in Kernel::ALL {
-        let ns = t.ns_per_call(k).unwrap();
-        assert!(ns.is_finite() && ns > 0.0, "{k:?}: {ns}");
-        assert!(calls.contains(&(k, 0, 3)) && calls.contains(&(k, 3, 3)));
-    }
-    let k = &t.kernels[0];
-    assert!(k.min_ns <= k.ns_per_call && k.ns_per_call <= k.max_ns && k.calls_per_batch >= 1);
-    let one = time_selected(&model, &[Kernel::Crba], &options, &mut |_, _, _| {}).unwrap();
-    assert_eq!(one.kernels.len(), 1);
-    assert!(one.ns_per_call(Kernel::Rnea).is_none());
-    let bad = BenchOptions {
-        batches: 0,
-        ..options
-    };
-    assert!(time_kernels(&model, &bad, &mut |_, _, _| {}).is_err());
-    // the states are seeded
-    let a = kinodyn::bench::BenchStates::random(&model, 4, 1);
-    assert_eq!(a, kinodyn::bench::BenchStates::random(&model, 4, 1));
-    assert_ne!(a, kinodyn::bench::BenchStates::random(&model, 4, 2));
-    model.check_q_limits(&a.q[..4]).unwrap();
 }

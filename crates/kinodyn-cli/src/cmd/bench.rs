@@ -2,9 +2,9 @@
 
 use super::load_robot;
 use super::study::progress_bar;
+use crate::bench::{BenchOptions, Kernel, time_kernels};
 use crate::cli::BenchArgs;
 use crate::output::{Table, num, print};
-use kinodyn::bench::{BenchOptions, Kernel, time_kernels};
 use serde_json::{Value, json};
 
 pub fn run(args: &BenchArgs) -> anyhow::Result<()> {

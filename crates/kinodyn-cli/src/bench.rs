@@ -7,12 +7,12 @@
 //! Inputs and results pass through [`std::hint::black_box`], so the compiler
 //! can neither hoist a call out of the loop nor drop it.
 
-use crate::ReferenceFrame;
-use crate::data::Data;
-use crate::dynamics::{aba, crba, lagrange, rnea};
-use crate::error::{Error, Result};
-use crate::kinematics::{fk, tool_jacobian};
-use crate::model::{JointKind, Model};
+use kinodyn::ReferenceFrame;
+use kinodyn::data::Data;
+use kinodyn::dynamics::{aba, crba, lagrange, rnea};
+use kinodyn::error::{Error, Result};
+use kinodyn::kinematics::{fk, tool_jacobian};
+use kinodyn::model::{JointKind, Model};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use std::f64::consts::PI;
@@ -146,10 +146,6 @@ impl BenchStates {
     pub fn len(&self) -> usize {
         self.q.len().checked_div(self.dof).unwrap_or(0)
     }
-    /// True when there are none.
-    pub fn is_empty(&self) -> bool {
-        self.len() == 0
-    }
 }
 
 /// The timing of one kernel.
@@ -178,6 +174,7 @@ pub struct KernelTimings {
 
 impl KernelTimings {
     /// The median ns per call of `kernel`, if it was timed.
+    #[cfg(test)]
     pub fn ns_per_call(&self, kernel: Kernel) -> Option<f64> {
         self.kernels
             .iter()
@@ -339,5 +336,48 @@ fn measure(
         min_ns: ns[0],
         max_ns: ns[m - 1],
         calls_per_batch: per_batch,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn kernel_timer_gives_positive_times_for_every_kernel() {
+        let model = kinodyn::library::scara();
+        let options = BenchOptions {
+            batches: 3,
+            batch_time: Duration::from_millis(2),
+            warmup: Duration::from_millis(2),
+            states: 16,
+            seed: 5,
+        };
+        let mut calls = Vec::new();
+        let t = time_kernels(&model, &options, &mut |k, done, total| {
+            calls.push((k, done, total))
+        })
+        .unwrap();
+        assert_eq!(t.dof, 4);
+        for k in Kernel::ALL {
+            let ns = t.ns_per_call(k).unwrap();
+            assert!(ns.is_finite() && ns > 0.0, "{k:?}: {ns}");
+            assert!(calls.contains(&(k, 0, 3)) && calls.contains(&(k, 3, 3)));
+        }
+        let k = &t.kernels[0];
+        assert!(k.min_ns <= k.ns_per_call && k.ns_per_call <= k.max_ns && k.calls_per_batch >= 1);
+        let one = time_selected(&model, &[Kernel::Crba], &options, &mut |_, _, _| {}).unwrap();
+        assert_eq!(one.kernels.len(), 1);
+        assert!(one.ns_per_call(Kernel::Rnea).is_none());
+        let bad = BenchOptions {
+            batches: 0,
+            ..options
+        };
+        assert!(time_kernels(&model, &bad, &mut |_, _, _| {}).is_err());
+        // the states are seeded
+        let a = BenchStates::random(&model, 4, 1);
+        assert_eq!(a, BenchStates::random(&model, 4, 1));
+        assert_ne!(a, BenchStates::random(&model, 4, 2));
+        model.check_q_limits(&a.q[..4]).unwrap();
     }
 }
