@@ -694,7 +694,7 @@ fn wrap(lang: Language, sig: &Signature, f: &Function, body: &str) -> String {
 /// `dynamics` (`mass_matrix`, `coriolis`, `gravity`, `inverse_dynamics`).
 pub fn functions(
     prefix: &str,
-    fk: Option<&super::SymTransform>,
+    fk: Option<&super::chain::SymTransform>,
     jacobian: Option<(&ExprRows, Option<&ExprRows>)>,
     dynamics: Option<&super::SymDynamics>,
 ) -> Vec<Function> {
