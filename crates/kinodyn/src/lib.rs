@@ -33,7 +33,7 @@ pub use library::load_robot as load;
 
 /// The names a program calls first: `use kinodyn::prelude::*;`.
 ///
-/// Loading ([`load`](crate::load): a built-in's name, a `.toml` model file or
+/// Loading ([`load`]: a built-in's name, a `.toml` model file or
 /// a `.urdf`), the [`Model`] and its [`Data`], forward kinematics and the
 /// Jacobians, the dynamics (RNEA, CRBA, ABA, forward and inverse dynamics,
 /// gravity), simulation and the case study, with the error and math types.

@@ -27,6 +27,6 @@ mod rational;
 pub use chain::sym_steps;
 pub use chain::{SymChain, Symbols, sym_chain};
 pub use derive::{SymDynamics, TaskValue, dynamics, geometric_jacobian, task_space};
-pub use expr::{Expr, Sum, Term, Values, Var};
+pub use expr::{Expr, MAX_ANGLES, MAX_MONOMIAL_VARS, Sum, Term, Values, Var};
 pub use print::{Names, length_unit_scale, text, text_scaled};
 pub use rational::Q;

@@ -7,7 +7,7 @@
 //! acceleration without gravity the columns of `M(q)` (Walker & Orin 1982,
 //! method 1); [`forward_kinematics`] multiplies the transforms out.
 //!
-//! Each D-H row is walked as `pre * joint * post` ([`DhStep`]): through the
+//! Each D-H row is walked as `pre * joint * post` (`DhStep`): through the
 //! constant parts the velocities and accelerations change frame only;
 //! through `joint` (`Rz(theta) Tz(d)`, its axis `z` through the origin) the
 //! joint's rate and acceleration enter. Forces go back the same way, and the
