@@ -29,7 +29,7 @@ pub use crate::spatial::Inertial;
 
 use crate::error::{Error, Result};
 use crate::math::{DVec, Vec3};
-use crate::spatial::{RigidInertia, Se3};
+use crate::spatial::Se3;
 use serde::{Deserialize, Serialize};
 
 /// The kind of a 1-DoF joint.
@@ -193,9 +193,6 @@ pub struct Model {
     /// Mass properties of each link in its link frame, the payload merged
     /// into the tool's link; zero for massless links. Derived from `parts`.
     pub(crate) link_inertials: Vec<Inertial>,
-    /// The same inertias about each joint's body-frame origin, in body axes
-    /// (what the recursive algorithms use). Derived from `link_inertials`.
-    pub(crate) body_inertias: Vec<RigidInertia>,
     /// The per-joint records the kernels iterate over, in canonical kernel
     /// frames (`kin` module docs). Derived from `parts` and `link_inertials`
     /// (a function of them, so it needs no comparing, but derives `PartialEq`
@@ -219,17 +216,11 @@ impl Model {
             link_inertials[tool] =
                 link_inertials[tool].combined(&payload.transformed(&parts.t_flange_tool));
         }
-        let body_inertias: Vec<RigidInertia> = link_inertials
-            .iter()
-            .zip(&parts.links)
-            .map(|(b, l)| RigidInertia::from_inertial(b).transformed(&l.t_joint_link))
-            .collect();
         let (kin, kin_tool) = kin::kernel_joints(&parts, &link_inertials);
         Ok(Model {
             parts,
             dh: None,
             link_inertials,
-            body_inertias,
             kin,
             kin_tool,
         })
@@ -258,11 +249,6 @@ impl Model {
     /// for the tool's link; zero mass for a massless link.
     pub fn link_inertial(&self, i: usize) -> &Inertial {
         &self.link_inertials[i]
-    }
-
-    /// Inertia of link `i` about joint `i`'s body-frame origin, in body axes.
-    pub fn body_inertia(&self, i: usize) -> &RigidInertia {
-        &self.body_inertias[i]
     }
 
     /// The payload at the tool (in the tool frame), if any.
