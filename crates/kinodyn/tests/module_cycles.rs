@@ -370,10 +370,7 @@ fn module_edges(files: &[SourceFile]) -> Edges {
     let resolve = |mut t: ModPath| {
         for _ in 0..16 {
             // the longest prefix that is a module, and the name after it
-            let Some(k) = (0..t.len())
-                .rev()
-                .find(|&k| modules.contains(&t[..k].to_vec()))
-            else {
+            let Some(k) = (0..t.len()).rev().find(|&k| modules.contains(&t[..k])) else {
                 break;
             };
             match reexports.get(&(t[..k].to_vec(), t[k].clone())) {
@@ -395,7 +392,7 @@ fn module_edges(files: &[SourceFile]) -> Edges {
         let t = resolve(t);
         let s = &r.at;
         let common = s.iter().zip(&t).take_while(|(a, b)| a == b).count();
-        if common < s.len() && common < t.len() && modules.contains(&t[..=common].to_vec()) {
+        if common < s.len() && common < t.len() && modules.contains(&t[..=common]) {
             edges
                 .entry((s[..common].to_vec(), s[common].clone(), t[common].clone()))
                 .or_default()
