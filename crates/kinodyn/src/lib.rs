@@ -45,7 +45,7 @@ pub use library::load_robot as load;
 /// let mut data = Data::new(&model);
 /// let q = [0.8, 0.0, std::f64::consts::FRAC_PI_2, 0.1];
 /// let pose = *fk(&model, &mut data, &q);
-/// let j = tool_jacobian(&model, &mut data, &q, ReferenceFrame::World);
+/// let j = tool_jacobian(&model, &mut data, &q, ReferenceFrame::World).clone();
 /// let m = crba(&model, &mut data, &q).clone();
 /// let tau = rnea(&model, &mut data, &q, &[0.0; 4], &[1.0, 0.0, 0.0, 0.0]).clone();
 /// let qdd = aba(&model, &mut data, &q, &[0.0; 4], tau.as_slice());
