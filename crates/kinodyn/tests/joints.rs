@@ -90,7 +90,7 @@ fn the_general_algorithms_equal_the_one_coordinate_kernels() {
         ));
     }
     for lib in ["scara", "puma560", "stanford", "ur5"] {
-        models.push(kinodyn::model::library::builtin(lib).unwrap());
+        models.push(kinodyn::library::builtin(lib).unwrap());
     }
     for (k, fast) in models.iter().enumerate() {
         assert!(!fast.uses_general_algorithms());

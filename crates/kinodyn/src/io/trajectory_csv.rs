@@ -74,7 +74,7 @@ pub fn write_trajectory_csv_to(
 /// ```
 /// use kinodyn::trajectory::{sample, PolynomialProfile, PolynomialTrajectory};
 /// use kinodyn::io::trajectory_csv::{read_trajectory_csv, write_trajectory_csv};
-/// let m = kinodyn::model::library::scara();
+/// let m = kinodyn::library::scara();
 /// let tr = PolynomialTrajectory::new(PolynomialProfile::Septic4567, &[0.0; 4], &[0.5, 1.0, -0.5, -0.05], 1.0)?;
 /// let s = sample(&tr, 11)?;
 /// let path = std::env::temp_dir().join(format!("kinodyn-doc-{}.csv", std::process::id()));
@@ -436,12 +436,16 @@ pub fn parse_time_series_csv(
 ) -> Result<TimeSeries> {
     let table = parse_table(text, file)?;
     table.check_time_column()?;
-    let got = table.header.len() - 1;
-    if got != expected_columns {
-        return Err(table.err(format!(
-            "expected `t [s]` and {expected_columns} value columns, found {got}: {}",
-            table.header.join(",")
-        )));
+    let found = table.header.len() - 1;
+    if found != expected_columns {
+        return Err(Error::ColumnCount {
+            file: file.to_string(),
+            line: table.header_line,
+            expected: expected_columns,
+            found,
+            header: table.header.join(","),
+            columns: None,
+        });
     }
     let names = table.header[1..].iter().map(|s| s.to_string()).collect();
     let mut columns = table.columns.into_iter();
@@ -454,8 +458,9 @@ pub fn parse_time_series_csv(
 /// `t`) followed by exactly `expected_columns` value columns (any names, SI
 /// values; e.g. one torque per joint, `tau1 [N],tau2 [N m],...`), then rows.
 ///
-/// Errors: those of [`read_trajectory_csv`] for rows, cells and times, plus
-/// a wrong number of columns or a first column that is not the time.
+/// Errors: those of [`read_trajectory_csv`] for rows, cells and times, a
+/// first column that is not the time, and a wrong number of value columns
+/// ([`Error::ColumnCount`]).
 pub fn read_time_series_csv(path: &Path, expected_columns: usize) -> Result<TimeSeries> {
     let name = path.display().to_string();
     let text = std::fs::read_to_string(path).map_err(|cause| Error::Io {
@@ -472,7 +477,7 @@ mod tests {
     #[test]
     fn joint_number_zero_is_an_unknown_column_not_an_overflow() {
         // found by the trajectory_csv fuzz target: `qdd0` subtracted 1 from 0
-        let m = crate::model::library::scara();
+        let m = crate::library::scara();
         let text = "t [s],q1 b1 [m],qdd0 b1 [m/s^2]\n0,0,0\n1,0,0\n";
         let e = parse_trajectory_csv(text, "t.csv", &m)
             .unwrap_err()
