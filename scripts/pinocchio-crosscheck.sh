@@ -114,5 +114,5 @@ done
     --package-path "example-robot-data=$(dirname "$erd")" \
     || fail "joint_crosscheck failed"
 status=0
-"$python" "$repo/scripts/pinocchio_joints.py" "$joints_out" --tol "$tol" || status=$?
+"$python" "$repo/scripts/pinocchio_joints.py" "$joints_out" --tol "$tol" --kinodyn "$kinodyn" || status=$?
 [[ $status -eq 0 ]] || fail "kinodyn and Pinocchio disagree on the joint models (exit $status; files in $joints_out)"

@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """kinodyn against Pinocchio on every joint type and on floating bases.
 
-    pinocchio_joints.py DIR [--tol 1e-9]
+    pinocchio_joints.py DIR [--tol 1e-9] [--kinodyn BIN]
 
 Reads the files `cargo run -p kinodyn --example joint_crosscheck -- DIR`
 writes: random trees mixing every joint type ("kind": "mixed"), which this
@@ -20,6 +20,10 @@ and the joint it follows, M is taken column by column from rnea and forward
 dynamics is M^-1 (tau - nle). Pinocchio 4.1 crashes on a mimic of a helical
 joint, so the generated models have none (kinodyn's own tests cover them).
 
+With --kinodyn, the command line itself is checked on each URDF robot:
+`kinodyn fk`, `jacobian` and `dynamics --floating-base --json` at the first
+state against Pinocchio.
+
 Tolerance per quantity (normwise): max |kinodyn - pinocchio| <= tol *
 max(1, max |pinocchio|). A URDF's joint damping and friction, which
 Pinocchio's rnea and aba leave out, are added to its rnea and taken from
@@ -33,6 +37,7 @@ import glob
 import json
 import math
 import os
+import subprocess
 import sys
 
 import numpy as np
@@ -236,10 +241,64 @@ def compare(path, tol, worst):
     ]
 
 
+def check_cli(path, kinodyn, tol, worst):
+    """The `kinodyn` command line on a URDF robot with --floating-base: fk,
+    jacobian and dynamics --json at the file's first state, against
+    Pinocchio."""
+    with open(path) as f:
+        doc = json.load(f)
+    model, fid = build_urdf(doc)
+    data = model.createData()
+    q_pin, perm = maps(model, doc)
+    st = doc["states"][0]
+    q = q_pin(np.asarray(st["q"]))
+    v = np.zeros(model.nv)
+    a = np.zeros(model.nv)
+    v[perm] = st["v"]
+    a[perm] = st["a"]
+    base = [kinodyn, "--robot", doc["urdf"], "--floating-base", "--ignore-limits", "--json",
+            "--q", ",".join(repr(x) for x in st["q"])]
+    for p in doc.get("package_paths", []):
+        base += ["--package-path", p]
+
+    def run(cmd, extra=()):
+        out = subprocess.run([base[0], cmd] + base[1:] + list(extra), capture_output=True, text=True)
+        if out.returncode != 0:
+            raise RuntimeError(f"kinodyn {cmd} failed: {out.stderr.strip()}")
+        return json.loads(out.stdout)
+
+    pin.forwardKinematics(model, data, q)
+    pin.updateFramePlacements(model, data)
+    ref = {"cli fk": data.oMf[fid].homogeneous}
+    jac = np.asarray(pin.computeFrameJacobian(model, data, q, fid, pin.LOCAL_WORLD_ALIGNED))
+    ref["cli jacobian"] = jac.reshape(6, model.nv)[:, perm]
+    m = np.asarray(pin.crba(model, data, q)).reshape(model.nv, model.nv)
+    ref["cli mass matrix"] = (np.triu(m) + np.triu(m, 1).T)[np.ix_(perm, perm)]
+    friction = np.asarray(model.damping) * v + np.asarray(model.friction) * np.sign(v)
+    ref["cli rnea"] = (np.asarray(pin.rnea(model, data, q, v, a)) + friction)[perm]
+    rates = ["--qd", ",".join(repr(x) for x in st["v"]), "--qdd", ",".join(repr(x) for x in st["a"])]
+    fk_out, jac_out, dyn_out = run("fk"), run("jacobian"), run("dynamics", rates)
+    got = {
+        "cli fk": np.asarray(fk_out["T"]).reshape(4, 4),
+        "cli jacobian": np.asarray(jac_out["geometric"]).reshape(6, model.nv),
+        "cli mass matrix": np.asarray(dyn_out["M"]).reshape(model.nv, model.nv),
+        "cli rnea": np.asarray(dyn_out["tau_rnea"]),
+    }
+    failures = []
+    for name, r in ref.items():
+        r = np.asarray(r)
+        e = float(np.abs(got[name] - r).max() / max(1.0, float(np.abs(r).max())))
+        worst[("urdf", name)] = max(worst.get(("urdf", name), 0.0), e)
+        if not e <= tol:
+            failures.append(f"{os.path.basename(path)}: {name} differs by {e:.3e} (relative)")
+    return failures
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("dir")
     ap.add_argument("--tol", type=float, default=1e-9)
+    ap.add_argument("--kinodyn", help="the kinodyn binary: also check its fk, jacobian and dynamics --json on the URDF robots")
     args = ap.parse_args()
     files = sorted(glob.glob(os.path.join(args.dir, "*.json")))
     if not files:
@@ -250,6 +309,10 @@ def main():
     for p in files:
         try:
             failures += compare(p, args.tol, worst)
+            if args.kinodyn:
+                with open(p) as f:
+                    if json.load(f)["kind"] == "urdf":
+                        failures += check_cli(p, args.kinodyn, args.tol, worst)
         except (ValueError, KeyError, OSError, RuntimeError) as e:
             failures.append(f"{os.path.basename(p)}: {e}")
     kinds = {}

@@ -24,7 +24,6 @@ mod support;
 
 use kinodyn::dynamics::{aba, crba, rnea};
 use kinodyn::io::urdf::{UrdfOptions, read_urdf};
-use kinodyn::kinematics::fk::joint_motion;
 use kinodyn::kinematics::{fk, tool_jacobian};
 use kinodyn::math::{DMat, DVec};
 use kinodyn::{Data, JointKind, Model, ReferenceFrame, Se3};
@@ -62,7 +61,7 @@ fn describe_joints(m: &Model) -> Value {
                 Some(k) => p.links[k].t_joint_link * j.t_parent_joint,
                 None => *m.t_world_base() * j.t_parent_joint,
             };
-            let placement = t_parent * joint_motion(j.kind, &j.axis, j.offset);
+            let placement = t_parent * j.kind.motion(&j.axis, j.offset);
             let body = m.link_inertial(i).transformed(&p.links[i].t_joint_link);
             let mut d = json!({
                 "name": j.name,
@@ -230,6 +229,10 @@ fn run(args: &[String]) -> Result<(), String> {
         let doc = json!({
             "kind": "urdf",
             "urdf": std::fs::canonicalize(path).map_err(|e| e.to_string())?,
+            "package_paths": packages
+                .iter()
+                .map(|(n, d)| format!("{n}={}", d.display()))
+                .collect::<Vec<_>>(),
             "gravity": m.gravity().as_slice(),
             "index": index_map(&m),
             "tool_frame": tool,

@@ -47,10 +47,13 @@ fn subspace_force(k: &KinJoint, ia: &ArticulatedInertia) -> (Pair, f64) {
 /// O(n); no allocation. For a singular M(q) (see
 /// [`check_mass`](super::check_mass)) the result is not finite.
 ///
-/// Spatial quantities are kept as 3-vector halves, symmetric and general
-/// 3 x 3 blocks, every parent-to-body transform as elementary rotations and
-/// a translation ([`Step`]), and the motion subspace of a 1-DoF joint is one
-/// axis, so no 6 x 6 product is formed.
+/// For revolute and prismatic joints, spatial quantities are kept as
+/// 3-vector halves, symmetric and general 3 x 3 blocks, every
+/// parent-to-body transform as elementary rotations and a translation
+/// (`Step`), and a joint's motion subspace is its kernel z, so no 6 x 6
+/// product is formed; other joint types run Featherstone's table 7.1 with
+/// 6 x 6 articulated inertias, and models with mimic joints the Cholesky
+/// route.
 ///
 /// # Panics
 /// If `q` is not of length `model.nq()` or another slice not of length

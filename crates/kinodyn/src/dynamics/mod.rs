@@ -25,8 +25,6 @@
 //! rotor) makes [`aba`] and [`forward_dynamics_cholesky`] return non-finite
 //! accelerations: [`check_mass`] finds such joints up front.
 
-// aba's docs name its crate-private `Step` as a link
-#[allow(rustdoc::private_intra_doc_links)]
 pub(crate) mod aba;
 mod crba;
 mod energy;

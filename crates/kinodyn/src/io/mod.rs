@@ -2,8 +2,8 @@
 //! URDF import and export ([`urdf`]), command-line values with units
 //! ([`values`]), trajectory and time-series CSV files ([`trajectory_csv`],
 //! [`columns`]) and files written atomically. These produce models, values
-//! or errors; the only kinematics they use is a joint's motion transform
-//! (URDF export places each joint at its offset), no algorithm.
+//! or errors and call no algorithm (URDF export places each joint at its
+//! offset with the joint model's `JointKind::motion`).
 //! [`crate::library::load_robot`] resolves a `--robot` argument.
 
 pub mod columns;

@@ -15,7 +15,6 @@
 
 use crate::error::{Error, Result};
 use crate::geometry::{Shape, Visual};
-use crate::kinematics::fk::joint_motion;
 use crate::math::{Mat3, Vec3};
 use crate::model::{
     Drive, Frame, Inertial, Joint, JointKind, Limits, Link, Mimic, Model, ModelParts,
@@ -694,11 +693,9 @@ fn parse(
                 let j = &joints[k];
                 let lock = match (&j.mimic, j.kind) {
                     (Some((_, _, o)), UKind::Revolute | UKind::Continuous) => {
-                        joint_motion(JointKind::Revolute, &j.axis, *o)
+                        JointKind::Revolute.motion(&j.axis, *o)
                     }
-                    (Some((_, _, o)), UKind::Prismatic) => {
-                        joint_motion(JointKind::Prismatic, &j.axis, *o)
-                    }
+                    (Some((_, _, o)), UKind::Prismatic) => JointKind::Prismatic.motion(&j.axis, *o),
                     _ => Se3::identity(),
                 };
                 (j.child, pbody, pt * j.origin * lock, false)
@@ -1621,7 +1618,7 @@ pub fn model_to_urdf(model: &Model) -> Result<String> {
         let origin = if j.offset == 0.0 {
             j.t_parent_joint
         } else {
-            j.t_parent_joint * joint_motion(j.kind, &j.axis, j.offset)
+            j.t_parent_joint * j.kind.motion(&j.axis, j.offset)
         };
         origin_xml(&mut out, "    ", &origin);
         let _ = writeln!(out, "    <parent link=\"{}\"/>", xml(parent));

@@ -9,21 +9,9 @@
 
 use crate::data::Data;
 use crate::error::{Error, Result};
-use crate::math::{DVec, Vec3};
-use crate::model::{JointKind, Model, TaskCoord};
+use crate::math::DVec;
+use crate::model::{Model, TaskCoord};
 use crate::spatial::Se3;
-
-/// The motion of a one-coordinate joint by `value` (rad or m) about/along
-/// the unit `axis` (the joint model's `jcalc`); the identity for a joint of
-/// more coordinates, which has no single motion value.
-#[inline]
-pub fn joint_motion(kind: JointKind, axis: &Vec3, value: f64) -> Se3 {
-    if kind.is_scalar() {
-        crate::model::jcalc(kind, axis, 1.0, 0.0, &[value], &[0.0]).t
-    } else {
-        Se3::identity()
-    }
-}
 
 /// Forward kinematics for the configuration `q` (length `model.nq()`, SI,
 /// the user's variables).

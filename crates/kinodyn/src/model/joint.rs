@@ -85,6 +85,17 @@ impl JointKind {
         }
     }
 
+    /// The motion of a one-coordinate joint by `value` (rad or m) about or
+    /// along the unit `axis` ([`jcalc`]'s transform); the identity for a joint
+    /// of more coordinates, which has no single motion value.
+    pub fn motion(self, axis: &Vec3, value: f64) -> Se3 {
+        if self.is_scalar() {
+            jcalc(self, axis, 1.0, 0.0, &[value], &[0.0]).t
+        } else {
+            Se3::identity()
+        }
+    }
+
     /// Configuration size.
     pub fn nq(self) -> usize {
         match self {

@@ -23,7 +23,7 @@
 //! (the D-H tables) keep them (`D_i = 1`).
 
 use super::{Inertial, JointKind, ModelParts};
-use crate::math::{Mat3, Vec3, sin_cos};
+use crate::math::{Mat3, Vec3};
 use crate::spatial::real::{self, M3, Pose, Real, V3};
 use crate::spatial::{RigidInertia, Se3};
 
@@ -98,27 +98,13 @@ impl KinJoint {
     }
 
     /// `t_a_joint * motion(q)`: the body pose in frame `a` from the joint
-    /// frame's pose in `a`. A rotation about the kernel z turns two columns
-    /// of the rotation; a translation along it adds the scaled third column.
+    /// frame's pose in `a` ([`KinJoint::moved_pose`] on one state).
     #[inline(always)]
     pub(crate) fn moved(&self, t: &Se3, q: f64) -> Se3 {
-        let theta = self.sign * q + self.offset;
-        if self.revolute {
-            let (s, c) = sin_cos(theta);
-            Se3 {
-                rotation: turn::<0, 1>(&t.rotation, c, s),
-                translation: t.translation,
-            }
-        } else {
-            Se3 {
-                rotation: t.rotation,
-                translation: t.translation + t.rotation.column(2) * theta,
-            }
-        }
+        self.moved_pose(&Pose::from_se3(t), q, self.sin_cos_of(q))
+            .to_se3()
     }
-}
 
-impl KinJoint {
     /// `sin_cos(sign q + offset)` of a revolute joint (what [`KinJoint::moved`]
     /// computes), zeros otherwise: formed for every joint before a kernel's
     /// arithmetic pass (the inline `sin_cos`'s branches and the pass's
@@ -133,8 +119,10 @@ impl KinJoint {
         }
     }
 
-    /// [`KinJoint::moved`] over any scalar: the body pose from the joint
-    /// frame's, `[s, c]` from [`KinJoint::sin_cos_of`].
+    /// The joint's motion over any scalar (one state or a lane group): the
+    /// body pose from the joint frame's, a turn about the kernel z (two
+    /// columns) or a slide along it (the third column, scaled); `[s, c]`
+    /// from [`KinJoint::sin_cos_of`].
     #[inline(always)]
     pub(crate) fn moved_pose<T: Real>(&self, t: &Pose<T>, q: T, [s, c]: [T; 2]) -> Pose<T> {
         if self.revolute {
@@ -155,21 +143,6 @@ impl KinJoint {
             }
         }
     }
-}
-
-/// `r * rot(e, theta)` for the coordinate axis e whose rotation turns
-/// column I towards column K: column I -> c col_I + s col_K, column K ->
-/// c col_K - s col_I (z: I, K = 0, 1; x: 1, 2).
-#[inline(always)]
-fn turn<const I: usize, const K: usize>(r: &Mat3, c: f64, s: f64) -> Mat3 {
-    let ci = r.fixed_view::<3, 1>(0, I).into_owned();
-    let ck = r.fixed_view::<3, 1>(0, K).into_owned();
-    let mut out = *r;
-    out.fixed_view_mut::<3, 1>(0, I)
-        .copy_from(&(ci * c + ck * s));
-    out.fixed_view_mut::<3, 1>(0, K)
-        .copy_from(&(ck * c - ci * s));
-    out
 }
 
 /// The rotation of a constant placement, by how a product with it is formed.
@@ -328,40 +301,14 @@ impl Fixed {
         }
     }
 
-    /// `a * self`: a rotation about x turns two columns of `a`'s rotation,
-    /// `Rz Rx` four, signed axes pick columns.
+    /// `a * self`: [`Fixed::after_pose`] on one state (a rotation about x
+    /// turns two columns of `a`'s rotation, `Rz Rx` four, signed axes pick
+    /// columns).
     #[inline(always)]
     pub(crate) fn after(&self, a: &Se3) -> Se3 {
-        let r = &a.rotation;
-        let translation = if self.moves {
-            r * self.t.translation + a.translation
-        } else {
-            a.translation
-        };
-        Se3 {
-            rotation: self.rotate(r),
-            translation,
-        }
+        self.after_pose(&Pose::from_se3(a)).to_se3()
     }
 
-    /// `r * self.t.rotation`, formed by the kind of the rotation.
-    #[inline(always)]
-    pub(crate) fn rotate(&self, r: &Mat3) -> Mat3 {
-        match self.kind {
-            FixedRotation::Identity => *r,
-            FixedRotation::X { c, s } => turn::<1, 2>(r, c, s),
-            FixedRotation::ZX { cz, sz, cx, sx } => turn::<1, 2>(&turn::<0, 1>(r, cz, sz), cx, sx),
-            FixedRotation::Axes { cols, signs } => Mat3::from_columns(&[
-                r.column(cols[0]) * signs[0],
-                r.column(cols[1]) * signs[1],
-                r.column(cols[2]) * signs[2],
-            ]),
-            FixedRotation::General => r * self.t.rotation,
-        }
-    }
-}
-
-impl Fixed {
     /// [`Fixed::after`] over any scalar: `a * self` with the rotation formed
     /// by its kind.
     #[inline(always)]

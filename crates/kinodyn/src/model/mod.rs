@@ -24,7 +24,6 @@ mod task;
 pub use builder::ModelParts;
 pub(crate) use builder::{check_inertial_physical, check_inertial_values};
 pub use dh::{DhConvention, DhRow, DhTable};
-pub(crate) use joint::jcalc;
 pub use joint::{JointKind, Mimic};
 pub use task::{TaskCoord, TaskEntry, TaskSpace, scara_task_space};
 // A link's mass properties are the model's vocabulary too (`Link::inertial`).

@@ -305,6 +305,21 @@ impl<T: Real> Pose<T> {
     }
 }
 
+impl Pose<f64> {
+    #[inline(always)]
+    pub(crate) fn from_se3(t: &Se3) -> Self {
+        Pose::splat(t)
+    }
+    #[inline(always)]
+    pub(crate) fn to_se3(self) -> Se3 {
+        let c = |v: V3<f64>| Vec3::new(v.x, v.y, v.z);
+        Se3 {
+            rotation: Mat3::from_columns(&[c(self.r.c[0]), c(self.r.c[1]), c(self.r.c[2])]),
+            translation: c(self.p),
+        }
+    }
+}
+
 impl Pose<Lane> {
     /// Lane `l` as an `Se3`.
     #[inline(always)]
