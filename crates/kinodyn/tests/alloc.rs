@@ -62,6 +62,7 @@ fn kernels_do_not_allocate() {
     for name in ["scara", "ur5", "panda"] {
         kernels_do_not_allocate_on(name);
     }
+    general_kernels_do_not_allocate();
     trajectory_evaluation_does_not_allocate();
     batch_lane_kernels_do_not_allocate();
     simulation_steps_and_controllers_do_not_allocate();
@@ -188,6 +189,113 @@ fn kernels_do_not_allocate_on(name: &str) {
         k(&mut d); // warm-up
         let a = count(|| k(&mut d));
         assert_eq!(a, 0, "{name}: {kernel} allocated {a} times");
+    }
+}
+
+/// A floating base with a ball joint, a universal and a helical joint, and a
+/// mimic joint: the algorithms over every joint type.
+const MIXED: &str = r#"
+name = "mixed"
+[[joints]]
+name = "base"
+type = "free_flyer"
+inertial = { mass = 5, com = [0, 0, 0], inertia = { xx = 0.1, yy = 0.1, zz = 0.1 } }
+[[joints]]
+name = "ball"
+type = "spherical"
+parent = "base"
+origin = { xyz = [0, 0, 0.1] }
+inertial = { mass = 1, com = [0, 0, 0.1], inertia = { xx = 0.01, yy = 0.01, zz = 0.005 } }
+[[joints]]
+name = "cardan"
+type = "universal"
+parent = "ball"
+origin = { xyz = [0, 0, 0.2] }
+axis = [1, 0, 0]
+axis2 = [0, 1, 0]
+inertial = { mass = 1, com = [0, 0, 0.1], inertia = { xx = 0.01, yy = 0.01, zz = 0.005 } }
+[[joints]]
+name = "screw"
+type = "helical"
+parent = "cardan"
+origin = { xyz = [0, 0, 0.2] }
+axis = [0, 0, 1]
+pitch = 0.01
+inertial = { mass = 0.5, com = [0, 0, 0.05], inertia = { xx = 0.001, yy = 0.001, zz = 0.001 } }
+[[joints]]
+name = "f1"
+type = "prismatic"
+parent = "screw"
+axis = [0, 1, 0]
+inertial = { mass = 0.1, com = [0, 0, 0], inertia = { xx = 1e-4, yy = 1e-4, zz = 1e-4 } }
+[[joints]]
+name = "f2"
+type = "prismatic"
+parent = "screw"
+axis = [0, -1, 0]
+mimic = { joint = "f1" }
+inertial = { mass = 0.1, com = [0, 0, 0], inertia = { xx = 1e-4, yy = 1e-4, zz = 1e-4 } }
+"#;
+
+fn general_kernels_do_not_allocate() {
+    let with_mimic = kinodyn::io::parse_model_str(MIXED, "mixed.toml").unwrap();
+    let cut = MIXED.split("[[joints]]\nname = \"f2\"").next().unwrap();
+    let without = kinodyn::io::parse_model_str(cut, "mixed.toml").unwrap();
+    for model in [&with_mimic, &without] {
+        assert!(model.uses_general_algorithms());
+        let nv = model.nv();
+        let mut d = Data::new(model);
+        let mut q = model.neutral_q();
+        let v = state(nv, 0.5);
+        model.integrate_into(model.neutral_q().as_slice(), &v, 1.0, q.as_mut_slice());
+        let q = q.as_slice().to_vec();
+        let (qd, qdd, tau) = (state(nv, 1.0), state(nv, 2.0), state(nv, -1.5));
+        let mut out = vec![0.0; model.nq()];
+        let kernels: Vec<Kernel> = vec![
+            (
+                "fk",
+                Box::new(|d| {
+                    let _ = fk(model, d, &q);
+                }),
+            ),
+            (
+                "tool_jacobian",
+                Box::new(|d| {
+                    let _ = tool_jacobian(model, d, &q, ReferenceFrame::World);
+                }),
+            ),
+            (
+                "rnea",
+                Box::new(|d| {
+                    let _ = rnea(model, d, &q, &qd, &qdd);
+                }),
+            ),
+            (
+                "crba",
+                Box::new(|d| {
+                    let _ = crba(model, d, &q);
+                }),
+            ),
+            (
+                "aba",
+                Box::new(|d| {
+                    let _ = aba(model, d, &q, &qd, &tau);
+                }),
+            ),
+            (
+                "kinetic_energy",
+                Box::new(|d| {
+                    let _ = kinetic_energy(model, d, &q, &qd);
+                }),
+            ),
+        ];
+        for (kernel, k) in &kernels {
+            k(&mut d);
+            let a = count(|| k(&mut d));
+            assert_eq!(a, 0, "{}: {kernel} allocated {a} times", model.nq());
+        }
+        let a = count(|| model.integrate_into(&q, &qd, 0.01, &mut out));
+        assert_eq!(a, 0, "integrate_into allocated {a} times");
     }
 }
 

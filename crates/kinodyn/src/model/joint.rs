@@ -17,7 +17,7 @@
 //!   `q = [x, y, cos(theta), sin(theta)]`, `v = [vx, vy, wz]`;
 //! - `S` and `c_J` are in body axes, as spatial vectors `[angular; linear]`.
 
-use super::{Drive, ModelParts};
+use super::{Drive, Joint, Link};
 use crate::math::{Mat3, Vec3, sin_cos, skew};
 use crate::spatial::motion::{M6, V6, v6};
 use crate::spatial::{AngleAxis, Quaternion, RigidInertia, Se3, rotation_about};
@@ -637,16 +637,18 @@ impl JointRecord {
     }
 }
 
-/// The records of a model's joints (`body_inertias` about each body origin
-/// in body axes; `idx_q`, `idx_v` the model's index maps).
+/// The records of a model's joints and links (`t_world_base` its base
+/// frame, `body_inertias` about each body origin in body axes; `idx_q`,
+/// `idx_v` the model's index maps).
 pub(crate) fn records(
-    parts: &ModelParts,
+    joints: &[Joint],
+    links: &[Link],
+    t_world_base: &Se3,
     body_inertias: &[RigidInertia],
     idx_q: &[usize],
     idx_v: &[usize],
 ) -> Vec<JointRecord> {
-    parts
-        .joints
+    joints
         .iter()
         .enumerate()
         .map(|(i, j)| JointRecord {
@@ -656,10 +658,10 @@ pub(crate) fn records(
             sign: j.sign(),
             offset: j.offset,
             t_pj: match j.parent {
-                Some(p) => parts.links[p].t_joint_link * j.t_parent_joint,
-                None => parts.t_world_base * j.t_parent_joint,
+                Some(p) => links[p].t_joint_link * j.t_parent_joint,
+                None => *t_world_base * j.t_parent_joint,
             },
-            t_jl: parts.links[i].t_joint_link,
+            t_jl: links[i].t_joint_link,
             inertia: body_inertias[i],
             drive: j.drive,
             iq: idx_q[i],

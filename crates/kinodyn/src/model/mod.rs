@@ -252,7 +252,14 @@ impl Model {
                 idx_v[i] = idx_v[m.joint];
             }
         }
-        let records = joint::records(&parts, &body_inertias, &idx_q, &idx_v);
+        let records = joint::records(
+            &parts.joints,
+            &parts.links,
+            &parts.t_world_base,
+            &body_inertias,
+            &idx_q,
+            &idx_v,
+        );
         Ok(Model {
             parts,
             dh: None,
