@@ -86,7 +86,7 @@ impl JointKind {
     }
 
     /// The motion of a one-coordinate joint by `value` (rad or m) about or
-    /// along the unit `axis` ([`jcalc`]'s transform); the identity for a joint
+    /// along the unit `axis` (`jcalc`'s transform); the identity for a joint
     /// of more coordinates, which has no single motion value.
     pub fn motion(self, axis: &Vec3, value: f64) -> Se3 {
         if self.is_scalar() {
