@@ -13,8 +13,8 @@
 #    files with kinodyn, computes the same quantities and prints the largest
 #    errors (tolerance 1e-9 relative to max(1, |reference|));
 # 5. runs crates/kinodyn/examples/joint_crosscheck.rs (kinodyn on 120 random
-#    trees mixing every joint type, and on solo12, anymal_c and talos with a
-#    floating base) and scripts/pinocchio_joints.py, which builds the same
+#    trees mixing every joint type, and on solo12, anymal_b, anymal_c and
+#    talos with a floating base) and scripts/pinocchio_joints.py, which builds the same
 #    models in Pinocchio and compares.
 # See docs/crosscheck.md.
 #
@@ -104,8 +104,8 @@ erd=$("$python" -c 'import os, sysconfig; print(os.path.join(sysconfig.get_paths
 joints_out=$out/joints
 rm -rf "$joints_out"
 urdf_args=()
-for spec in solo12=solo_description/robots/solo12.urdf anymal_c=anymal_c_simple_description/urdf/anymal.urdf \
-    talos=talos_data/robots/talos_reduced.urdf; do
+for spec in solo12=solo_description/robots/solo12.urdf anymal_b=anymal_b_simple_description/robots/anymal.urdf \
+    anymal_c=anymal_c_simple_description/urdf/anymal.urdf talos=talos_data/robots/talos_reduced.urdf; do
     f=$erd/${spec#*=}
     [[ -f $f ]] || fail "$f not found"
     urdf_args+=(--urdf "${spec%%=*}=$f")
