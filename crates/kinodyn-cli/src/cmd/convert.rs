@@ -27,7 +27,7 @@ pub fn run(args: &ConvertArgs) -> anyhow::Result<()> {
     print(&format!(
         "wrote {} ({} joints) as a {format} to {}\n",
         model.name(),
-        model.dof(),
+        model.n_joints(),
         args.output.display()
     ))
 }

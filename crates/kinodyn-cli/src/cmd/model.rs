@@ -94,11 +94,31 @@ pub fn run(args: &ModelArgs) -> anyhow::Result<()> {
         t.row([
             (i + 1).to_string(),
             j.name.clone(),
-            j.kind.as_str().to_string(),
+            match &j.mimic {
+                None => j.kind.as_str().to_string(),
+                Some(m) => format!(
+                    "{} (mimics {}: {} q + {} {u})",
+                    j.kind.as_str(),
+                    model.joints()[m.joint].name,
+                    num(m.multiplier, 4),
+                    num(d.joint(j.kind, m.offset), 4)
+                ),
+            },
             j.parent
                 .map_or("base".to_string(), |p| model.joints()[p].name.clone()),
-            if j.flip { "yes" } else { "no" }.to_string(),
-            format!("{} {u}", num(d.joint(j.kind, j.offset), 4)),
+            if !j.kind.is_scalar() {
+                "-"
+            } else if j.flip {
+                "yes"
+            } else {
+                "no"
+            }
+            .to_string(),
+            if j.kind.is_scalar() {
+                format!("{} {u}", num(d.joint(j.kind, j.offset), 4))
+            } else {
+                "-".to_string()
+            },
             lo,
             hi,
             j.limits.velocity.map_or("-".into(), |v| {
@@ -108,10 +128,10 @@ pub fn run(args: &ModelArgs) -> anyhow::Result<()> {
                 format!(
                     "{} {}",
                     num(v, 4),
-                    if j.kind == JointKind::Revolute {
-                        "N m"
-                    } else {
+                    if j.kind == JointKind::Prismatic {
                         "N"
+                    } else {
+                        "N m"
                     }
                 )
             }),
