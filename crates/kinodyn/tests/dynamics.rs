@@ -3,7 +3,7 @@
 //! Pinocchio oracle for the SCARA.
 
 use crate::support::{
-    random_dh_robot, random_drive, random_payload, random_q, random_tree_robot, rng, scara,
+    close, random_dh_robot, random_drive, random_payload, random_q, random_tree_robot, rng, scara,
 };
 use kinodyn::dynamics::{
     aba, check_mass, crba, forward_dynamics_cholesky, gravity_torques, kinetic_energy, lagrange,
@@ -30,18 +30,6 @@ fn vecf(v: &serde_json::Value) -> Vec<f64> {
 fn matf(v: &serde_json::Value) -> DMat {
     let rows: Vec<Vec<f64>> = v.as_array().expect("rows").iter().map(vecf).collect();
     DMat::from_fn(rows.len(), rows[0].len(), |r, c| rows[r][c])
-}
-
-/// |a - b| <= tol * max(1, |b|) entrywise.
-fn close(a: &[f64], b: &[f64], tol: f64, what: &str) {
-    assert_eq!(a.len(), b.len(), "{what}: lengths");
-    let scale = b.iter().fold(1.0f64, |m, x| m.max(x.abs()));
-    for (k, (x, y)) in a.iter().zip(b).enumerate() {
-        assert!(
-            (x - y).abs() <= tol * scale,
-            "{what}[{k}]: {x} vs {y} (scale {scale})\n{a:?}\n{b:?}"
-        );
-    }
 }
 
 /// Random robots of every kind the model supports: both D-H conventions,

@@ -4,7 +4,7 @@
 //! finite differences on the configuration manifold (random trees mixing
 //! every joint type); the configuration operations; model files.
 
-use crate::support::{self, random_mixed_robot, random_tree_robot, rng};
+use crate::support::{self, close, random_mixed_robot, random_tree_robot, rng};
 use kinodyn::dynamics::{
     aba, crba, forward_dynamics_cholesky, gravity_torques, kinetic_energy, nonlinear_effects,
     potential_energy, rnea,
@@ -15,18 +15,6 @@ use kinodyn::model::DhConvention;
 use kinodyn::spatial::AngleAxis;
 use kinodyn::{Data, JointKind, Model, ReferenceFrame};
 use rand::Rng;
-
-/// `|a - b| <= tol * max(1, |b|)` entry by entry, else a panic naming `what`.
-fn close(a: &[f64], b: &[f64], tol: f64, what: &str) {
-    assert_eq!(a.len(), b.len(), "{what}: lengths");
-    let scale = b.iter().fold(1.0f64, |m, x| m.max(x.abs()));
-    for (k, (x, y)) in a.iter().zip(b).enumerate() {
-        assert!(
-            (x - y).abs() <= tol * scale,
-            "{what}[{k}]: {x} vs {y} (tolerance {tol} x {scale})\n{a:?}\n{b:?}"
-        );
-    }
-}
 
 fn random_vec(r: &mut impl Rng, n: usize) -> DVec {
     DVec::from_fn(n, |_, _| r.random_range(-1.0..1.0))

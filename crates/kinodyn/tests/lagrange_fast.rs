@@ -6,26 +6,14 @@
 //! the body frames its own forward-kinematics pass leaves against `fk`.
 
 use crate::support::{
-    random_dh_robot, random_drive, random_inertial, random_payload, random_q, random_tree_robot,
-    rng, scara,
+    close, random_dh_robot, random_drive, random_inertial, random_payload, random_q,
+    random_tree_robot, rng, scara,
 };
 use kinodyn::dynamics::{lagrange, rnea};
 use kinodyn::model::dh::DhConvention;
 use kinodyn::{Data, Model};
 use rand::Rng;
 use rand_chacha::ChaCha8Rng;
-
-/// |a - b| <= tol * max(1, max |b|) entrywise.
-fn close(a: &[f64], b: &[f64], tol: f64, what: &str) {
-    assert_eq!(a.len(), b.len(), "{what}: lengths");
-    let scale = b.iter().fold(1.0f64, |m, x| m.max(x.abs()));
-    for (k, (x, y)) in a.iter().zip(b).enumerate() {
-        assert!(
-            (x - y).abs() <= tol * scale,
-            "{what}[{k}]: {x} vs {y} (scale {scale})\n{a:?}\n{b:?}"
-        );
-    }
-}
 
 /// Every link massive (trees may have massless links), random drives
 /// (friction, armature) on most joints, and a payload some of the time.

@@ -532,3 +532,15 @@ pub fn random_mixed_robot(
     })
     .expect("random mixed robots are valid")
 }
+
+/// `|a - b| <= tol * max(1, max |b|)` entry by entry, else a panic naming `what`.
+pub fn close(a: &[f64], b: &[f64], tol: f64, what: &str) {
+    assert_eq!(a.len(), b.len(), "{what}: lengths");
+    let scale = b.iter().fold(1.0f64, |m, x| m.max(x.abs()));
+    for (k, (x, y)) in a.iter().zip(b).enumerate() {
+        assert!(
+            (x - y).abs() <= tol * scale,
+            "{what}[{k}]: {x} vs {y} (tolerance {tol} x {scale})\n{a:?}\n{b:?}"
+        );
+    }
+}

@@ -97,16 +97,10 @@ fn rnea_impl(
         bodies,
     );
     if let Some(wr) = wrench {
-        fk::fk(model, data, q);
-        let b = model.tool_link();
-        let body = data.t_world_body[b];
-        let force = Vec3::new(wr[0], wr[1], wr[2]);
-        let moment = Vec3::new(wr[3], wr[4], wr[5]);
-        let r = data.t_world_tool.translation - body.translation;
-        let rt = body.rotation.transpose();
+        let (b, force, moment) = tool_wrench_in_body(model, data, q, wr);
         let nb = &mut data.ne_bodies[b];
-        nb.f = V3::splat(&(nb.f.to_vec3() - rt * force));
-        nb.n = V3::splat(&(nb.n.to_vec3() - rt * (moment + r.cross(&force))));
+        nb.f = V3::splat(&(nb.f.to_vec3() - force));
+        nb.n = V3::splat(&(nb.n.to_vec3() - moment));
     }
     rnea_backward(
         kin,
@@ -115,6 +109,26 @@ fn rnea_impl(
         &mut data.ne_bodies[..n],
         &mut data.tau.as_mut_slice()[..n],
     );
+}
+
+/// The wrench the environment exerts on the tool (`[force; moment]`, world
+/// axes, the moment about the tool point) as the force and the moment about
+/// the origin of the tool link's body, in its axes: `(link, R^T f, R^T (m +
+/// r x f))` with `r` from the body origin to the tool point. Runs `fk`.
+fn tool_wrench_in_body(
+    model: &Model,
+    data: &mut Data,
+    q: &[f64],
+    wr: &Vec6,
+) -> (usize, Vec3, Vec3) {
+    fk::fk(model, data, q);
+    let b = model.tool_link();
+    let body = data.t_world_body[b];
+    let force = Vec3::new(wr[0], wr[1], wr[2]);
+    let moment = Vec3::new(wr[3], wr[4], wr[5]);
+    let r = data.t_world_tool.translation - body.translation;
+    let rt = body.rotation.transpose();
+    (b, rt * force, rt * (moment + r.cross(&force)))
 }
 
 /// RNEA's forward pass over one state (`T = f64`) or a lane group: each
@@ -273,14 +287,8 @@ fn rnea_general(
         data.gen_a[i] = a;
     }
     if let Some(wr) = wrench {
-        fk::fk(model, data, q);
-        let b = model.tool_link();
-        let body = data.t_world_body[b];
-        let force = Vec3::new(wr[0], wr[1], wr[2]);
-        let moment = Vec3::new(wr[3], wr[4], wr[5]);
-        let r = data.t_world_tool.translation - body.translation;
-        let rt = body.rotation.transpose();
-        data.gen_f[b] -= v6(&(rt * (moment + r.cross(&force))), &(rt * force));
+        let (b, force, moment) = tool_wrench_in_body(model, data, q, wr);
+        data.gen_f[b] -= v6(&moment, &force);
     }
     data.tau.fill(0.0);
     for i in (0..model.records.len()).rev() {
