@@ -316,7 +316,7 @@ pub struct ModelArgs {
 /// `--q` and `--ignore-limits`, shared by the commands that take a configuration.
 #[derive(Debug, Args)]
 pub struct JointArgs {
-    /// Joint values, comma separated, one per joint in joint order (e.g. `800mm,0,90deg,100mm`).
+    /// Joint values, comma separated, one per joint in joint order (e.g. `800mm,0,90deg,100mm`); a joint of more coordinates takes them all (a free-flyer `x,y,z,qw,qx,qy,qz`, a spherical joint its quaternion `qw,qx,qy,qz`).
     #[arg(long, value_name = "Q", allow_hyphen_values = true)]
     pub q: String,
     /// Accept joint values outside the model's position limits.
