@@ -1,12 +1,16 @@
-//! The robot model: an immutable kinematic tree of 1-DoF joints with link
+//! The robot model: an immutable kinematic tree of joints of every type
+//! (the joint model, [`JointKind`]: revolute, prismatic, helical, universal,
+//! spherical, planar, free-flyer, translation; mimic joints) with link
 //! inertias, gravity, base and tool transforms, and an optional task space.
+//! Its configuration has [`Model::nq`] values, its velocity [`Model::nv`].
 //!
 //! # Frames of joint `i`
 //! - the **joint frame** is placed at `t_parent_joint[i]` in the parent's
 //!   *link* frame (the base frame for a root joint);
-//! - the joint moves it about (revolute) or along (prismatic) the unit `axis`,
-//!   by the joint-space value `theta = sign * q + offset` where `sign` is -1 for
-//!   a flipped joint; the moved frame is the joint's **body frame**;
+//! - the joint moves it by its motion at `q`: a one-coordinate joint about
+//!   (revolute) or along (prismatic) the unit `axis` by the joint-space value
+//!   `theta = sign * q + offset` where `sign` is -1 for a flipped joint; the
+//!   moved frame is the joint's **body frame**;
 //! - the **link frame** is fixed to the body at `t_joint_link[i]` (for a
 //!   standard D-H table it is D-H frame {i}, `Tx(a_i) Rx(alpha_i)` past the
 //!   joint; for modified D-H and URDF it is the body frame itself).
@@ -101,13 +105,14 @@ impl Drive {
 pub struct Joint {
     /// Name, unique in the model (e.g. `theta2`, `b1`).
     pub name: String,
-    /// Revolute or prismatic.
+    /// The joint type (see [`JointKind`]).
     pub kind: JointKind,
     /// Index of the parent joint, `None` for a joint on the base.
     pub parent: Option<usize>,
     /// Joint frame in the parent's link frame.
     pub t_parent_joint: Se3,
-    /// Unit axis in the joint frame.
+    /// Unit axis in the joint frame (the first axis of a universal joint;
+    /// unused by spherical, planar, free-flyer and translation joints).
     pub axis: Vec3,
     /// `true` when the user's variable is the negative of the motion along
     /// `axis` (the report's joint 4: D-H offset `-b4`).
