@@ -360,9 +360,9 @@ pub fn run_study(
     let simulated = Arc::unwrap_or_clone(block.simulation);
     Ok(StudyReport {
         spec: summary.spec,
-        trajectory: Arc::unwrap_or_clone(block.trajectory),
-        tau_rnea: block.tau_rnea,
-        tau_lagrange: block.tau_lagrange,
+        trajectory: Arc::unwrap_or_clone(block.forces.trajectory),
+        tau_rnea: block.forces.tau_rnea,
+        tau_lagrange: block.forces.tau_lagrange,
         simulation: SimResult {
             dof: model.dof(),
             times: simulated.times,

@@ -228,22 +228,28 @@ impl kinodyn::study::StudyObserver for AgainstWhole<'_> {
     }
     fn block_done(&mut self, b: &kinodyn::study::StudyBlock) -> kinodyn::Result<()> {
         let (whole, n) = (self.whole, self.n);
-        assert_eq!(b.first, self.seen[2], "blocks in order");
+        assert_eq!(b.first(), self.seen[2], "blocks in order");
         assert_eq!(self.seen[1], self.seen[2] + b.len(), "after the forces");
-        let range = b.first..b.first + b.len();
+        let range = b.first()..b.first() + b.len();
         assert_eq!(
-            b.trajectory.times(),
+            b.forces.trajectory.times(),
             &whole.trajectory.times()[range.clone()]
         );
         for j in 0..n {
-            assert_eq!(b.trajectory.q(j), &whole.trajectory.q(j)[range.clone()]);
             assert_eq!(
-                b.trajectory.jerk(j),
+                b.forces.trajectory.q(j),
+                &whole.trajectory.q(j)[range.clone()]
+            );
+            assert_eq!(
+                b.forces.trajectory.jerk(j),
                 &whole.trajectory.jerk(j)[range.clone()]
             );
-            assert_eq!(b.joint(&b.tau_rnea, j), &whole.tau_rnea(j)[range.clone()]);
             assert_eq!(
-                b.joint(&b.tau_lagrange, j),
+                b.joint(&b.forces.tau_rnea, j),
+                &whole.tau_rnea(j)[range.clone()]
+            );
+            assert_eq!(
+                b.joint(&b.forces.tau_lagrange, j),
                 &whole.tau_lagrange(j)[range.clone()]
             );
             assert_eq!(
@@ -320,7 +326,7 @@ fn the_streamed_study_gives_run_studys_numbers_bit_for_bit() {
                 let blocks = std::mem::take(&mut check.kept);
                 check.keep = false;
                 for b in &blocks {
-                    check.seen = [b.first + b.len(), b.first + b.len(), b.first];
+                    check.seen = [b.first() + b.len(), b.first() + b.len(), b.first()];
                     kinodyn::study::StudyObserver::block_done(&mut check, b).expect("same");
                 }
                 let count = spec.samples.div_ceil(block.min(spec.samples));

@@ -169,20 +169,13 @@ impl SimSamples {
     }
 }
 
-/// One block of a study, complete: samples `first .. first + len` of every
-/// per-sample quantity. Joint-major columns hold joint `j` at the block's
-/// sample `k` at `x[j * len + k]` ([`StudyBlock::joint`]); the simulation's
-/// are flat by sample.
+/// One block of a study, complete: the block's trajectory and forces, the
+/// simulation at its sample times (flat by sample) and the tracking error
+/// (joint-major, [`StudyBlock::joint`]).
 #[derive(Clone, Debug)]
 pub struct StudyBlock {
-    /// Index of the block's first sample.
-    pub first: usize,
-    /// The planned trajectory at the block's samples (its own times).
-    pub trajectory: Arc<SampledTrajectory>,
-    /// RNEA joint forces, joint-major.
-    pub tau_rnea: Arc<[f64]>,
-    /// Euler–Lagrange joint forces, joint-major.
-    pub tau_lagrange: Arc<[f64]>,
+    /// The trajectory and both methods' forces, as [`StudyObserver::forces_block`] had them.
+    pub forces: ForcesBlock,
     /// The simulation at the block's sample times.
     pub simulation: Arc<SimSamples>,
     /// `q_simulated - q_planned`, joint-major.
@@ -190,9 +183,13 @@ pub struct StudyBlock {
 }
 
 impl StudyBlock {
+    /// Index of the block's first sample.
+    pub fn first(&self) -> usize {
+        self.forces.first
+    }
     /// Number of samples in the block.
     pub fn len(&self) -> usize {
-        self.trajectory.len()
+        self.forces.len()
     }
     /// `true` for a block without samples (never handed to an observer).
     pub fn is_empty(&self) -> bool {
@@ -200,7 +197,7 @@ impl StudyBlock {
     }
     /// Joint `j`'s values in a joint-major column of the block.
     pub fn joint<'b>(&self, column: &'b [f64], j: usize) -> &'b [f64] {
-        joint_of(column, self.len(), j)
+        self.forces.joint(column, j)
     }
 }
 
@@ -449,12 +446,13 @@ pub fn run_study_observed(
                 lap(StudyStage::Lagrange, &mut clock);
                 observer.progress(StudyStage::Lagrange, fraction);
                 simulated.forward_progress(observer);
-                observer.forces_block(&ForcesBlock {
+                let forces = ForcesBlock {
                     first,
                     trajectory: Arc::clone(&traj),
                     tau_rnea: Arc::clone(&tau_rnea),
                     tau_lagrange: Arc::clone(&tau_lagrange),
-                })?;
+                };
+                observer.forces_block(&forces)?;
 
                 // the simulation thread ended early: its error is returned below
                 let Some((sim_first, sim)) = simulated.next(observer) else {
@@ -476,10 +474,7 @@ pub fn run_study_observed(
                 observer.progress(StudyStage::Statistics, fraction);
                 let sim = Arc::new(sim);
                 observer.block_done(&StudyBlock {
-                    first,
-                    trajectory: Arc::clone(&traj),
-                    tau_rnea: Arc::clone(&tau_rnea),
-                    tau_lagrange: Arc::clone(&tau_lagrange),
+                    forces,
                     simulation: Arc::clone(&sim),
                     tracking_error: Arc::clone(&error),
                 })?;

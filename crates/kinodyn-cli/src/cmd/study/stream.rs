@@ -126,7 +126,7 @@ impl StudyObserver for Files<'_> {
         cols.extend((0..n).map(|j| b.joint(&b.tracking_error, j)));
         self.simulation.write_rows(&cols)?;
         self.writing += clock.elapsed().as_secs_f64();
-        let done = (b.first + len) as f64 / self.samples as f64;
+        let done = (b.first() + len) as f64 / self.samples as f64;
         self.progress.set(FILES, "files", done);
         Ok(())
     }

@@ -232,7 +232,7 @@ impl StudyObserver for Keep<'_, '_> {
     }
 
     fn block_done(&mut self, b: &StudyBlock) -> kinodyn::Result<()> {
-        self.whole(b.first, b.len())?;
+        self.whole(b.first(), b.len())?;
         let block = b.clone();
         self.spawn("simulation.csv", FILES, move |o| {
             let n = o.model.dof();
