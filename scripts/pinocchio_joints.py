@@ -116,7 +116,7 @@ def build_mixed(doc):
 
 
 def build_urdf(doc):
-    model = pin.buildModelFromUrdf(doc["urdf"], pin.JointModelFreeFlyer())
+    model = pin.buildModelFromUrdf(doc["urdf"], pin.JointModelFreeFlyer(), mimic=bool(doc.get("mimic")))
     model.gravity = pin.Motion(np.asarray(doc["gravity"]), np.zeros(3))
     name = doc["tool_frame"]
     order = [pin.FrameType.BODY, pin.FrameType.FIXED_JOINT, pin.FrameType.OP_FRAME]
@@ -124,6 +124,37 @@ def build_urdf(doc):
     if not found:
         raise ValueError(f"no frame named {name}")
     return model, min(found)[1]
+
+
+def mimic_friction(doc, model):
+    """The damping and friction of a URDF's mimic joints, which Pinocchio's
+    model keeps nowhere (a mimic joint has no velocity of its own): per
+    followed velocity index, `(multiplier, damping, friction)`."""
+    import xml.etree.ElementTree as ET
+    out = []
+    if not doc.get("mimic"):
+        return out
+    for j in ET.parse(doc["urdf"]).getroot().findall("joint"):
+        m, dyn = j.find("mimic"), j.find("dynamics")
+        if m is None or dyn is None or j.get("type") == "fixed":
+            continue
+        jid = model.getJointId(m.get("joint"))
+        if jid >= model.njoints:
+            continue
+        k = float(m.get("multiplier", "1"))
+        out.append((model.joints[jid].idx_v, k, float(dyn.get("damping", "0")), float(dyn.get("friction", "0"))))
+    return out
+
+
+def joint_friction(model, extra, v):
+    """The joint friction kinodyn's equation of motion has and Pinocchio's
+    rnea and aba leave out: the URDF's damping and friction per velocity,
+    and a mimic joint's, times its multiplier, on the joint it follows."""
+    f = np.asarray(model.damping) * v + np.asarray(model.friction) * np.sign(v)
+    for iv, k, damping, coulomb in extra:
+        rate = k * v[iv]
+        f[iv] += k * (damping * rate + coulomb * np.sign(rate))
+    return f
 
 
 def maps(model, doc):
@@ -162,70 +193,91 @@ def maps(model, doc):
     return q_pin, perm
 
 
+def reference(model, fid, perm, mimic, extra, q, v, a, tau=None):
+    """Pinocchio's tool pose, frame Jacobian, M, rnea and (given `tau`)
+    forward dynamics at one state, in kinodyn's velocity order; velocities
+    and forces come in and go out in Pinocchio's order before `perm`."""
+    # a fresh Data per state: Pinocchio 4.1's crba on a model with mimic
+    # joints reads values an earlier rnea left in its Data
+    data = model.createData()
+    nv = model.nv
+    pin.forwardKinematics(model, data, q)
+    pin.updateFramePlacements(model, data)
+    ref = {"tool pose": data.oMf[fid].homogeneous.copy()}
+    jac = np.asarray(pin.computeFrameJacobian(model, data, q, fid, pin.LOCAL_WORLD_ALIGNED))
+    ref["jacobian"] = jac.reshape(6, nv)[:, perm]
+    if mimic:
+        # Pinocchio 4.1's crba disagrees with its own rnea on models whose
+        # mimic joints have multi-DoF joints between them and the joints
+        # they follow; the columns of M from rnea, M e_k = rnea(q, 0, e_k)
+        # - rnea(q, 0, 0), are its mass matrix there
+        z = np.zeros(nv)
+        b = np.asarray(pin.rnea(model, data, q, z, z)).reshape(nv).copy()
+        m = np.zeros((nv, nv))
+        for k in range(nv):
+            e = np.zeros(nv)
+            e[k] = 1.0
+            m[:, k] = np.asarray(pin.rnea(model, data, q, z, e)).reshape(nv) - b
+        m = 0.5 * (m + m.T)
+    else:
+        m = np.asarray(pin.crba(model, data, q)).reshape(nv, nv)
+        m = np.triu(m) + np.triu(m, 1).T
+    ref["mass matrix"] = m[np.ix_(perm, perm)]
+    # kinodyn's equation of motion has the URDF's joint damping and
+    # friction, Pinocchio's rnea and aba leave them out
+    friction = joint_friction(model, extra, v)
+    ref["rnea"] = (np.asarray(pin.rnea(model, data, q, v, a)).reshape(nv) + friction)[perm]
+    if tau is not None:
+        if mimic:
+            nle = np.asarray(pin.nonLinearEffects(model, data, q, v)).reshape(nv)
+            qdd = np.linalg.solve(m, tau - friction - nle)
+        else:
+            qdd = pin.aba(model, data, q, v, tau - friction)
+        ref["aba"] = np.asarray(qdd).reshape(nv)[perm]
+    return ref
+
+
+def relative_error(got, ref):
+    """Normwise: the largest difference relative to the largest entry (NaN,
+    a non-finite kinodyn value, fails every tolerance)."""
+    return float(np.abs(got - ref).max() / max(1.0, float(np.abs(ref).max()))) if ref.size else 0.0
+
+
+def load_model(doc):
+    model, fid = build_mixed(doc) if doc["kind"] == "mixed" else build_urdf(doc)
+    q_pin, perm = maps(model, doc)
+    mimic = bool(doc.get("mimic")) or any("mimic" in j for j in doc.get("joints", []))
+    return model, fid, q_pin, perm, mimic, mimic_friction(doc, model)
+
+
+def pinocchio_state(model, q_pin, perm, st):
+    q = q_pin(np.asarray(st["q"]))
+    v, a, tau = np.zeros(model.nv), np.zeros(model.nv), np.zeros(model.nv)
+    v[perm], a[perm], tau[perm] = st["v"], st["a"], st["tau"]
+    return q, v, a, tau
+
+
 def compare(path, tol, worst):
     with open(path) as f:
         doc = json.load(f)
     kind = doc["kind"]
-    model, fid = build_mixed(doc) if kind == "mixed" else build_urdf(doc)
-    q_pin, perm = maps(model, doc)
-    mimic = any("mimic" in j for j in doc.get("joints", []))
+    model, fid, q_pin, perm, mimic, extra = load_model(doc)
+    # a joint that moves no mass: forward dynamics is undefined
+    singular = bool(doc.get("singular_mass"))
     failures = []
     for s, st in enumerate(doc["states"]):
-        # a fresh Data per state: Pinocchio 4.1's crba on a model with mimic
-        # joints reads values an earlier rnea left in its Data
-        data = model.createData()
-        q = q_pin(np.asarray(st["q"]))
-        v = np.zeros(model.nv)
-        a = np.zeros(model.nv)
-        tau = np.zeros(model.nv)
-        v[perm] = st["v"]
-        a[perm] = st["a"]
-        tau[perm] = st["tau"]
-        pin.forwardKinematics(model, data, q)
-        pin.updateFramePlacements(model, data)
-        ref = {}
-        ref["tool pose"] = data.oMf[fid].homogeneous
-        jac = np.asarray(pin.computeFrameJacobian(model, data, q, fid, pin.LOCAL_WORLD_ALIGNED))
-        ref["jacobian"] = jac.reshape(6, model.nv)[:, perm]
-        if mimic:
-            # Pinocchio 4.1's crba disagrees with its own rnea on models whose
-            # mimic joints have multi-DoF joints between them and the joints
-            # they follow; the columns of M from rnea, M e_k = rnea(q, 0, e_k)
-            # - rnea(q, 0, 0), are its mass matrix there
-            z = np.zeros(model.nv)
-            b = np.asarray(pin.rnea(model, data, q, z, z)).reshape(model.nv).copy()
-            m = np.zeros((model.nv, model.nv))
-            for k in range(model.nv):
-                e = np.zeros(model.nv)
-                e[k] = 1.0
-                m[:, k] = np.asarray(pin.rnea(model, data, q, z, e)).reshape(model.nv) - b
-            m = 0.5 * (m + m.T)
-        else:
-            m = np.asarray(pin.crba(model, data, q)).reshape(model.nv, model.nv)
-            m = np.triu(m) + np.triu(m, 1).T
-        ref["mass matrix"] = m[np.ix_(perm, perm)]
-        # kinodyn's equation of motion has the URDF's joint damping and
-        # friction, Pinocchio's rnea and aba leave them out
-        friction = np.asarray(model.damping) * v + np.asarray(model.friction) * np.sign(v)
-        ref["rnea"] = (np.asarray(pin.rnea(model, data, q, v, a)).reshape(model.nv) + friction)[perm]
-        if mimic:
-            nle = np.asarray(pin.nonLinearEffects(model, data, q, v)).reshape(model.nv)
-            qdd = np.linalg.solve(m, tau - friction - nle)
-        else:
-            qdd = pin.aba(model, data, q, v, tau - friction)
-        ref["aba"] = np.asarray(qdd).reshape(model.nv)[perm]
+        q, v, a, tau = pinocchio_state(model, q_pin, perm, st)
+        ref = reference(model, fid, perm, mimic, extra, q, v, a, None if singular else tau)
+        # a non-finite kinodyn value is JSON null: NaN here, and a failure
         got = {
-            "tool pose": np.asarray(st["tool_pose"]),
-            "jacobian": np.asarray(st["jacobian"]).reshape(6, -1),
-            "mass matrix": np.asarray(st["mass_matrix"]).reshape(model.nv, model.nv),
-            "rnea": np.asarray(st["rnea"]),
-            "aba": np.asarray(st["aba"]),
+            "tool pose": np.asarray(st["tool_pose"], dtype=float),
+            "jacobian": np.asarray(st["jacobian"], dtype=float).reshape(6, -1),
+            "mass matrix": np.asarray(st["mass_matrix"], dtype=float).reshape(model.nv, model.nv),
+            "rnea": np.asarray(st["rnea"], dtype=float),
+            "aba": np.asarray(st["aba"], dtype=float),
         }
         for name, r in ref.items():
-            r = np.asarray(r)
-            g = got[name]
-            # normwise: the largest difference relative to the largest entry
-            e = float(np.abs(g - r).max() / max(1.0, float(np.abs(r).max()))) if r.size else 0.0
+            e = relative_error(got[name], np.asarray(r))
             key = (kind, name)
             worst[key] = max(worst.get(key, 0.0), e)
             if not e <= tol:
@@ -243,54 +295,40 @@ def compare(path, tol, worst):
 
 def check_cli(path, kinodyn, tol, worst):
     """The `kinodyn` command line on a URDF robot with --floating-base: fk,
-    jacobian and dynamics --json at the file's first state, against
-    Pinocchio."""
+    jacobian and (unless M is singular, which `dynamics` refuses)
+    dynamics --json at the file's first state, against Pinocchio."""
     with open(path) as f:
         doc = json.load(f)
-    model, fid = build_urdf(doc)
-    data = model.createData()
-    q_pin, perm = maps(model, doc)
+    model, fid, q_pin, perm, mimic, extra = load_model(doc)
     st = doc["states"][0]
-    q = q_pin(np.asarray(st["q"]))
-    v = np.zeros(model.nv)
-    a = np.zeros(model.nv)
-    v[perm] = st["v"]
-    a[perm] = st["a"]
+    q, v, a, _ = pinocchio_state(model, q_pin, perm, st)
     base = [kinodyn, "--robot", doc["urdf"], "--floating-base", "--ignore-limits", "--json",
             "--q", ",".join(repr(x) for x in st["q"])]
     for p in doc.get("package_paths", []):
         base += ["--package-path", p]
 
-    def run(cmd, extra=()):
-        out = subprocess.run([base[0], cmd] + base[1:] + list(extra), capture_output=True, text=True)
+    def run(cmd, extra_args=()):
+        out = subprocess.run([base[0], cmd] + base[1:] + list(extra_args), capture_output=True, text=True)
         if out.returncode != 0:
             raise RuntimeError(f"kinodyn {cmd} failed: {out.stderr.strip()}")
         return json.loads(out.stdout)
 
-    pin.forwardKinematics(model, data, q)
-    pin.updateFramePlacements(model, data)
-    ref = {"cli fk": data.oMf[fid].homogeneous}
-    jac = np.asarray(pin.computeFrameJacobian(model, data, q, fid, pin.LOCAL_WORLD_ALIGNED))
-    ref["cli jacobian"] = jac.reshape(6, model.nv)[:, perm]
-    m = np.asarray(pin.crba(model, data, q)).reshape(model.nv, model.nv)
-    ref["cli mass matrix"] = (np.triu(m) + np.triu(m, 1).T)[np.ix_(perm, perm)]
-    friction = np.asarray(model.damping) * v + np.asarray(model.friction) * np.sign(v)
-    ref["cli rnea"] = (np.asarray(pin.rnea(model, data, q, v, a)) + friction)[perm]
-    rates = ["--qd", ",".join(repr(x) for x in st["v"]), "--qdd", ",".join(repr(x) for x in st["a"])]
-    fk_out, jac_out, dyn_out = run("fk"), run("jacobian"), run("dynamics", rates)
+    ref = reference(model, fid, perm, mimic, extra, q, v, a)
     got = {
-        "cli fk": np.asarray(fk_out["T"]).reshape(4, 4),
-        "cli jacobian": np.asarray(jac_out["geometric"]).reshape(6, model.nv),
-        "cli mass matrix": np.asarray(dyn_out["M"]).reshape(model.nv, model.nv),
-        "cli rnea": np.asarray(dyn_out["tau_rnea"]),
+        "tool pose": np.asarray(run("fk")["T"], dtype=float).reshape(4, 4),
+        "jacobian": np.asarray(run("jacobian")["geometric"], dtype=float).reshape(6, model.nv),
     }
+    if not doc.get("singular_mass"):
+        rates = ["--qd", ",".join(repr(x) for x in st["v"]), "--qdd", ",".join(repr(x) for x in st["a"])]
+        dyn = run("dynamics", rates)
+        got["mass matrix"] = np.asarray(dyn["M"], dtype=float).reshape(model.nv, model.nv)
+        got["rnea"] = np.asarray(dyn["tau_rnea"], dtype=float)
     failures = []
-    for name, r in ref.items():
-        r = np.asarray(r)
-        e = float(np.abs(got[name] - r).max() / max(1.0, float(np.abs(r).max())))
-        worst[("urdf", name)] = max(worst.get(("urdf", name), 0.0), e)
+    for name, g in got.items():
+        e = relative_error(g, np.asarray(ref[name]))
+        worst[("urdf", "cli " + name)] = max(worst.get(("urdf", "cli " + name), 0.0), e)
         if not e <= tol:
-            failures.append(f"{os.path.basename(path)}: {name} differs by {e:.3e} (relative)")
+            failures.append(f"{os.path.basename(path)}: cli {name} differs by {e:.3e} (relative)")
     return failures
 
 

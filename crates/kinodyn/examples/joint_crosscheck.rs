@@ -4,7 +4,7 @@
 //!
 //! ```text
 //! cargo run -p kinodyn --example joint_crosscheck -- OUTDIR [--models N] [--states S] [--seed K]
-//!     [--urdf NAME=FILE.urdf ...] [--package-path NAME=DIR ...]
+//!     [--urdf NAME=FILE.urdf ...] [--corpus DIR] [--package-path NAME=DIR ...]
 //! ```
 //!
 //! Writes `OUTDIR/mixed-<k>.json` for N random trees of 1 to 12 joints
@@ -13,7 +13,8 @@
 //! roots, branches), each with its joints described as Pinocchio builds
 //! them (placements with the joint offsets folded in, flipped axes, body
 //! inertias in body frames), and `OUTDIR/<NAME>.json` for each URDF, loaded
-//! with a floating base. Per state: `q` and `v` in kinodyn's order and
+//! with a floating base; `--corpus DIR` adds every URDF below DIR, those
+//! kinodyn refuses listed (`refused:`) and left out. Per state: `q` and `v` in kinodyn's order and
 //! conventions, and kinodyn's tool pose, tool Jacobian (world axes at the
 //! tool point), M, RNEA and forward dynamics (ABA, or the Cholesky route
 //! with mimic joints).
@@ -148,6 +149,8 @@ fn run(args: &[String]) -> Result<(), String> {
     let (mut models, mut count, mut seed) = (120usize, 100usize, 20261218u64);
     let mut urdfs: Vec<(String, PathBuf)> = Vec::new();
     let mut packages: Vec<(String, PathBuf)> = Vec::new();
+    let mut corpus = false;
+    let mut refused: Vec<String> = Vec::new();
     let mut it = args.iter();
     while let Some(a) = it.next() {
         let mut value = || {
@@ -163,6 +166,23 @@ fn run(args: &[String]) -> Result<(), String> {
                 let v = value()?;
                 let (n, f) = v.split_once('=').ok_or("--urdf takes NAME=FILE.urdf")?;
                 urdfs.push((n.to_string(), PathBuf::from(f)));
+            }
+            "--corpus" => {
+                // every .urdf below a folder, named after its folder and file
+                let dir = PathBuf::from(value()?);
+                corpus = true;
+                let mut files = Vec::new();
+                collect_urdfs(&dir, &mut files).map_err(|e| format!("{}: {e}", dir.display()))?;
+                files.sort();
+                for f in files {
+                    let name = |p: Option<&Path>| {
+                        p.and_then(|p| p.file_stem())
+                            .map(|s| s.to_string_lossy().to_string())
+                            .unwrap_or_default()
+                    };
+                    let package = name(f.parent().and_then(|p| p.parent()));
+                    urdfs.push((format!("erd-{package}-{}", name(Some(&f))), f));
+                }
             }
             "--package-path" => {
                 let v = value()?;
@@ -217,9 +237,19 @@ fn run(args: &[String]) -> Result<(), String> {
             package_paths: packages.clone(),
             ..UrdfOptions::default()
         };
-        let m = read_urdf(path, &opts)
-            .map_err(|e| format!("{name}: {e}"))?
-            .model;
+        let m = match read_urdf(path, &opts) {
+            Ok(import) => import.model,
+            // a file kinodyn refuses is counted, not compared (its error
+            // names the feature; real-robot files are their own issue)
+            Err(e) if corpus => {
+                refused.push(format!("{name}: {e}"));
+                continue;
+            }
+            Err(e) => return Err(format!("{name}: {e}")),
+        };
+        let mimic = m.joints().iter().any(|j| j.mimic.is_some());
+        // a joint that moves no mass: M is singular, forward dynamics undefined
+        let singular = kinodyn::dynamics::check_mass(&m).is_err();
         let tool = m
             .frames()
             .iter()
@@ -236,6 +266,8 @@ fn run(args: &[String]) -> Result<(), String> {
             "gravity": m.gravity().as_slice(),
             "index": index_map(&m),
             "tool_frame": tool,
+            "mimic": mimic,
+            "singular_mass": singular,
             "nq": m.nq(),
             "nv": m.nv(),
             "states": states(&m, count, &mut rng),
@@ -244,9 +276,25 @@ fn run(args: &[String]) -> Result<(), String> {
     }
     println!(
         "joint_crosscheck: {models} mixed models and {} URDF robots, {count} states each, in {}",
-        urdfs.len(),
+        urdfs.len() - refused.len(),
         dir.display()
     );
+    for r in &refused {
+        println!("  refused: {r}");
+    }
+    Ok(())
+}
+
+/// Every `.urdf` file below `dir`.
+fn collect_urdfs(dir: &Path, out: &mut Vec<PathBuf>) -> std::io::Result<()> {
+    for e in std::fs::read_dir(dir)? {
+        let p = e?.path();
+        if p.is_dir() {
+            collect_urdfs(&p, out)?;
+        } else if p.extension().is_some_and(|x| x == "urdf") {
+            out.push(p);
+        }
+    }
     Ok(())
 }
 
