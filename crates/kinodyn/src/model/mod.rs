@@ -575,13 +575,11 @@ impl Model {
     /// sin)`, a norm within 1e-3 of 1 (it is normalised where it is used).
     pub fn check_q(&self, q: &[f64]) -> Result<()> {
         self.check_len(q.len())?;
-        for (v, name) in q.iter().zip(self.coordinate_names()) {
-            if !v.is_finite() {
-                return Err(Error::NotFinite {
-                    what: format!("joint coordinate {name}"),
-                    value: *v,
-                });
-            }
+        if let Some(k) = q.iter().position(|v| !v.is_finite()) {
+            return Err(Error::NotFinite {
+                what: format!("joint coordinate {}", self.coordinate_names()[k]),
+                value: q[k],
+            });
         }
         for (i, j) in self.parts.joints.iter().enumerate() {
             if j.mimic.is_some() {
@@ -605,13 +603,11 @@ impl Model {
     /// [`Model::nv`] and finiteness.
     pub fn check_v(&self, v: &[f64]) -> Result<()> {
         self.check_v_len(v.len())?;
-        for (x, name) in v.iter().zip(self.velocity_names()) {
-            if !x.is_finite() {
-                return Err(Error::NotFinite {
-                    what: format!("joint velocity {name}"),
-                    value: *x,
-                });
-            }
+        if let Some(k) = v.iter().position(|x| !x.is_finite()) {
+            return Err(Error::NotFinite {
+                what: format!("joint velocity {}", self.velocity_names()[k]),
+                value: v[k],
+            });
         }
         Ok(())
     }
