@@ -59,7 +59,6 @@ pub struct Data {
     pub gravity: DVec,
 
     // Scratch of the recursive algorithms (body axes, per joint).
-    pub(crate) t_parent_body: Vec<Se3>,
     pub(crate) w: Vec<Vec3>,
     pub(crate) v: Vec<Vec3>,
     /// RNEA's bodies and the joints' sines and cosines (one-coordinate kernels).
@@ -111,7 +110,6 @@ pub struct Data {
     pub(crate) gen_c: Vec<V6>,
     pub(crate) gen_v: Vec<V6>,
     pub(crate) gen_a: Vec<V6>,
-    pub(crate) gen_f: Vec<V6>,
     pub(crate) gen_i: Vec<M6>,
     pub(crate) gen_pa: Vec<V6>,
     pub(crate) gen_u: Vec<M6>,
@@ -141,7 +139,6 @@ impl Data {
             mass_matrix: DMat::zeros(nv, nv),
             coriolis: DMat::zeros(nv, nv),
             gravity: DVec::zeros(nv),
-            t_parent_body: vec![Se3::identity(); n],
             w: vec![Vec3::zeros(); n],
             v: vec![Vec3::zeros(); n],
             ne_bodies: vec![NeBody::default(); n],
@@ -171,14 +168,12 @@ impl Data {
             support: (0..n).map(|i| model.support(i)).collect(),
             lag_dm: vec![DMat::zeros(n, n); n],
             ancestor: ancestors(model),
-            // branch `lagrange`
             lag_rates: vec![JointRates::default(); n],
             gen_x: vec![Se3::identity(); g],
             gen_s: vec![M6::zeros(); g],
             gen_c: vec![V6::zeros(); g],
             gen_v: vec![V6::zeros(); g],
             gen_a: vec![V6::zeros(); g],
-            gen_f: vec![V6::zeros(); g],
             gen_i: vec![M6::zeros(); g],
             gen_pa: vec![V6::zeros(); g],
             gen_u: vec![M6::zeros(); g],

@@ -16,6 +16,7 @@
 use super::{OutBlock, States, Worker};
 use crate::data::NeBody;
 use crate::dynamics::rnea::{rnea_backward, rnea_forward};
+use crate::kinematics::fk::joint_and_body;
 use crate::model::Model;
 use crate::spatial::Se3;
 use crate::spatial::real::{Lane, Pose};
@@ -130,7 +131,15 @@ pub(super) fn rnea_block<'a, 'b>(
             &mut ws.sc[..n],
             &mut ws.bodies[..n],
         );
-        rnea_backward(kin, qd, qdd, &mut ws.bodies[..n], &mut ws.tau[..n]);
+        rnea_backward(
+            kin,
+            q,
+            qd,
+            qdd,
+            &mut ws.bodies[..n],
+            &mut ws.tau[..n],
+            model.general,
+        );
         out.set_lanes(r, &ws.tau, (count - r).min(LANES));
         r += LANES;
     }
@@ -164,17 +173,14 @@ pub(super) fn fk_block<'a>(
 fn fk_lanes(model: &Model, ws: &mut LaneWorkspace) -> Pose<Lane> {
     let n = ws.dof;
     let kin = &model.kin[..n];
-    for ((k, q), sc) in kin.iter().zip(&ws.q).zip(&mut ws.sc) {
-        *sc = k.sin_cos_of(*q);
+    for (k, sc) in kin.iter().zip(&mut ws.sc) {
+        *sc = k.sin_cos_of(ws.q[k.iq]);
     }
     let world = &mut ws.world[..n];
     for i in 0..n {
         let k = &kin[i];
-        let joint = match k.parent {
-            Some(pi) => k.t_pj.after_pose(&world[pi]),
-            None => Pose::splat(&k.t_pj.t),
-        };
-        world[i] = k.moved_pose(&joint, ws.q[i], ws.sc[i]);
+        let parent = k.parent.map(|p| world[p]);
+        world[i] = joint_and_body(k, parent.as_ref(), &ws.q, ws.sc[i]).1;
     }
     let b = model.tool_link();
     let link = match &kin[b].t_jl {

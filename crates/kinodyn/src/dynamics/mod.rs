@@ -92,12 +92,3 @@ pub fn check_mass(model: &Model) -> Result<()> {
     }
     Ok(())
 }
-
-/// Writes `data.t_parent_body[i]`: body i's pose in its parent's body frame
-/// (in the world frame for a root joint).
-pub(crate) fn parent_body_transforms(model: &Model, data: &mut Data, q: &[f64]) {
-    assert_eq!(q.len(), model.dof(), "dynamics: q has the wrong length");
-    for ((k, t), &qi) in model.kin.iter().zip(data.t_parent_body.iter_mut()).zip(q) {
-        *t = k.moved(&k.t_pj.t, qi);
-    }
-}

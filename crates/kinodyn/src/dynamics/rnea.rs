@@ -11,11 +11,9 @@ use crate::data::{Data, NeBody};
 use crate::kinematics::fk;
 use crate::math::{DVec, Vec3, Vec6};
 use crate::model::Model;
+use crate::model::joint::Jcalc;
 use crate::model::kin::KinJoint;
-use crate::spatial::motion::{
-    V6, ang, cross_force, cross_motion, force_to_parent, lin, motion_to_body, v6,
-};
-use crate::spatial::real::{Pose, Real, V3, c_cross, c_mul};
+use crate::spatial::real::{M3, Pose, Real, V3, c_cross, c_mul};
 
 /// Inverse dynamics `tau = M(q) qdd + C(q, qd) qd + g(q) + friction(qd)` by
 /// the recursive Newton–Euler algorithm.
@@ -80,13 +78,8 @@ fn rnea_impl(
         q.len() == model.nq() && qd.len() == model.nv() && qdd.len() == model.nv(),
         "rnea: q, qd or qdd has the wrong length"
     );
-    if model.general {
-        rnea_general(model, data, q, qd, qdd, wrench);
-        return;
-    }
-    let n = model.dof();
-    let kin = &model.kin[..n];
-    let bodies = &mut data.ne_bodies[..n];
+    let n = model.kin.len();
+    let kin = &model.kin[..];
     rnea_forward(
         kin,
         &model.gravity(),
@@ -94,7 +87,7 @@ fn rnea_impl(
         qd,
         qdd,
         &mut data.ne_sc[..n],
-        bodies,
+        &mut data.ne_bodies[..n],
     );
     if let Some(wr) = wrench {
         let (b, force, moment) = tool_wrench_in_body(model, data, q, wr);
@@ -104,10 +97,12 @@ fn rnea_impl(
     }
     rnea_backward(
         kin,
+        q,
         qd,
         qdd,
         &mut data.ne_bodies[..n],
-        &mut data.tau.as_mut_slice()[..n],
+        data.tau.as_mut_slice(),
+        model.general,
     );
 }
 
@@ -146,26 +141,21 @@ pub(crate) fn rnea_forward<T: Real>(
     sc: &mut [[T; 2]],
     bodies: &mut [NeBody<T>],
 ) {
-    for ((k, q), sc) in kin.iter().zip(q).zip(sc.iter_mut()) {
-        *sc = k.sin_cos_of(*q);
+    for (k, sc) in kin.iter().zip(sc.iter_mut()) {
+        *sc = k.sin_cos_of(q[k.iq]);
     }
-    let minus_g = -gravity;
-    let zero = V3::default();
+    let minus_g = V3::splat(&-gravity);
     for i in 0..kin.len() {
         let k = &kin[i];
-        let (qi, qdi, qddi) = (q[i], qd[i], qdd[i]);
-        let Pose { r, p } = k.moved_pose(&Pose::splat(&k.t_pj.t), qi, sc[i]);
-        let (w_in, dw_in, dv_in) = match k.parent {
-            Some(pi) => {
-                let b = &bodies[pi];
-                let (wp, dwp) = (b.w, b.dw);
-                let a = b.dv.add(dwp.cross(p)).add(wp.cross(wp.cross(p)));
-                (r.tr_mul(wp), r.tr_mul(dwp), r.tr_mul(a))
-            }
-            None => (zero, zero, r.tr_mul(V3::splat(&minus_g))),
-        };
-        let (rate, acc) = (qdi.scale(k.sign), qddi.scale(k.sign));
+        if let Some(g) = &k.jcalc {
+            // out of line, so the z-axis step below keeps its registers
+            jcalc_body(k, g, i, q, qd, qdd, bodies, minus_g);
+            continue;
+        }
+        let Pose { r, p } = k.moved_pose(&Pose::splat(&k.t_pj.t), q[k.iq], sc[i]);
+        let (w_in, dw_in, dv_in) = carried(bodies, k.parent, &r, p, minus_g);
         let (mut w, mut dw, mut dv) = (w_in, dw_in, dv_in);
+        let (rate, acc) = (qd[k.iv].scale(k.sign), qdd[k.iv].scale(k.sign));
         if k.revolute {
             // w += rate z; dw += w_in x (rate z) + acc z
             w.z = w.z.add(rate);
@@ -179,132 +169,147 @@ pub(crate) fn rnea_forward<T: Real>(
             dv.y = dv.y.sub(w_in.x.mul(r2));
             dv.z = dv.z.add(acc);
         }
-        let ib = &k.inertia;
-        let f = dv
-            .times_c(ib.mass)
-            .add(dw.cross_c(&ib.h))
-            .add(w.cross(w.cross_c(&ib.h)));
-        let nm = c_mul(&ib.i_o, dw)
-            .add(w.cross(c_mul(&ib.i_o, w)))
-            .add(c_cross(&ib.h, dv));
-        bodies[i] = NeBody {
-            r,
-            p,
-            w,
-            dw,
-            dv,
-            f,
-            n: nm,
-        };
+        bodies[i] = newton_euler(k, Pose { r, p }, [w, dw, dv]);
     }
+}
+
+/// Body `k`'s [`NeBody`] at pose `pose` in its parent's frame with velocity
+/// and accelerations `[w, dw, dv]`: the force and moment it needs.
+#[inline(always)]
+fn newton_euler<T: Real>(k: &KinJoint, pose: Pose<T>, [w, dw, dv]: [V3<T>; 3]) -> NeBody<T> {
+    let ib = &k.inertia;
+    let f = dv
+        .times_c(ib.mass)
+        .add(dw.cross_c(&ib.h))
+        .add(w.cross(w.cross_c(&ib.h)));
+    let n = c_mul(&ib.i_o, dw)
+        .add(w.cross(c_mul(&ib.i_o, w)))
+        .add(c_cross(&ib.h, dv));
+    NeBody {
+        r: pose.r,
+        p: pose.p,
+        w,
+        dw,
+        dv,
+        f,
+        n,
+    }
+}
+
+/// Body velocity and accelerations `(w, dw, dv)` carried from the parent's
+/// (`None`: the base, at rest, accelerating by `-g`) to the body of pose
+/// `(r, p)` in the parent's frame, before the joint's own motion.
+#[inline(always)]
+fn carried<T: Real>(
+    bodies: &[NeBody<T>],
+    parent: Option<usize>,
+    r: &M3<T>,
+    p: V3<T>,
+    minus_g: V3<T>,
+) -> (V3<T>, V3<T>, V3<T>) {
+    match parent {
+        Some(pi) => {
+            let b = &bodies[pi];
+            let (wp, dwp) = (b.w, b.dw);
+            let a = b.dv.add(dwp.cross(p)).add(wp.cross(wp.cross(p)));
+            (r.tr_mul(wp), r.tr_mul(dwp), r.tr_mul(a))
+        }
+        None => (V3::default(), V3::default(), r.tr_mul(minus_g)),
+    }
+}
+
+/// [`rnea_forward`]'s step across a [`Jcalc`] joint `g` (joint `k`, body
+/// `i`): its pose in the parent's frame and the body's `[w, dw, dv]` with
+/// the joint's velocity `(wJ, uJ) = S qd` and acceleration `(awJ, auJ) = S
+/// qdd + c_J`: `w = w_in + wJ`, `dw = dw_in + awJ + w_in x wJ`, `dv = dv_in
+/// + auJ + 2 w_in x uJ + wJ x uJ` (classical accelerations of the body
+/// origin), then its force.
+#[inline(never)]
+#[allow(clippy::too_many_arguments)]
+fn jcalc_body<T: Real>(
+    k: &KinJoint,
+    g: &Jcalc,
+    i: usize,
+    q: &[T],
+    qd: &[T],
+    qdd: &[T],
+    bodies: &mut [NeBody<T>],
+    minus_g: V3<T>,
+) {
+    let (m, [wj, uj], [awj, auj]) = k.jcalc_motion(g, q, qd, qdd);
+    let pose = Pose::splat(&k.t_pj.t).compose(&m);
+    let (w_in, dw_in, dv_in) = carried(bodies, k.parent, &pose.r, pose.p, minus_g);
+    let w = w_in.add(wj);
+    let dw = dw_in.add(awj).add(w_in.cross(wj));
+    let dv = dv_in
+        .add(auj)
+        .add(w_in.cross(uj).times_c(2.0))
+        .add(wj.cross(uj));
+    bodies[i] = newton_euler(k, pose, [w, dw, dv]);
 }
 
 /// RNEA's backward pass: each joint's force `S^T f` plus its drive's
 /// armature and friction into `tau`, and each body's force and moment moved
-/// to its parent.
+/// to its parent. With `accumulate` (a model with joints outside the z-axis
+/// specialisation, whose forces may add to another joint's: a mimic
+/// joint's) `tau` is zeroed and every joint's force added; else each is
+/// written.
 #[inline(always)]
 pub(crate) fn rnea_backward<T: Real>(
     kin: &[KinJoint],
+    q: &[T],
     qd: &[T],
     qdd: &[T],
     bodies: &mut [NeBody<T>],
     tau: &mut [T],
+    accumulate: bool,
 ) {
+    if accumulate {
+        for t in tau.iter_mut() {
+            *t = T::default();
+        }
+    }
     for i in (0..kin.len()).rev() {
         let k = &kin[i];
-        let (f, nm) = (bodies[i].f, bodies[i].n);
-        let along = if k.revolute {
-            nm.z.scale(k.sign)
+        if let Some(g) = &k.jcalc {
+            k.jcalc_force(g, q, qd, qdd, [bodies[i].n, bodies[i].f], tau);
         } else {
-            f.z.scale(k.sign)
-        };
-        let drive = along.add(qdd[i].scale(k.armature));
-        tau[i] = if k.friction {
-            drive.zip(qd[i], |d, x| {
-                let sign = if x > 0.0 {
-                    1.0
-                } else if x < 0.0 {
-                    -1.0
-                } else {
-                    0.0
-                };
-                d + (k.viscous * x + k.coulomb * sign)
-            })
-        } else {
-            // an ideal drive's friction is 0.0 (which turns -0 into +0)
-            drive.map(|d| d + 0.0)
-        };
+            let (f, nm) = (bodies[i].f, bodies[i].n);
+            let along = if k.revolute {
+                nm.z.scale(k.sign)
+            } else {
+                f.z.scale(k.sign)
+            };
+            let (qd, qdd) = (qd[k.iv], qdd[k.iv]);
+            let drive = along.add(qdd.scale(k.armature));
+            let joint = if k.friction {
+                drive.zip(qd, |d, x| {
+                    let sign = if x > 0.0 {
+                        1.0
+                    } else if x < 0.0 {
+                        -1.0
+                    } else {
+                        0.0
+                    };
+                    d + (k.viscous * x + k.coulomb * sign)
+                })
+            } else {
+                // an ideal drive's friction is 0.0 (which turns -0 into +0)
+                drive.map(|d| d + 0.0)
+            };
+            tau[k.iv] = if accumulate {
+                tau[k.iv].add(joint)
+            } else {
+                joint
+            };
+        }
         if let Some(pi) = k.parent {
             let b = &bodies[i];
-            let rf = b.r.mul(f);
-            let rn = b.r.mul(nm).add(b.p.cross(rf));
+            let rf = b.r.mul(b.f);
+            let rn = b.r.mul(b.n).add(b.p.cross(rf));
             let parent = &mut bodies[pi];
             parent.f = parent.f.add(rf);
             parent.n = parent.n.add(rn);
-        }
-    }
-}
-
-/// RNEA over every joint type (Featherstone 2008 table 5.1), spatial vectors
-/// `[angular; linear]` in body axes: `v_i = X_i v_p + S_i qd_i`,
-/// `a_i = X_i a_p + S_i qdd_i + c_J + v_i x S_i qd_i`, `f_i = I_i a_i + v_i
-/// x* I_i v_i`, then `tau_i = S_i^T f_i` and `f_p += X_i^* f_i` from the tips.
-/// A mimic joint's subspace is scaled by its multiplier and its force adds
-/// to the followed joint's.
-fn rnea_general(
-    model: &Model,
-    data: &mut Data,
-    q: &[f64],
-    qd: &[f64],
-    qdd: &[f64],
-    wrench: Option<&Vec6>,
-) {
-    let base_acc = v6(&Vec3::zeros(), &-model.gravity());
-    for (i, r) in model.records.iter().enumerate() {
-        let m = r.motion(q, qd);
-        let x = r.t_pj * m.t;
-        let (mut vj, mut aj) = ([0.0; 6], [0.0; 6]);
-        let nv = r.coordinates(qd, &mut vj);
-        r.coordinates(qdd, &mut aj);
-        let (mut sv, mut sa) = (V6::zeros(), V6::zeros());
-        for c in 0..nv {
-            sv += m.s.column(c) * vj[c];
-            sa += m.s.column(c) * aj[c];
-        }
-        let (vp, ap) = match r.parent {
-            Some(p) => (data.gen_v[p], data.gen_a[p]),
-            None => (V6::zeros(), base_acc),
-        };
-        let v = motion_to_body(&x, &vp) + sv;
-        let a = motion_to_body(&x, &ap) + sa + m.c + cross_motion(&v, &sv);
-        let b = &r.inertia;
-        let (hw, hv) = b.momentum(&ang(&v), &lin(&v));
-        let (iaw, iav) = b.momentum(&ang(&a), &lin(&a));
-        data.gen_f[i] = v6(&iaw, &iav) + cross_force(&v, &v6(&hw, &hv));
-        data.gen_x[i] = x;
-        data.gen_s[i] = m.s;
-        data.gen_v[i] = v;
-        data.gen_a[i] = a;
-    }
-    if let Some(wr) = wrench {
-        let (b, force, moment) = tool_wrench_in_body(model, data, q, wr);
-        data.gen_f[b] -= v6(&moment, &force);
-    }
-    data.tau.fill(0.0);
-    for i in (0..model.records.len()).rev() {
-        let r = &model.records[i];
-        let f = data.gen_f[i];
-        let k = r.scale();
-        for c in 0..r.nv() {
-            data.tau[r.iv + c] += k * data.gen_s[i].column(c).dot(&f);
-        }
-        if r.kind.is_scalar() {
-            let (rate, acc) = (k * qd[r.iv], k * qdd[r.iv]);
-            data.tau[r.iv] += k * (r.drive.armature() * acc + r.drive.friction(rate));
-        }
-        if let Some(p) = r.parent {
-            let fp = force_to_parent(&data.gen_x[i], &f);
-            data.gen_f[p] += fp;
         }
     }
 }

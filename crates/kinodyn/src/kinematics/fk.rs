@@ -10,8 +10,10 @@
 use crate::data::Data;
 use crate::error::{Error, Result};
 use crate::math::DVec;
+use crate::model::kin::KinJoint;
 use crate::model::{Model, TaskCoord};
 use crate::spatial::Se3;
+use crate::spatial::real::{Pose, Real};
 
 /// Forward kinematics for the configuration `q` (length `model.nq()`, SI,
 /// the user's variables).
@@ -23,19 +25,14 @@ use crate::spatial::Se3;
 /// If `q.len() != model.nq()` (call [`Model::check_q`] first on user input).
 pub fn fk<'a>(model: &Model, data: &'a mut Data, q: &[f64]) -> &'a Se3 {
     assert_eq!(q.len(), model.nq(), "fk: q has the wrong length");
-    if model.general {
-        fk_general(model, data, q);
-        return &data.t_world_tool;
-    }
-    // The model's per-joint records hold the joint placement in the parent's
-    // body frame (link frames folded in), so the recursion runs on body frames.
-    for (i, (k, &qi)) in model.kin.iter().zip(q).enumerate() {
-        let t_world_joint = match k.parent {
-            Some(p) => k.t_pj.after(&data.t_world_body[p]),
-            None => k.t_pj.t,
+    for (i, k) in model.kin.iter().enumerate() {
+        let parent = k.parent.map(|p| Pose::from_se3(&data.t_world_body[p]));
+        let (joint, body) = joint_and_body(k, parent.as_ref(), q, k.sin_cos_of(q[k.iq]));
+        let (t_world_joint, body) = (joint.to_se3(), body.to_se3());
+        data.axis_world[i] = match &k.jcalc {
+            None => t_world_joint.rotation.column(2) * k.axis_sign,
+            Some(g) => t_world_joint.rotation * g.axis,
         };
-        let body = k.moved(&t_world_joint, qi);
-        data.axis_world[i] = t_world_joint.rotation.column(2) * k.axis_sign;
         data.t_world_link[i] = match &k.t_jl {
             Some(t) => t.after(&body),
             None => body,
@@ -46,20 +43,22 @@ pub fn fk<'a>(model: &Model, data: &'a mut Data, q: &[f64]) -> &'a Se3 {
     &data.t_world_tool
 }
 
-/// [`fk`] over every joint type: each body frame is its joint frame moved by
-/// the joint's motion (`jcalc`), in its parent's body frame.
-fn fk_general(model: &Model, data: &mut Data, q: &[f64]) {
-    for (i, r) in model.records.iter().enumerate() {
-        let t_world_joint = match r.parent {
-            Some(p) => data.t_world_body[p] * r.t_pj,
-            None => r.t_pj,
-        };
-        let body = t_world_joint * r.motion_at(q).t;
-        data.axis_world[i] = t_world_joint.rotation * r.axis;
-        data.t_world_link[i] = body * r.t_jl;
-        data.t_world_body[i] = body;
-    }
-    data.t_world_tool = data.t_world_link[model.tool_link()] * *model.t_flange_tool();
+/// FK's step over any scalar (one state or a lane group): joint `k`'s frame
+/// and body frame from its parent's body pose `parent` (`None` for a root:
+/// the world), `[s, c]` from [`KinJoint::sin_cos_of`].
+#[inline(always)]
+pub(crate) fn joint_and_body<T: Real>(
+    k: &KinJoint,
+    parent: Option<&Pose<T>>,
+    q: &[T],
+    sc: [T; 2],
+) -> (Pose<T>, Pose<T>) {
+    let joint = match parent {
+        Some(w) => k.t_pj.after_pose(w),
+        None => Pose::splat(&k.t_pj.t),
+    };
+    let body = k.body_pose(&joint, q, sc);
+    (joint, body)
 }
 
 /// The value of one task coordinate at the tool pose `t_world_tool`.

@@ -32,7 +32,8 @@ use serde::Serialize;
 /// revolute column's direction `s z` (z the kernel z) and, for now, the
 /// kernel origin `o` (on the axis); once the point `p` is known a second,
 /// light pass writes `v = s z x (p - o)` over `o`. A prismatic column is
-/// `[s z; 0]`. Writes nothing else in `data`.
+/// `[s z; 0]`. A joint moved by its joint model adds its columns last, from
+/// its body pose (kept in `data.t_world_body`, the only other field written).
 fn chain_jacobian(
     model: &Model,
     data: &mut Data,
@@ -42,26 +43,35 @@ fn chain_jacobian(
     out: &mut DMat,
 ) -> Se3 {
     let chain = std::mem::take(&mut data.support[link]);
-    if chain.len() < model.dof() {
+    if model.general || chain.len() < model.nv() {
         out.fill(0.0);
     }
-    // column-major 6 x n: column i is cols[6 i..6 i + 6]
+    // column-major 6 x n: column j is cols[6 j..6 j + 6]
     let cols = out.as_mut_slice();
     let mut body = Se3::identity();
     for &i in &chain {
         let k = &model.kin[i];
+        if let Some(g) = &k.jcalc {
+            let t_world_joint = match k.parent {
+                Some(_) => k.t_pj.after(&body),
+                None => k.t_pj.t,
+            };
+            body = t_world_joint * k.jcalc_at(g, q).t;
+            data.t_world_body[i] = body;
+            continue;
+        }
         let z;
         (body, z) = match (k.parent.is_some(), k.shape) {
-            (true, Shape::RevoluteZ(TWIST_NONE)) => zx_step::<TWIST_NONE, true>(k, &body, q[i]),
+            (true, Shape::RevoluteZ(TWIST_NONE)) => zx_step::<TWIST_NONE, true>(k, &body, q[k.iq]),
             (true, Shape::RevoluteZ(TWIST_QUARTER)) => {
-                zx_step::<TWIST_QUARTER, true>(k, &body, q[i])
+                zx_step::<TWIST_QUARTER, true>(k, &body, q[k.iq])
             }
-            (true, Shape::RevoluteZ(_)) => zx_step::<TWIST_ANY, true>(k, &body, q[i]),
-            (true, Shape::PrismaticZ(TWIST_NONE)) => zx_step::<TWIST_NONE, false>(k, &body, q[i]),
+            (true, Shape::RevoluteZ(_)) => zx_step::<TWIST_ANY, true>(k, &body, q[k.iq]),
+            (true, Shape::PrismaticZ(TWIST_NONE)) => zx_step::<TWIST_NONE, false>(k, &body, q[k.iq]),
             (true, Shape::PrismaticZ(TWIST_QUARTER)) => {
-                zx_step::<TWIST_QUARTER, false>(k, &body, q[i])
+                zx_step::<TWIST_QUARTER, false>(k, &body, q[k.iq])
             }
-            (true, Shape::PrismaticZ(_)) => zx_step::<TWIST_ANY, false>(k, &body, q[i]),
+            (true, Shape::PrismaticZ(_)) => zx_step::<TWIST_ANY, false>(k, &body, q[k.iq]),
             (has_parent, _) => {
                 let t_world_joint = if has_parent {
                     k.t_pj.after(&body)
@@ -69,10 +79,10 @@ fn chain_jacobian(
                     k.t_pj.t
                 };
                 let z = t_world_joint.rotation.column(2) * k.sign;
-                (k.moved(&t_world_joint, q[i]), z)
+                (k.moved(&t_world_joint, q[k.iq]), z)
             }
         };
-        let col = &mut cols[6 * i..6 * i + 6];
+        let col = &mut cols[6 * k.iv..6 * k.iv + 6];
         if k.revolute {
             // the origin for now; `s z x (p - o)` once p is known
             let o = &body.translation;
@@ -84,11 +94,34 @@ fn chain_jacobian(
     let frame = t_kernel_frame.after(&body);
     let p = frame.translation;
     for &i in &chain {
-        if model.kin[i].revolute {
-            let col = &mut cols[6 * i..6 * i + 6];
+        let k = &model.kin[i];
+        if k.revolute {
+            let col = &mut cols[6 * k.iv..6 * k.iv + 6];
             let r = p - Vec3::new(col[0], col[1], col[2]);
             let v = Vec3::new(col[3], col[4], col[5]).cross(&r);
             col[..3].copy_from_slice(v.as_slice());
+        }
+    }
+    // joints moved by their joint model: column `iv + c` is the motion
+    // subspace's column c (body axes, at the body origin `o`) in the world,
+    // its linear part moved to `p`, `[R v + R w x (p - o); R w]`, times a
+    // mimic joint's multiplier (added: a mimic joint shares its column)
+    for &i in &chain {
+        let k = &model.kin[i];
+        let Some(g) = &k.jcalc else { continue };
+        let body = &data.t_world_body[i];
+        let s = k.jcalc_at(g, q).s;
+        let scale = g.scale();
+        for c in 0..g.nv() {
+            let sc = s.column(c);
+            let w = body.rotation * Vec3::new(sc[0], sc[1], sc[2]) * scale;
+            let v = body.rotation * Vec3::new(sc[3], sc[4], sc[5]) * scale
+                + w.cross(&(p - body.translation));
+            let col = &mut cols[6 * (k.iv + c)..6 * (k.iv + c) + 6];
+            for a in 0..3 {
+                col[a] += v[a];
+                col[a + 3] += w[a];
+            }
         }
     }
     data.support[link] = chain;
@@ -137,56 +170,6 @@ pub(crate) fn zx_step<const TWIST: u8, const TURN: bool>(
     (pose, z * k.sign)
 }
 
-/// [`chain_jacobian`] over every joint type: the pose in the world of the
-/// frame fixed at `t_body_frame` in the body frame of `link`, and `out`
-/// (6 x nv) filled with the Jacobian of its origin, world axes. Column
-/// `iv + k` of joint i is its motion subspace's column k (body axes, at the
-/// body origin `o`) in the world, its linear part moved to the point `p`:
-/// `[R v + R w x (p - o); R w]`, times the multiplier of a mimic joint
-/// (added to the followed joint's column). Writes `data.t_world_body` for
-/// the joints that move `link` and the subspaces in `data.gen_s`.
-fn general_jacobian(
-    model: &Model,
-    data: &mut Data,
-    q: &[f64],
-    link: usize,
-    t_body_frame: &Se3,
-    out: &mut DMat,
-) -> Se3 {
-    let chain = std::mem::take(&mut data.support[link]);
-    out.fill(0.0);
-    for &i in &chain {
-        let r = &model.records[i];
-        let t_world_joint = match r.parent {
-            Some(p) => data.t_world_body[p] * r.t_pj,
-            None => r.t_pj,
-        };
-        let m = r.motion_at(q);
-        data.t_world_body[i] = t_world_joint * m.t;
-        data.gen_s[i] = m.s;
-    }
-    let frame = data.t_world_body[link] * *t_body_frame;
-    let p = frame.translation;
-    for &i in &chain {
-        let r = &model.records[i];
-        let body = &data.t_world_body[i];
-        let k = r.scale();
-        for c in 0..r.nv() {
-            let s = data.gen_s[i].column(c);
-            let w = body.rotation * Vec3::new(s[0], s[1], s[2]) * k;
-            let v =
-                body.rotation * Vec3::new(s[3], s[4], s[5]) * k + w.cross(&(p - body.translation));
-            let col = r.iv + c;
-            for a in 0..3 {
-                out[(a, col)] += v[a];
-                out[(a + 3, col)] += w[a];
-            }
-        }
-    }
-    data.support[link] = chain;
-    frame
-}
-
 /// Re-expresses a world-axes Jacobian in the axes of a frame with rotation `r_world_frame`.
 fn rotate_to_local(j: &mut DMat, r_world_frame: &Mat3) {
     let rt = r_world_frame.transpose();
@@ -217,12 +200,7 @@ pub fn tool_jacobian<'a>(
     assert_eq!(q.len(), model.nq(), "tool_jacobian: q has the wrong length");
     let mut j = std::mem::take(&mut data.jacobian);
     let tool = model.tool_link();
-    data.t_world_tool = if model.general {
-        let t_body_tool = model.records[tool].t_jl * *model.t_flange_tool();
-        general_jacobian(model, data, q, tool, &t_body_tool, &mut j)
-    } else {
-        chain_jacobian(model, data, q, tool, &model.kin_tool, &mut j)
-    };
+    data.t_world_tool = chain_jacobian(model, data, q, tool, &model.kin_tool, &mut j);
     if frame == ReferenceFrame::Local {
         rotate_to_local(&mut j, &data.t_world_tool.rotation);
     }
@@ -246,14 +224,9 @@ pub fn link_jacobian<'a>(
 ) -> &'a DMat {
     assert_eq!(q.len(), model.nq(), "link_jacobian: q has the wrong length");
     let mut j = std::mem::take(&mut data.jacobian);
-    data.t_world_link[link] = if model.general {
-        let t_body_link = model.records[link].t_jl;
-        general_jacobian(model, data, q, link, &t_body_link, &mut j)
-    } else {
-        let identity = Fixed::new(Se3::identity());
-        let t_kernel_link = model.kin[link].t_jl.as_ref().unwrap_or(&identity);
-        chain_jacobian(model, data, q, link, t_kernel_link, &mut j)
-    };
+    let identity = Fixed::new(Se3::identity());
+    let t_kernel_link = model.kin[link].t_jl.as_ref().unwrap_or(&identity);
+    data.t_world_link[link] = chain_jacobian(model, data, q, link, t_kernel_link, &mut j);
     if frame == ReferenceFrame::Local {
         rotate_to_local(&mut j, &data.t_world_link[link].rotation);
     }

@@ -536,6 +536,71 @@ pub(crate) fn unit_part(kind: JointKind) -> Option<(usize, usize, &'static str)>
     }
 }
 
+/// A joint outside the kernels' z-axis specialisation (every type but a
+/// revolute or prismatic joint that is no mimic), moved by [`jcalc`] in its
+/// body frame.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) struct Jcalc {
+    pub kind: JointKind,
+    /// The joint axis in the body frame (unit).
+    pub axis: Vec3,
+    /// `-1` for a flipped one-coordinate joint, else `+1`.
+    pub sign: f64,
+    pub offset: f64,
+    /// `(multiplier, offset)` of a mimic joint.
+    pub mimic: Option<(f64, f64)>,
+}
+
+impl Jcalc {
+    /// Velocity size of the joint's own motion (1 for a mimic joint: the
+    /// followed joint's velocity, scaled).
+    #[inline]
+    pub(crate) fn nv(&self) -> usize {
+        self.kind.nv()
+    }
+
+    /// How many of the model's configuration and velocity coordinates the
+    /// joint reads from its first indices (one each for a mimic joint).
+    #[inline]
+    pub(crate) fn own_sizes(&self) -> (usize, usize) {
+        match self.mimic {
+            Some(_) => (1, 1),
+            None => (self.kind.nq(), self.kind.nv()),
+        }
+    }
+
+    /// The factor from the model's velocity coordinates at the joint's
+    /// index to its own: the multiplier of a mimic joint, else 1.
+    #[inline]
+    pub(crate) fn scale(&self) -> f64 {
+        self.mimic.map_or(1.0, |(m, _)| m)
+    }
+
+    /// [`jcalc`] at the joint's own coordinates `q` (from its first index;
+    /// the followed joint's one for a mimic joint) and velocities `qd`.
+    #[inline]
+    pub(crate) fn motion(&self, q: &[f64], qd: &[f64]) -> JointMotion {
+        match self.mimic {
+            Some((m, o)) => jcalc(
+                self.kind,
+                &self.axis,
+                self.sign,
+                self.offset,
+                &[m * q[0] + o],
+                &[m * qd[0]],
+            ),
+            None => jcalc(
+                self.kind,
+                &self.axis,
+                self.sign,
+                self.offset,
+                &q[..self.kind.nq()],
+                &qd[..self.kind.nv()],
+            ),
+        }
+    }
+}
+
 /// A joint and its body as the algorithms over every joint type read them.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub(crate) struct JointRecord {

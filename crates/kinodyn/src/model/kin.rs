@@ -22,9 +22,10 @@
 //! two column turns). Models whose body frames already have this structure
 //! (the D-H tables) keep them (`D_i = 1`).
 
-use super::{Inertial, JointKind, ModelParts};
+use super::joint::{Jcalc, JointMotion};
+use super::{Inertial, Joint, JointKind, ModelParts};
 use crate::math::{Mat3, Vec3};
-use crate::spatial::real::{self, M3, Pose, Real, V3};
+use crate::spatial::real::{self, LANES, M3, Pose, Real, V3};
 use crate::spatial::{RigidInertia, Se3};
 
 /// A deviation from a structured rotation (a coordinate axis, an `Rx`, an
@@ -66,6 +67,20 @@ pub(crate) struct KinJoint {
     pub friction: bool,
     pub viscous: f64,
     pub coulomb: f64,
+    /// The joint's first configuration and velocity index (the followed
+    /// joint's for a mimic joint).
+    pub iq: usize,
+    pub iv: usize,
+    /// `Some` for a joint outside the z-axis specialisation (see
+    /// [`is_z_joint`]): its motion by the joint model, its kernel frame its
+    /// body frame. The z-axis fields above are then unused.
+    pub jcalc: Option<Jcalc>,
+}
+
+/// A revolute or prismatic joint that is no mimic: moved about or along its
+/// kernel z by the kernels' specialisation; every other joint by [`Jcalc`].
+pub(crate) fn is_z_joint(j: &Joint) -> bool {
+    j.mimic.is_none() && matches!(j.kind, JointKind::Revolute | JointKind::Prismatic)
 }
 
 impl KinJoint {
@@ -94,6 +109,120 @@ impl KinJoint {
             self.viscous * qd + self.coulomb * sign
         } else {
             0.0
+        }
+    }
+
+    /// The motion of a [`Jcalc`] joint `g` (this joint's) over any scalar,
+    /// state by state: its body pose in its joint frame, its
+    /// velocity `S qd` and acceleration `S qdd + c_J` (body axes, `[angular,
+    /// linear]`), from the model's vectors `q`, `qd`, `qdd`.
+    #[inline(never)]
+    pub(crate) fn jcalc_motion<T: Real>(
+        &self,
+        g: &Jcalc,
+        q: &[T],
+        qd: &[T],
+        qdd: &[T],
+    ) -> (Pose<T>, [V3<T>; 2], [V3<T>; 2]) {
+        let nv = g.own_sizes().1;
+        let k = g.scale();
+        let mut t = [Se3::identity(); LANES];
+        let mut v = [[Vec3::zeros(); LANES]; 4];
+        for l in 0..T::WIDTH {
+            let qa = self.own_q(g, q, l);
+            let va: [f64; 6] = std::array::from_fn(|c| if c < nv { qd[self.iv + c].lane(l) } else { 0.0 });
+            let m = g.motion(&qa, &va);
+            t[l] = m.t;
+            let (mut sv, mut sa) = (crate::spatial::motion::V6::zeros(), m.c);
+            for c in 0..g.nv() {
+                let col = m.s.column(c);
+                sv += col * (k * va[c]);
+                sa += col * (k * qdd[self.iv + c].lane(l));
+            }
+            v[0][l] = Vec3::new(sv[0], sv[1], sv[2]);
+            v[1][l] = Vec3::new(sv[3], sv[4], sv[5]);
+            v[2][l] = Vec3::new(sa[0], sa[1], sa[2]);
+            v[3][l] = Vec3::new(sa[3], sa[4], sa[5]);
+        }
+        (
+            Pose::gather(&t),
+            [V3::gather(&v[0]), V3::gather(&v[1])],
+            [V3::gather(&v[2]), V3::gather(&v[3])],
+        )
+    }
+
+    /// Joint `g`'s (this joint's) coordinates in state `l` of the model's
+    /// configuration `q`, zero-padded.
+    #[inline(always)]
+    fn own_q<T: Real>(&self, g: &Jcalc, q: &[T], l: usize) -> [f64; 7] {
+        let nq = g.own_sizes().0;
+        std::array::from_fn(|c| if c < nq { q[self.iq + c].lane(l) } else { 0.0 })
+    }
+
+    /// [`Jcalc::motion`] of joint `g` (this joint's) at the model's
+    /// configuration `q` and zero velocity.
+    #[inline]
+    pub(crate) fn jcalc_at(&self, g: &Jcalc, q: &[f64]) -> JointMotion {
+        g.motion(&self.own_q(g, q, 0), &[0.0; 6])
+    }
+
+    /// The body pose of a [`Jcalc`] joint `g` (this joint's) in its joint
+    /// frame over any scalar, state by state.
+    #[inline(never)]
+    pub(crate) fn jcalc_pose<T: Real>(&self, g: &Jcalc, q: &[T]) -> Pose<T> {
+        let mut t = [Se3::identity(); LANES];
+        for (l, t) in t.iter_mut().enumerate().take(T::WIDTH) {
+            *t = g.motion(&self.own_q(g, q, l), &[0.0; 6]).t;
+        }
+        Pose::gather(&t)
+    }
+
+    /// The body pose from the joint frame's pose `joint` (in any frame)
+    /// over any scalar: the z-axis turn or slide by `[s, c]` of
+    /// [`KinJoint::sin_cos_of`], or the joint model's motion.
+    #[inline(always)]
+    pub(crate) fn body_pose<T: Real>(&self, joint: &Pose<T>, q: &[T], sc: [T; 2]) -> Pose<T> {
+        match &self.jcalc {
+            None => self.moved_pose(joint, q[self.iq], sc),
+            Some(g) => joint.compose(&self.jcalc_pose(g, q)),
+        }
+    }
+
+    /// `tau += G^T (S^T [n; f] + drive)` for a [`Jcalc`] joint `g` (this
+    /// joint's) carrying the moment `n` and force `f` (body axes, about the
+    /// body origin): its motion subspace's components, and for a
+    /// one-coordinate joint its drive's armature and friction, added at its
+    /// velocity indices times a mimic joint's multiplier.
+    #[inline(never)]
+    pub(crate) fn jcalc_force<T: Real>(
+        &self,
+        g: &Jcalc,
+        q: &[T],
+        qd: &[T],
+        qdd: &[T],
+        [n, f]: [V3<T>; 2],
+        tau: &mut [T],
+    ) {
+        let k = g.scale();
+        let mut out = [[0.0; LANES]; 6];
+        for l in 0..T::WIDTH {
+            let qa = self.own_q(g, q, l);
+            let m = g.motion(&qa, &[0.0; 6]);
+            let force = crate::spatial::motion::v6(
+                &Vec3::new(n.x.lane(l), n.y.lane(l), n.z.lane(l)),
+                &Vec3::new(f.x.lane(l), f.y.lane(l), f.z.lane(l)),
+            );
+            for c in 0..g.nv() {
+                out[c][l] = k * m.s.column(c).dot(&force);
+            }
+            if g.kind.is_scalar() {
+                let (rate, acc) = (k * qd[self.iv].lane(l), k * qdd[self.iv].lane(l));
+                out[0][l] += k * (self.armature * acc + self.friction(rate));
+            }
+        }
+        for c in 0..g.nv() {
+            let i = self.iv + c;
+            tau[i] = tau[i].add(T::from_lanes(|l| out[c][l]));
         }
     }
 
@@ -352,11 +481,17 @@ fn signed_axes(r: &Mat3) -> Option<([usize; 3], [f64; 3])> {
 }
 
 /// The kernel records of a model's joints, and the tool frame in the tool
-/// link's kernel frame (see the module docs, "Kernel frames").
+/// link's kernel frame (see the module docs, "Kernel frames"). With
+/// `specialise` false every joint is moved by its joint model ([`Jcalc`]),
+/// none by the z-axis specialisation (for tests that compare the two).
 pub(crate) fn kernel_joints(
     parts: &ModelParts,
     link_inertials: &[Inertial],
+    idx_q: &[usize],
+    idx_v: &[usize],
+    specialise: bool,
 ) -> (Vec<KinJoint>, Fixed) {
+    let is_z_joint = |j: &Joint| specialise && is_z_joint(j);
     let (joints, links) = (&parts.joints, &parts.links);
     let n = joints.len();
     // joint i's frame in its parent's body frame (the world for a root)
@@ -369,7 +504,8 @@ pub(crate) fn kernel_joints(
         .collect();
     // Body frames that already have the structure (D-H tables) stay.
     let keep = joints.iter().zip(&t_pj).all(|(j, t)| {
-        j.axis.x == 0.0
+        !is_z_joint(j)
+            || j.axis.x == 0.0
             && j.axis.y == 0.0
             && j.axis.z.abs() == 1.0
             && (j.parent.is_none() || Fixed::new(*t).kind != FixedRotation::General)
@@ -377,15 +513,29 @@ pub(crate) fn kernel_joints(
     let d: Vec<Mat3> = if keep {
         vec![Mat3::identity(); n]
     } else {
-        kernel_rotations(parts, &t_pj)
+        kernel_rotations(parts, &t_pj, &is_z_joint)
     };
     let mut out = Vec::with_capacity(n);
     for (i, j) in joints.iter().enumerate() {
-        let revolute = j.kind == JointKind::Revolute;
+        let revolute = is_z_joint(j) && j.kind == JointKind::Revolute;
         // the kernel z is the user's axis, except that -z stays z
-        let axis_sign = if j.axis == -Vec3::z() { -1.0 } else { 1.0 };
+        let axis_sign = if is_z_joint(j) && j.axis == -Vec3::z() {
+            -1.0
+        } else {
+            1.0
+        };
         let (placement, beta) = if keep {
             (Fixed::new(t_pj[i]), 0.0)
+        } else if !is_z_joint(j) {
+            // the kernel frame is the body frame (D_i = 1)
+            let t = match j.parent {
+                Some(p) => Se3::new(
+                    d[p].tr_mul(&t_pj[i].rotation),
+                    d[p].tr_mul(&t_pj[i].translation),
+                ),
+                None => t_pj[i],
+            };
+            (Fixed::new(t), 0.0)
         } else {
             let (r0, translation) = match j.parent {
                 Some(p) => (
@@ -435,7 +585,11 @@ pub(crate) fn kernel_joints(
         let inertia = RigidInertia::from_inertial(&link_inertials[i]).transformed(&t_jl);
         out.push(KinJoint {
             parent: j.parent,
-            shape: Shape::of(revolute, placement.kind),
+            shape: if is_z_joint(j) {
+                Shape::of(revolute, placement.kind)
+            } else {
+                Shape::General
+            },
             revolute,
             sign,
             offset,
@@ -448,6 +602,15 @@ pub(crate) fn kernel_joints(
             friction: j.drive.viscous != 0.0 || j.drive.coulomb != 0.0,
             viscous: j.drive.viscous,
             coulomb: j.drive.coulomb,
+            iq: idx_q[i],
+            iv: idx_v[i],
+            jcalc: (!is_z_joint(j)).then(|| Jcalc {
+                kind: j.kind,
+                axis: j.axis,
+                sign: j.sign(),
+                offset: j.offset,
+                mimic: j.mimic.map(|m| (m.multiplier, m.offset)),
+            }),
         });
     }
     let tool = parts.tool_link;
@@ -460,7 +623,11 @@ pub(crate) fn kernel_joints(
 
 /// The constant rotations `D_i` from each body frame to its kernel frame:
 /// column 2 the joint axis, column 0 chosen as the module docs say.
-fn kernel_rotations(parts: &ModelParts, t_pj: &[Se3]) -> Vec<Mat3> {
+fn kernel_rotations(
+    parts: &ModelParts,
+    t_pj: &[Se3],
+    is_z_joint: &dyn Fn(&Joint) -> bool,
+) -> Vec<Mat3> {
     let joints = &parts.joints;
     let n = joints.len();
     // the child each body's x serves: the one towards the tool, else the first
@@ -480,6 +647,10 @@ fn kernel_rotations(parts: &ModelParts, t_pj: &[Se3]) -> Vec<Mat3> {
     }
     let mut d: Vec<Mat3> = Vec::with_capacity(n);
     for (i, j) in joints.iter().enumerate() {
+        if !is_z_joint(j) {
+            d.push(Mat3::identity());
+            continue;
+        }
         let z = if j.axis == -Vec3::z() {
             Vec3::z()
         } else {

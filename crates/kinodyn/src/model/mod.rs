@@ -21,7 +21,7 @@
 
 mod builder;
 pub mod dh;
-mod joint;
+pub(crate) mod joint;
 pub(crate) mod kin;
 mod task;
 
@@ -235,11 +235,6 @@ impl Model {
         let general = parts.joints.iter().any(|j| {
             j.mimic.is_some() || !matches!(j.kind, JointKind::Revolute | JointKind::Prismatic)
         });
-        let (kin, kin_tool) = if general {
-            (Vec::new(), kin::Fixed::new(parts.t_flange_tool))
-        } else {
-            kin::kernel_joints(&parts, &link_inertials)
-        };
         let (mut nq, mut nv) = (0, 0);
         let n = parts.joints.len();
         let (mut idx_q, mut idx_v) = (vec![0; n], vec![0; n]);
@@ -257,6 +252,7 @@ impl Model {
                 idx_v[i] = idx_v[m.joint];
             }
         }
+        let (kin, kin_tool) = kin::kernel_joints(&parts, &link_inertials, &idx_q, &idx_v, true);
         let records = joint::records(
             &parts.joints,
             &parts.links,
@@ -280,11 +276,18 @@ impl Model {
         })
     }
 
-    /// The same model with the algorithms over every joint type forced on
-    /// (for tests that compare them with the one-coordinate kernels).
+    /// The same model with every joint moved by its joint model, none by
+    /// the kernels' z-axis specialisation (for tests that compare the two).
     #[doc(hidden)]
     pub fn with_general_algorithms(&self) -> Model {
         let mut m = self.clone();
+        (m.kin, m.kin_tool) = kin::kernel_joints(
+            &m.parts,
+            &m.link_inertials,
+            &m.idx_q,
+            &m.idx_v,
+            false,
+        );
         m.general = true;
         m
     }

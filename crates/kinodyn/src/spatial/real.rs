@@ -39,6 +39,12 @@ pub(crate) trait Real: Copy + Default + std::fmt::Debug {
     fn zip(self, o: Self, f: impl Fn(f64, f64) -> f64) -> Self;
     /// `(sin, cos)` by [`crate::math::sin_cos`].
     fn sin_cos(self) -> (Self, Self);
+    /// States held (1 or [`LANES`]).
+    const WIDTH: usize;
+    /// The value in state `l`.
+    fn lane(self, l: usize) -> f64;
+    /// The scalar whose state `l` is `f(l)`.
+    fn from_lanes(f: impl Fn(usize) -> f64) -> Self;
 }
 
 impl Real for f64 {
@@ -73,6 +79,15 @@ impl Real for f64 {
     #[inline(always)]
     fn sin_cos(self) -> (Self, Self) {
         sin_cos(self)
+    }
+    const WIDTH: usize = 1;
+    #[inline(always)]
+    fn lane(self, _: usize) -> f64 {
+        self
+    }
+    #[inline(always)]
+    fn from_lanes(f: impl Fn(usize) -> f64) -> Self {
+        f(0)
     }
 }
 
@@ -109,6 +124,15 @@ impl Real for Lane {
     fn sin_cos(self) -> (Self, Self) {
         sin_cos_lanes(self)
     }
+    const WIDTH: usize = LANES;
+    #[inline(always)]
+    fn lane(self, l: usize) -> f64 {
+        self[l]
+    }
+    #[inline(always)]
+    fn from_lanes(f: impl Fn(usize) -> f64) -> Self {
+        std::array::from_fn(f)
+    }
 }
 
 /// A 3-vector.
@@ -117,6 +141,18 @@ pub(crate) struct V3<T> {
     pub x: T,
     pub y: T,
     pub z: T,
+}
+
+impl<T: Real> V3<T> {
+    /// The vector whose state `l` is `v[l]`.
+    #[inline(always)]
+    pub(crate) fn gather(v: &[Vec3]) -> Self {
+        V3 {
+            x: T::from_lanes(|l| v[l].x),
+            y: T::from_lanes(|l| v[l].y),
+            z: T::from_lanes(|l| v[l].z),
+        }
+    }
 }
 
 impl<T: Real> V3<T> {
@@ -293,6 +329,37 @@ impl<T: Real> Pose<T> {
         Pose {
             r: M3::splat(&t.rotation),
             p: V3::splat(&t.translation),
+        }
+    }
+    /// The pose whose state `l` is `t[l]`.
+    #[inline(always)]
+    pub(crate) fn gather(t: &[Se3]) -> Self {
+        let col = |j: usize| {
+            V3 {
+                x: T::from_lanes(|l| t[l].rotation[(0, j)]),
+                y: T::from_lanes(|l| t[l].rotation[(1, j)]),
+                z: T::from_lanes(|l| t[l].rotation[(2, j)]),
+            }
+        };
+        Pose {
+            r: M3 {
+                c: [col(0), col(1), col(2)],
+            },
+            p: V3 {
+                x: T::from_lanes(|l| t[l].translation.x),
+                y: T::from_lanes(|l| t[l].translation.y),
+                z: T::from_lanes(|l| t[l].translation.z),
+            },
+        }
+    }
+    /// `self * o`.
+    #[inline(always)]
+    pub(crate) fn compose(&self, o: &Pose<T>) -> Pose<T> {
+        Pose {
+            r: M3 {
+                c: o.r.c.map(|c| self.r.mul(c)),
+            },
+            p: self.r.mul(o.p).add(self.p),
         }
     }
     /// `self * t` (`Se3`'s product) for a constant `t`.
