@@ -5,7 +5,7 @@ use crate::math::{DMat, DVec, Mat3, Vec3};
 use crate::model::Model;
 use crate::spatial::Se3;
 use crate::spatial::elementary::{ArticulatedInertia, CompactInertia, Pair, Step};
-use crate::spatial::motion::{M6, V6};
+use crate::spatial::motion::M6;
 use crate::spatial::real::{M3, V3};
 
 /// One body of the one-coordinate RNEA over any scalar ([`Real`]): its pose
@@ -101,17 +101,13 @@ pub struct Data {
     /// Per joint: `w_j`, `u_j` and the prefix sums along the chain.
     pub(crate) lag_rates: Vec<JointRates>,
     // --- end of branch `lagrange` ---
-    // Scratch of the algorithms over every joint type (per joint, body
-    // axes; empty unless the model uses them): each body's pose in its
-    // parent, motion subspace, bias, velocity, acceleration, force,
-    // composite or articulated inertia, bias force, `U = I^A S`, `D^-1`, `u`.
+    // Scratch for joints outside the z-axis specialisation (per joint, body
+    // axes; empty unless the model has them): CRBA's poses in the parent,
+    // motion subspaces (also ABA's) and composite inertias; ABA's `U' = U
+    // L^-T`, `L` (`D = L L^T`) and `u' = L^-1 u`.
     pub(crate) gen_x: Vec<Se3>,
     pub(crate) gen_s: Vec<M6>,
-    pub(crate) gen_c: Vec<V6>,
-    pub(crate) gen_v: Vec<V6>,
-    pub(crate) gen_a: Vec<V6>,
     pub(crate) gen_i: Vec<M6>,
-    pub(crate) gen_pa: Vec<V6>,
     pub(crate) gen_u: Vec<M6>,
     pub(crate) gen_dinv: Vec<M6>,
     pub(crate) gen_uu: Vec<[f64; 6]>,
@@ -171,11 +167,7 @@ impl Data {
             lag_rates: vec![JointRates::default(); n],
             gen_x: vec![Se3::identity(); g],
             gen_s: vec![M6::zeros(); g],
-            gen_c: vec![V6::zeros(); g],
-            gen_v: vec![V6::zeros(); g],
-            gen_a: vec![V6::zeros(); g],
             gen_i: vec![M6::zeros(); g],
-            gen_pa: vec![V6::zeros(); g],
             gen_u: vec![M6::zeros(); g],
             gen_dinv: vec![M6::zeros(); g],
             gen_uu: vec![[0.0; 6]; g],

@@ -13,11 +13,11 @@ use crate::data::Data;
 use crate::math::{DVec, Vec3};
 use crate::model::Model;
 use crate::model::kin::KinJoint;
-use crate::spatial::elementary::{ArticulatedInertia, Pair, Step, Transport, with_transport};
-use crate::spatial::motion::{
-    M6, V6, ang, cross_force, cross_motion, force_to_parent, inertia_matrix, inertia_to_parent,
-    lin, motion_to_body, v6,
+use crate::model::joint::Jcalc;
+use crate::spatial::elementary::{
+    ArticulatedInertia, Pair, Step, Transport, Turn, with_transport,
 };
+use crate::spatial::motion::M6;
 
 /// `(U, S^T U)` with `U = I S` for joint `k`'s motion subspace `S` (its
 /// kernel z, signed): for a revolute joint `sign` times column z of A and
@@ -63,24 +63,24 @@ pub fn aba<'a>(model: &Model, data: &'a mut Data, q: &[f64], qd: &[f64], tau: &[
         q.len() == model.nq() && qd.len() == model.nv() && tau.len() == model.nv(),
         "aba: q, qd or tau has the wrong length"
     );
-    if model.general {
-        if model.joints().iter().any(|j| j.mimic.is_some()) {
-            // a mimic joint couples two joints' accelerations: no
-            // articulated-body recursion; the mass-matrix route instead
-            return forward_dynamics_cholesky(model, data, q, qd, tau);
-        }
-        aba_general(model, data, q, qd, tau);
-        return &data.qdd;
+    if model.joints().iter().any(|j| j.mimic.is_some()) {
+        // a mimic joint couples two joints' accelerations: no
+        // articulated-body recursion; the mass-matrix route instead
+        return forward_dynamics_cholesky(model, data, q, qd, tau);
     }
-    let n = model.dof();
-    let kin = &model.kin[..n];
+    let n = model.kin.len();
+    let kin = &model.kin[..];
     let zero = Vec3::zeros();
     // pass 1: velocities, velocity-product accelerations, rigid-body inertias and bias forces
     for i in 0..n {
         let k = &kin[i];
-        let step = Step::of_joint(k, q[i]);
+        if let Some(g) = &k.jcalc {
+            jcalc_velocity(k, g, i, data, q, qd);
+            continue;
+        }
+        let step = Step::of_joint(k, q[k.iq]);
         data.aba_step[i] = step;
-        let sq = k.s * qd[i];
+        let sq = k.s * qd[k.iv];
         let mut v = match k.parent {
             Some(p) => with_transport!(step, |t| t.motion_to_body(&data.aba_a[p])),
             None => [zero, zero],
@@ -111,12 +111,16 @@ pub fn aba<'a>(model: &Model, data: &'a mut Data, q: &[f64], qd: &[f64], tau: &[
     // pass 2: articulated inertias, tip to base
     for i in (0..n).rev() {
         let k = &kin[i];
+        if let Some(g) = &k.jcalc {
+            jcalc_articulated(k, g, i, data, qd, tau);
+            continue;
+        }
         let ia = data.aba_ia[i];
         let pa = data.aba_pa[i];
         // U = IA S, d = S^T U, u = tau - S^T pA
         let (uvec, d) = subspace_force(k, &ia);
         let d = d + k.armature;
-        let u = tau[i] - k.friction(qd[i]) - subspace_dot(k, &pa);
+        let u = tau[k.iv] - k.friction(qd[k.iv]) - subspace_dot(k, &pa);
         data.aba_uvec[i] = uvec;
         data.aba_d[i] = d;
         data.aba_u[i] = u;
@@ -154,9 +158,13 @@ pub fn aba<'a>(model: &Model, data: &'a mut Data, q: &[f64], qd: &[f64], tau: &[
         let ap = with_transport!(*step, |t| t.motion_to_body(parent));
         let c = data.aba_c[i];
         let mut a = [ap[0] + c[0], ap[1] + c[1]];
+        if let Some(g) = &k.jcalc {
+            jcalc_acceleration(k, g, i, data, a);
+            continue;
+        }
         let uv = data.aba_uvec[i];
         let qdd = (data.aba_u[i] - uv[0].dot(&a[0]) - uv[1].dot(&a[1])) / data.aba_d[i];
-        data.qdd[i] = qdd;
+        data.qdd[k.iv] = qdd;
         if k.revolute {
             a[0] += k.s * qdd;
         } else {
@@ -167,146 +175,165 @@ pub fn aba<'a>(model: &Model, data: &'a mut Data, q: &[f64], qd: &[f64], tau: &[
     &data.qdd
 }
 
-/// ABA over every joint type (Featherstone 2008 table 7.1) with 6 x 6
-/// articulated inertias and a joint's `nv x nv` block `D = S^T U`:
-/// `U = I^A S`, `u = tau - S^T p^A`, `I^a = I^A - U D^-1 U^T`,
-/// `p^a = p^A + I^a c + U D^-1 u`; then `qdd = D^-1 (u - U^T a')` with
-/// `a' = X a_p + c`. For a singular `D` the result is not finite.
-fn aba_general(model: &Model, data: &mut Data, q: &[f64], qd: &[f64], tau: &[f64]) {
-    let records = &model.records;
-    for (i, r) in records.iter().enumerate() {
-        let m = r.motion(q, qd);
-        let x = r.t_pj * m.t;
-        let mut vj = [0.0; 6];
-        let nv = r.coordinates(qd, &mut vj);
-        let mut sv = V6::zeros();
+/// Column `c` of a motion subspace as a [`Pair`] `(angular, linear)`.
+#[inline]
+fn pair(s: &M6, c: usize) -> Pair {
+    let col = s.column(c);
+    [Vec3::new(col[0], col[1], col[2]), Vec3::new(col[3], col[4], col[5])]
+}
+
+#[inline]
+fn dot(a: &Pair, b: &Pair) -> f64 {
+    a[0].dot(&b[0]) + a[1].dot(&b[1])
+}
+
+/// [`aba`]'s pass 1 across a [`Jcalc`] joint `g` (joint `k`, body `i`):
+/// `v = X v_p + S qd`, `c = c_J + v x S qd`, `p = v x* I v`, the motion
+/// subspace kept in `data.gen_s[i]`.
+#[inline(never)]
+fn jcalc_velocity(k: &KinJoint, g: &Jcalc, i: usize, data: &mut Data, q: &[f64], qd: &[f64]) {
+    let nv = g.nv();
+    let m = g.motion(&q[k.iq..], &qd[k.iv..]);
+    let x = k.t_pj.t * m.t;
+    let step = Step {
+        motion: Turn::General(x.rotation),
+        fixed: Turn::Identity,
+        p: x.translation,
+    };
+    let mut sv = [Vec3::zeros(); 2];
+    for c in 0..nv {
+        let s = pair(&m.s, c);
+        sv = [sv[0] + s[0] * qd[k.iv + c], sv[1] + s[1] * qd[k.iv + c]];
+    }
+    let mut v = match k.parent {
+        Some(p) => step.motion_to_body(&data.aba_a[p]),
+        None => [Vec3::zeros(); 2],
+    };
+    v = [v[0] + sv[0], v[1] + sv[1]];
+    // v x sv (Featherstone eq. 2.31)
+    let cross = [v[0].cross(&sv[0]), v[0].cross(&sv[1]) + v[1].cross(&sv[0])];
+    data.aba_c[i] = [
+        Vec3::new(m.c[0], m.c[1], m.c[2]) + cross[0],
+        Vec3::new(m.c[3], m.c[4], m.c[5]) + cross[1],
+    ];
+    data.aba_step[i] = step;
+    data.aba_a[i] = v;
+    let b = &k.inertia;
+    let (hw, hv) = b.momentum(&v[0], &v[1]);
+    data.aba_pa[i] = [v[0].cross(&hw) + v[1].cross(&hv), v[0].cross(&hv)];
+    data.aba_ia[i] = ArticulatedInertia::rigid(b);
+    data.gen_s[i] = m.s;
+}
+
+/// [`aba`]'s pass 2 across a [`Jcalc`] joint with `nv` columns: `U = I^A
+/// S`, `D = S^T U` (+ armature), `u = tau - S^T p^A` (- friction), factored
+/// as `D = L L^T`, `U' = U L^-T`, `u' = L^-1 u`, so `I^a = I^A - sum U'_c
+/// U'_c^T` and `p^a = p^A + I^a c + sum U'_c u'_c` (eqs. 7.40-7.41); `U'`,
+/// `u'`, `L` kept in `data.gen_u`, `gen_uu`, `gen_dinv` for pass 3. A
+/// singular `D` makes the result not finite.
+#[inline(never)]
+fn jcalc_articulated(k: &KinJoint, g: &Jcalc, i: usize, data: &mut Data, qd: &[f64], tau: &[f64]) {
+    let nv = g.nv();
+    let ia = data.aba_ia[i];
+    let pa = data.aba_pa[i];
+    let s = data.gen_s[i];
+    let mut uc = [[Vec3::zeros(); 2]; 6];
+    let mut u = [0.0; 6];
+    for c in 0..nv {
+        uc[c] = ia.mul(&pair(&s, c));
+        u[c] = tau[k.iv + c] - dot(&pair(&s, c), &pa);
+    }
+    let mut d = [[0.0; 6]; 6];
+    for a in 0..nv {
+        for b in 0..nv {
+            d[a][b] = dot(&pair(&s, a), &uc[b]);
+        }
+    }
+    if g.kind.is_scalar() {
+        d[0][0] += k.armature;
+        u[0] -= k.friction(qd[k.iv]);
+    }
+    // L L^T = D (Golub & Van Loan 4e, alg. 4.2.1), then U' and u'
+    let mut l = [[0.0; 6]; 6];
+    let (mut up, mut uu) = ([[Vec3::zeros(); 2]; 6], [0.0; 6]);
+    for c in 0..nv {
+        let mut e = d[c][c];
+        for b in 0..c {
+            e -= l[c][b] * l[c][b];
+        }
+        l[c][c] = if e > 0.0 { e.sqrt() } else { f64::NAN };
+        for r in c + 1..nv {
+            let mut e = d[r][c];
+            for b in 0..c {
+                e -= l[r][b] * l[c][b];
+            }
+            l[r][c] = e / l[c][c];
+        }
+        let (mut col, mut x) = (uc[c], u[c]);
+        for b in 0..c {
+            col = [col[0] - up[b][0] * l[c][b], col[1] - up[b][1] * l[c][b]];
+            x -= l[c][b] * uu[b];
+        }
+        up[c] = [col[0] / l[c][c], col[1] / l[c][c]];
+        uu[c] = x / l[c][c];
+    }
+    for c in 0..nv {
+        let col = &mut data.gen_u[i].column_mut(c);
+        for r in 0..3 {
+            col[r] = up[c][0][r];
+            col[r + 3] = up[c][1][r];
+        }
+        data.gen_uu[i][c] = uu[c];
+        for b in 0..nv {
+            data.gen_dinv[i][(c, b)] = l[c][b];
+        }
+    }
+    if let Some(p) = k.parent {
+        let mut ia2 = ia;
+        let mut pa2 = pa;
         for c in 0..nv {
-            sv += m.s.column(c) * vj[c];
+            ia2 = ia2.minus_outer(&up[c], 1.0);
         }
-        let vp = match r.parent {
-            Some(p) => data.gen_v[p],
-            None => V6::zeros(),
-        };
-        let v = motion_to_body(&x, &vp) + sv;
-        data.gen_c[i] = m.c + cross_motion(&v, &sv);
-        let b = &r.inertia;
-        let (hw, hv) = b.momentum(&ang(&v), &lin(&v));
-        data.gen_pa[i] = cross_force(&v, &v6(&hw, &hv));
-        data.gen_i[i] = inertia_matrix(b);
-        data.gen_x[i] = x;
-        data.gen_s[i] = m.s;
-        data.gen_v[i] = v;
-    }
-    for i in (0..records.len()).rev() {
-        let r = &records[i];
-        let nv = r.nv();
-        let s = data.gen_s[i];
-        let ia = data.gen_i[i];
-        let pa = data.gen_pa[i];
-        let u_mat = ia * s;
-        let mut d = [[0.0; 6]; 6];
-        let mut u = [0.0; 6];
-        for a in 0..nv {
-            for b in 0..nv {
-                d[a][b] = s.column(a).dot(&u_mat.column(b));
-            }
-            u[a] = tau[r.iv + a] - s.column(a).dot(&pa);
+        let ic = ia2.mul(&data.aba_c[i]);
+        pa2 = [pa2[0] + ic[0], pa2[1] + ic[1]];
+        for c in 0..nv {
+            pa2 = [pa2[0] + up[c][0] * uu[c], pa2[1] + up[c][1] * uu[c]];
         }
-        if r.kind.is_scalar() {
-            d[0][0] += r.drive.armature();
-            u[0] -= r.drive.friction(qd[r.iv]);
-        }
-        let dinv = small_inverse(&d, nv);
-        data.gen_u[i] = u_mat;
-        data.gen_dinv[i] = dinv;
-        data.gen_uu[i] = u;
-        if let Some(p) = r.parent {
-            // U D^-1 (columns 0..nv), then I^a and p^a
-            let mut ud = M6::zeros();
-            for b in 0..nv {
-                for a in 0..nv {
-                    ud.set_column(b, &(ud.column(b) + u_mat.column(a) * dinv[(a, b)]));
-                }
-            }
-            let mut ia2 = ia;
-            let mut udu = V6::zeros();
-            for b in 0..nv {
-                ia2 -= ud.column(b) * u_mat.column(b).transpose();
-                udu += ud.column(b) * u[b];
-            }
-            let pa2 = pa + ia2 * data.gen_c[i] + udu;
-            let x = data.gen_x[i];
-            let moved = inertia_to_parent(&x, &ia2);
-            data.gen_i[p] += moved;
-            data.gen_pa[p] += force_to_parent(&x, &pa2);
-        }
-    }
-    let a0 = v6(&Vec3::zeros(), &-model.gravity());
-    for (i, r) in records.iter().enumerate() {
-        let nv = r.nv();
-        let ap = match r.parent {
-            Some(p) => data.gen_a[p],
-            None => a0,
-        };
-        let mut a = motion_to_body(&data.gen_x[i], &ap) + data.gen_c[i];
-        let u_mat = &data.gen_u[i];
-        let mut rhs = [0.0; 6];
-        for b in 0..nv {
-            rhs[b] = data.gen_uu[i][b] - u_mat.column(b).dot(&a);
-        }
-        for b in 0..nv {
-            let mut qdd = 0.0;
-            for c in 0..nv {
-                qdd += data.gen_dinv[i][(b, c)] * rhs[c];
-            }
-            data.qdd[r.iv + b] = qdd;
-            a += data.gen_s[i].column(b) * qdd;
-        }
-        data.gen_a[i] = a;
+        let step = data.aba_step[i];
+        data.aba_ia[p] += step.articulated_to_parent(&ia2);
+        let fp = step.force_to_parent(&pa2);
+        data.aba_pa[p][0] += fp[0];
+        data.aba_pa[p][1] += fp[1];
     }
 }
 
-/// The inverse of the leading `n x n` block of `d` (symmetric positive
-/// definite) by Cholesky, in the leading block of the result; NaN where `d`
-/// is not positive definite.
-fn small_inverse(d: &[[f64; 6]; 6], n: usize) -> M6 {
-    // L L^T = d
-    let mut l = [[0.0; 6]; 6];
-    for j in 0..n {
-        let mut s = d[j][j];
-        for k in 0..j {
-            s -= l[j][k] * l[j][k];
-        }
-        let djj = if s > 0.0 { s.sqrt() } else { f64::NAN };
-        l[j][j] = djj;
-        for i in j + 1..n {
-            let mut s = d[i][j];
-            for k in 0..j {
-                s -= l[i][k] * l[j][k];
-            }
-            l[i][j] = s / djj;
-        }
+/// [`aba`]'s pass 3 across a [`Jcalc`] joint, from `a' = X a_p + c`:
+/// `qdd = L^-T (u' - U'^T a')` (`= D^-1 (u - U^T a')`), `a = a' + S qdd`.
+#[inline(never)]
+fn jcalc_acceleration(k: &KinJoint, g: &Jcalc, i: usize, data: &mut Data, a: Pair) {
+    let nv = g.nv();
+    let l = &data.gen_dinv[i];
+    let mut y = [0.0; 6];
+    for c in 0..nv {
+        let col = data.gen_u[i].column(c);
+        let up = [Vec3::new(col[0], col[1], col[2]), Vec3::new(col[3], col[4], col[5])];
+        y[c] = data.gen_uu[i][c] - dot(&up, &a);
     }
-    // columns of d^-1: solve L L^T x = e_c
-    let mut out = M6::zeros();
-    for c in 0..n {
-        let mut y = [0.0; 6];
-        for i in 0..n {
-            let mut s = if i == c { 1.0 } else { 0.0 };
-            for k in 0..i {
-                s -= l[i][k] * y[k];
-            }
-            y[i] = s / l[i][i];
+    let mut qdd = [0.0; 6];
+    for c in (0..nv).rev() {
+        let mut e = y[c];
+        for b in c + 1..nv {
+            e -= l[(b, c)] * qdd[b];
         }
-        for i in (0..n).rev() {
-            let mut s = y[i];
-            for k in i + 1..n {
-                s -= l[k][i] * out[(k, c)];
-            }
-            out[(i, c)] = s / l[i][i];
-        }
+        qdd[c] = e / l[(c, c)];
     }
-    out
+    let mut a = a;
+    for c in 0..nv {
+        let s = pair(&data.gen_s[i], c);
+        a = [a[0] + s[0] * qdd[c], a[1] + s[1] * qdd[c]];
+        data.qdd[k.iv + c] = qdd[c];
+    }
+    data.aba_a[i] = a;
 }
 
 /// Forward dynamics through the mass matrix: `M(q) qdd = tau - nle(q, qd)`

@@ -221,9 +221,9 @@ fn carried<T: Real>(
 /// [`rnea_forward`]'s step across a [`Jcalc`] joint `g` (joint `k`, body
 /// `i`): its pose in the parent's frame and the body's `[w, dw, dv]` with
 /// the joint's velocity `(wJ, uJ) = S qd` and acceleration `(awJ, auJ) = S
-/// qdd + c_J`: `w = w_in + wJ`, `dw = dw_in + awJ + w_in x wJ`, `dv = dv_in
-/// + auJ + 2 w_in x uJ + wJ x uJ` (classical accelerations of the body
-/// origin), then its force.
+/// qdd + c_J`: `w = w_in + wJ`, `dw = dw_in + awJ + w_in x wJ`,
+/// `dv = dv_in + auJ + 2 w_in x uJ + wJ x uJ` (classical accelerations of
+/// the body origin), then its force.
 #[inline(never)]
 #[allow(clippy::too_many_arguments)]
 fn jcalc_body<T: Real>(

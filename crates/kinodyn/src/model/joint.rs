@@ -639,32 +639,6 @@ impl JointRecord {
         self.mimic.map_or(1.0, |(m, _)| m)
     }
 
-    /// [`jcalc`] at the model's configuration `q` and velocity `qd`.
-    #[inline]
-    pub(crate) fn motion(&self, q: &[f64], qd: &[f64]) -> JointMotion {
-        match self.mimic {
-            Some((m, o)) => jcalc(
-                self.kind,
-                &self.axis,
-                self.sign,
-                self.offset,
-                &[m * q[self.iq] + o],
-                &[m * qd[self.iv]],
-            ),
-            None => {
-                let (nq, nv) = (self.kind.nq(), self.kind.nv());
-                jcalc(
-                    self.kind,
-                    &self.axis,
-                    self.sign,
-                    self.offset,
-                    &q[self.iq..self.iq + nq],
-                    &qd[self.iv..self.iv + nv],
-                )
-            }
-        }
-    }
-
     /// The joint's motion at configuration `q` and zero velocity (no bias).
     #[inline]
     pub(crate) fn motion_at(&self, q: &[f64]) -> JointMotion {
@@ -687,18 +661,6 @@ impl JointRecord {
                 &zeros[..self.kind.nv()],
             ),
         }
-    }
-
-    /// The joint's velocity (or acceleration) coordinates from the model's
-    /// vector `v`, scaled for a mimic joint, into `out`; returns `nv`.
-    #[inline]
-    pub(crate) fn coordinates(&self, v: &[f64], out: &mut [f64; 6]) -> usize {
-        let nv = self.nv();
-        let k = self.scale();
-        for j in 0..nv {
-            out[j] = k * v[self.iv + j];
-        }
-        nv
     }
 }
 

@@ -32,29 +32,6 @@ pub(crate) fn lin(m: &V6) -> Vec3 {
     Vec3::new(m[3], m[4], m[5])
 }
 
-/// `m x u`, the motion cross product (Featherstone eq. 2.31):
-/// `[w x uw; w x uv + v x uw]`.
-#[inline]
-pub(crate) fn cross_motion(m: &V6, u: &V6) -> V6 {
-    let (w, v, uw, uv) = (ang(m), lin(m), ang(u), lin(u));
-    v6(&w.cross(&uw), &(w.cross(&uv) + v.cross(&uw)))
-}
-
-/// `m x* f`, the force cross product (eq. 2.32): `[w x n + v x f; w x f]`.
-#[inline]
-pub(crate) fn cross_force(m: &V6, f: &V6) -> V6 {
-    let (w, v, n, ff) = (ang(m), lin(m), ang(f), lin(f));
-    v6(&(w.cross(&n) + v.cross(&ff)), &w.cross(&ff))
-}
-
-/// A parent's motion vector in the body's frame: `[R^T w; R^T (v + w x p)]`.
-#[inline]
-pub(crate) fn motion_to_body(x: &Se3, m: &V6) -> V6 {
-    let (w, v) = (ang(m), lin(m));
-    let r = &x.rotation;
-    v6(&r.tr_mul(&w), &r.tr_mul(&(v + w.cross(&x.translation))))
-}
-
 /// A body's force vector in its parent's frame: `[R n + p x R f; R f]`.
 #[inline]
 pub(crate) fn force_to_parent(x: &Se3, f: &V6) -> V6 {
