@@ -72,8 +72,15 @@ pub struct Data {
     pub(crate) crba_sc: Vec<(f64, f64)>,
     pub(crate) aba_step: Vec<Step>,
     pub(crate) aba_ia: Vec<ArticulatedInertia>,
-    /// Every joint's parent is the joint before it (no branches).
+    /// Every joint's parent is the joint before it (no branches), and every
+    /// joint is in the kernels' z-axis specialisation.
     pub(crate) chain: bool,
+    /// `crba_subtree[k * slots + s]`: CRBA's column `s` (see `KinJoint::ie`)
+    /// belongs to a strict descendant of joint k.
+    pub(crate) crba_subtree: Vec<bool>,
+    /// CRBA's matrix before mimic joints are folded in (`M~`, with `M = G^T
+    /// M~ G`); empty for a model without them.
+    pub(crate) crba_expanded: DMat,
     pub(crate) aba_pa: Vec<Pair>,
     pub(crate) aba_c: Vec<Pair>,
     pub(crate) aba_uvec: Vec<Pair>,
@@ -101,13 +108,10 @@ pub struct Data {
     /// Per joint: `w_j`, `u_j` and the prefix sums along the chain.
     pub(crate) lag_rates: Vec<JointRates>,
     // --- end of branch `lagrange` ---
-    // Scratch for joints outside the z-axis specialisation (per joint, body
-    // axes; empty unless the model has them): CRBA's poses in the parent,
-    // motion subspaces (also ABA's) and composite inertias; ABA's `U' = U
-    // L^-T`, `L` (`D = L L^T`) and `u' = L^-1 u`.
-    pub(crate) gen_x: Vec<Se3>,
+    // ABA's scratch for joints outside the z-axis specialisation (per
+    // joint, body axes; empty unless the model has them): the motion
+    // subspace, `U' = U L^-T`, `L` (`D = L L^T`) and `u' = L^-1 u`.
     pub(crate) gen_s: Vec<M6>,
-    pub(crate) gen_i: Vec<M6>,
     pub(crate) gen_u: Vec<M6>,
     pub(crate) gen_dinv: Vec<M6>,
     pub(crate) gen_uu: Vec<[f64; 6]>,
@@ -120,6 +124,8 @@ impl Data {
         let n = model.n_joints();
         let nv = model.nv();
         let g = if model.general { n } else { 0 };
+        // CRBA's columns: the velocity coordinates, and one per mimic joint
+        let slots = nv + model.joints().iter().filter(|j| j.mimic.is_some()).count();
         let m = model.task_space().map_or(0, |t| t.len());
         Data {
             t_world_body: vec![Se3::identity(); n],
@@ -140,11 +146,16 @@ impl Data {
             ne_bodies: vec![NeBody::default(); n],
             ne_sc: vec![[0.0; 2]; n],
             crba_ic: vec![CompactInertia::default(); n],
-            crba_f: vec![[Vec3::zeros(); 2]; n],
+            crba_f: vec![[Vec3::zeros(); 2]; slots],
             crba_sc: vec![(0.0, 1.0); n],
             aba_step: vec![Step::default(); n],
             aba_ia: vec![ArticulatedInertia::default(); n],
-            chain: (0..n).all(|i| model.joints()[i].parent == i.checked_sub(1)),
+            chain: !model.general && (0..n).all(|i| model.joints()[i].parent == i.checked_sub(1)),
+            crba_subtree: crba_subtree(model, slots),
+            crba_expanded: DMat::zeros(
+                if slots > nv { slots } else { 0 },
+                if slots > nv { slots } else { 0 },
+            ),
             aba_pa: vec![[Vec3::zeros(); 2]; n],
             aba_c: vec![[Vec3::zeros(); 2]; n],
             aba_uvec: vec![[Vec3::zeros(); 2]; n],
@@ -165,9 +176,7 @@ impl Data {
             lag_dm: vec![DMat::zeros(n, n); n],
             ancestor: ancestors(model),
             lag_rates: vec![JointRates::default(); n],
-            gen_x: vec![Se3::identity(); g],
             gen_s: vec![M6::zeros(); g],
-            gen_i: vec![M6::zeros(); g],
             gen_u: vec![M6::zeros(); g],
             gen_dinv: vec![M6::zeros(); g],
             gen_uu: vec![[0.0; 6]; g],
@@ -213,6 +222,23 @@ impl Default for JointRates {
             wxw: z,
         }
     }
+}
+
+/// `crba_subtree` of a model whose CRBA has `slots` columns.
+fn crba_subtree(model: &Model, slots: usize) -> Vec<bool> {
+    let n = model.n_joints();
+    let mut a = vec![false; n * slots];
+    for (j, kj) in model.kin.iter().enumerate() {
+        let own = kj.jcalc.map_or(1, |g| g.own_sizes().1);
+        let mut cur = model.joints()[j].parent;
+        while let Some(k) = cur {
+            for s in kj.ie..kj.ie + own {
+                a[k * slots + s] = true;
+            }
+            cur = model.joints()[k].parent;
+        }
+    }
+    a
 }
 
 /// `a[k * n + j]` is true when joint k is a strict ancestor of joint j.

@@ -12,11 +12,9 @@ use super::{crba, nonlinear_effects};
 use crate::data::Data;
 use crate::math::{DVec, Vec3};
 use crate::model::Model;
-use crate::model::kin::KinJoint;
 use crate::model::joint::Jcalc;
-use crate::spatial::elementary::{
-    ArticulatedInertia, Pair, Step, Transport, Turn, with_transport,
-};
+use crate::model::kin::KinJoint;
+use crate::spatial::elementary::{ArticulatedInertia, Pair, Step, Transport, Turn, with_transport};
 use crate::spatial::motion::M6;
 
 /// `(U, S^T U)` with `U = I S` for joint `k`'s motion subspace `S` (its
@@ -179,7 +177,10 @@ pub fn aba<'a>(model: &Model, data: &'a mut Data, q: &[f64], qd: &[f64], tau: &[
 #[inline]
 fn pair(s: &M6, c: usize) -> Pair {
     let col = s.column(c);
-    [Vec3::new(col[0], col[1], col[2]), Vec3::new(col[3], col[4], col[5])]
+    [
+        Vec3::new(col[0], col[1], col[2]),
+        Vec3::new(col[3], col[4], col[5]),
+    ]
 }
 
 #[inline]
@@ -316,7 +317,10 @@ fn jcalc_acceleration(k: &KinJoint, g: &Jcalc, i: usize, data: &mut Data, a: Pai
     let mut y = [0.0; 6];
     for c in 0..nv {
         let col = data.gen_u[i].column(c);
-        let up = [Vec3::new(col[0], col[1], col[2]), Vec3::new(col[3], col[4], col[5])];
+        let up = [
+            Vec3::new(col[0], col[1], col[2]),
+            Vec3::new(col[3], col[4], col[5]),
+        ];
         y[c] = data.gen_uu[i][c] - dot(&up, &a);
     }
     let mut qdd = [0.0; 6];

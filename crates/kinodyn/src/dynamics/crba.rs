@@ -12,11 +12,11 @@
 use crate::data::Data;
 use crate::math::{DMat, Vec3, sin_cos_unbranched};
 use crate::model::Model;
+use crate::model::joint::Jcalc;
 use crate::model::kin::{KinJoint, Shape};
 use crate::spatial::elementary::{
-    CompactInertia, Pair, Step, TWIST_ANY, TWIST_NONE, TWIST_QUARTER, Transport, ZxStep,
+    CompactInertia, Pair, Step, TWIST_ANY, TWIST_NONE, TWIST_QUARTER, Transport, Turn, ZxStep,
 };
-use crate::spatial::motion::{force_to_parent, inertia_matrix, inertia_to_parent};
 use multiversion::multiversion;
 use std::marker::PhantomData;
 
@@ -134,109 +134,158 @@ fn zx_step<const TWIST: u8, const TURN: bool>(
 /// If `q.len() != model.nq()`.
 pub fn crba<'a>(model: &Model, data: &'a mut Data, q: &[f64]) -> &'a DMat {
     assert_eq!(q.len(), model.nq(), "crba: q has the wrong length");
-    if model.general {
-        crba_general(model, data, q);
-    } else {
-        crba_kernel(model, data, q);
+    crba_kernel(model, data, q);
+    if data.crba_expanded.nrows() > 0 {
+        fold_mimic_joints(model, data);
     }
     &data.mass_matrix
 }
 
-/// CRBA over every joint type (Featherstone 2008 table 6.2) with 6 x 6
-/// spatial inertias: composite inertias `Ic_p += X_i^T Ic_i X_i` from the
-/// tips, then per body `F = Ic_i S_i`, the diagonal block `S_i^T F`, and
-/// the blocks `S_j^T F` of each ancestor j as `F` moves up (`F <- X^* F`).
-/// A mimic joint's subspace is scaled by its multiplier and its entries add
-/// to the followed joint's (M = G^T M~ G for the map G from the model's
-/// velocities to every joint's).
-fn crba_general(model: &Model, data: &mut Data, q: &[f64]) {
-    let records = &model.records;
-    for (i, r) in records.iter().enumerate() {
-        let m = r.motion_at(q);
-        data.gen_x[i] = r.t_pj * m.t;
-        data.gen_s[i] = m.s * r.scale();
-        data.gen_i[i] = inertia_matrix(&r.inertia);
-    }
-    for i in (0..records.len()).rev() {
-        if let Some(p) = records[i].parent {
-            let moved = inertia_to_parent(&data.gen_x[i], &data.gen_i[i]);
-            data.gen_i[p] += moved;
-        }
-    }
+/// `M = G^T M~ G` from CRBA's matrix `M~` over every joint's own
+/// coordinates (`data.crba_expanded`), `G` the map from the model's
+/// velocities to them: a mimic joint's column is its followed joint's
+/// velocity times the multiplier.
+fn fold_mimic_joints(model: &Model, data: &mut Data) {
     let mm = &mut data.mass_matrix;
     mm.fill(0.0);
-    for (i, r) in records.iter().enumerate() {
-        let nv = r.nv();
-        let s = &data.gen_s[i];
-        let mut f = data.gen_i[i] * s;
-        for a in 0..nv {
-            for b in 0..nv {
-                mm[(r.iv + a, r.iv + b)] += s.column(a).dot(&f.column(b));
-            }
-        }
-        if r.kind.is_scalar() {
-            let k = r.scale();
-            mm[(r.iv, r.iv)] += k * k * r.drive.armature();
-        }
-        let mut j = i;
-        while let Some(p) = records[j].parent {
-            for b in 0..nv {
-                let moved = force_to_parent(&data.gen_x[j], &f.column(b).into_owned());
-                f.set_column(b, &moved);
-            }
-            j = p;
-            let rj = &records[j];
-            let sj = &data.gen_s[j];
-            for a in 0..rj.nv() {
-                for b in 0..nv {
-                    let x = sj.column(a).dot(&f.column(b));
-                    mm[(rj.iv + a, r.iv + b)] += x;
-                    mm[(r.iv + b, rj.iv + a)] += x;
+    let e = &data.crba_expanded;
+    for a in &model.kin {
+        let (na, ka) = slots(a);
+        for b in &model.kin {
+            let (nb, kb) = slots(b);
+            for i in 0..na {
+                for j in 0..nb {
+                    mm[(a.iv + i, b.iv + j)] += ka * kb * e[(a.ie + i, b.ie + j)];
                 }
             }
         }
     }
 }
 
+/// A joint's CRBA columns and the factor from the model's velocity to
+/// them (a mimic joint's multiplier).
+fn slots(k: &KinJoint) -> (usize, f64) {
+    k.jcalc.map_or((1, 1.0), |g| (g.own_sizes().1, g.scale()))
+}
+
+/// [`crba`]'s steps 1 to 3 for a [`Jcalc`] joint `g` (joint `k`, body `i`)
+/// with composite inertia `ic` and `nv` columns: `F = Ic S`, the block `S^T
+/// F` (+ armature), the entries `S^T F_j` of every subtree column, the
+/// columns moved to the parent and `Ic` in the parent's frame (returned;
+/// zero for a root).
+#[inline(never)]
+#[allow(clippy::too_many_arguments)]
+fn jcalc_body(
+    k: &KinJoint,
+    g: &Jcalc,
+    q: &[f64],
+    ic: &CompactInertia,
+    i: usize,
+    columns: &mut [Pair],
+    m: &mut [f64],
+    subtree: &[bool],
+) -> CompactInertia {
+    let ns = columns.len();
+    let motion = k.jcalc_at(g, q);
+    let nv = g.own_sizes().1;
+    let s: [Pair; 6] = std::array::from_fn(|c| {
+        let col = motion.s.column(c);
+        [
+            Vec3::new(col[0], col[1], col[2]),
+            Vec3::new(col[3], col[4], col[5]),
+        ]
+    });
+    let dot = |a: &Pair, b: &Pair| a[0].dot(&b[0]) + a[1].dot(&b[1]);
+    // I S = (I_o w + h x v, m v - h x w)
+    let i_o = ic.i.full();
+    for c in 0..nv {
+        let [w, v] = s[c];
+        columns[k.ie + c] = [i_o * w + ic.h.cross(&v), v * ic.mass - ic.h.cross(&w)];
+    }
+    for a in 0..nv {
+        for b in 0..nv {
+            let x = dot(&s[a], &columns[k.ie + b]);
+            m[(k.ie + a) * ns + k.ie + b] = x;
+        }
+        if g.kind.is_scalar() {
+            m[(k.ie + a) * ns + k.ie + a] += k.armature;
+        }
+        for j in k.ie + nv..ns {
+            if subtree[i * ns + j] {
+                let x = dot(&s[a], &columns[j]);
+                m[(k.ie + a) * ns + j] = x;
+                m[j * ns + k.ie + a] = x;
+            }
+        }
+    }
+    if k.parent.is_none() {
+        return CompactInertia::default();
+    }
+    let x = k.t_pj.t * motion.t;
+    let step = Step {
+        motion: Turn::General(x.rotation),
+        fixed: Turn::Identity,
+        p: x.translation,
+    };
+    for j in k.ie..ns {
+        if j < k.ie + nv || subtree[i * ns + j] {
+            columns[j] = step.force_to_parent(&columns[j]);
+        }
+    }
+    step.inertia_to_parent(ic)
+}
+
 #[multiversion(targets("x86_64+avx2"))]
 fn crba_kernel(model: &Model, data: &mut Data, q: &[f64]) {
-    let n = model.dof();
-    let kin = &model.kin[..n];
+    let n = model.kin.len();
+    let kin = &model.kin[..];
     let composite = &mut data.crba_ic[..n];
-    let columns = &mut data.crba_f[..n];
-    let ancestor = &data.ancestor[..n * n];
+    let columns = &mut data.crba_f[..];
+    let subtree = &data.crba_subtree[..];
     let chain = data.chain;
     // column-major n x n; every ancestor pair is written with its mirror, the
     // rest (pairs on different branches) stays zero. In a chain the composite
     // inertia passes from child to parent in `carry`; in a tree it is summed
     // per parent in `composite`.
+    let m = if data.crba_expanded.nrows() > 0 {
+        &mut data.crba_expanded
+    } else {
+        &mut data.mass_matrix
+    };
     if !chain {
-        data.mass_matrix.fill(0.0);
+        m.fill(0.0);
         composite.fill(CompactInertia::default());
     }
     // every revolute joint's turn first: independent of each other, off the
     // path the composite inertia takes from the tip to the base, and with no
     // branch to mispredict on random states
     let sc = &mut data.crba_sc[..n];
-    for ((k, q), sc) in kin.iter().zip(q).zip(sc.iter_mut()) {
+    for (k, sc) in kin.iter().zip(sc.iter_mut()) {
         if k.revolute {
-            *sc = sin_cos_unbranched(k.sign * q + k.offset);
+            *sc = sin_cos_unbranched(k.sign * q[k.iq] + k.offset);
         }
     }
     let sc = &*sc;
     let mut carry = CompactInertia::default();
-    let m = data.mass_matrix.as_mut_slice();
+    let m = m.as_mut_slice();
     for i in (0..n).rev() {
         let k = &kin[i];
         let mut ic = CompactInertia::of(&k.inertia);
         ic += if chain { carry } else { composite[i] };
+        if let Some(g) = &k.jcalc {
+            let moved = jcalc_body(k, g, q, &ic, i, columns, m, subtree);
+            if let Some(p) = k.parent {
+                composite[p] += moved;
+            }
+            continue;
+        }
         let body = Body {
             k,
             i,
             ic: &ic,
             columns: &mut *columns,
             m: &mut *m,
-            ancestor,
+            subtree,
             chain,
         };
         let Some(p) = k.parent else {
@@ -253,32 +302,32 @@ fn crba_kernel(model: &Model, data: &mut Data, q: &[f64]) {
             let _ = match kp.shape {
                 Shape::RevoluteZ(_) => with_step(
                     k,
-                    q[i],
+                    q[k.iq],
                     sc[i],
                     Lift::<Root<RevoluteZ>>(body, kp, PhantomData),
                 ),
                 Shape::PrismaticZ(_) => with_step(
                     k,
-                    q[i],
+                    q[k.iq],
                     sc[i],
                     Lift::<Root<PrismaticZ>>(body, kp, PhantomData),
                 ),
                 Shape::General if kp.revolute => with_step(
                     k,
-                    q[i],
+                    q[k.iq],
                     sc[i],
                     Lift::<Root<RevoluteZ>>(body, kp, PhantomData),
                 ),
                 Shape::General => with_step(
                     k,
-                    q[i],
+                    q[k.iq],
                     sc[i],
                     Lift::<Root<PrismaticZ>>(body, kp, PhantomData),
                 ),
             };
             continue;
         }
-        let moved = with_step(k, q[i], sc[i], Lift::<Moves>(body, kp, PhantomData));
+        let moved = with_step(k, q[k.iq], sc[i], Lift::<Moves>(body, kp, PhantomData));
         if chain {
             carry = moved;
         } else {
@@ -324,15 +373,15 @@ struct Body<'a> {
     ic: &'a CompactInertia,
     columns: &'a mut [Pair],
     m: &'a mut [f64],
-    ancestor: &'a [bool],
+    subtree: &'a [bool],
     chain: bool,
 }
 
 impl Body<'_> {
-    /// Body j is in body i's subtree (j > i).
+    /// Column j belongs to body i's subtree (j > i's own).
     #[inline(always)]
     fn subtree(&self, j: usize) -> bool {
-        self.chain || self.ancestor[self.i * self.columns.len() + j]
+        self.chain || self.subtree[self.i * self.columns.len() + j]
     }
 
     /// Steps 1 and 2 of [`crba`] for a root body: its force column's
@@ -349,7 +398,7 @@ impl Body<'_> {
 
     #[inline(always)]
     fn root_as<S: Subspace>(self) {
-        let (k, i, n) = (self.k, self.i, self.columns.len());
+        let (k, i, n) = (self.k, self.k.ie, self.columns.len());
         self.m[i * n + i] = S::dot(k, &S::column(k, self.ic)) + k.armature;
         for j in i + 1..n {
             if self.subtree(j) {
@@ -413,8 +462,8 @@ impl<O: Onward> Visit for Lift<'_, O> {
     #[inline(always)]
     fn visit<S: Subspace, T: Transport>(self, t: &T) -> CompactInertia {
         let Lift(body, kp, _) = self;
-        let (k, i, n) = (body.k, body.i, body.columns.len());
-        let p = k.parent.unwrap_or(0);
+        let (k, i, n) = (body.k, body.k.ie, body.columns.len());
+        let p = kp.ie;
         let f = S::column(k, body.ic);
         body.m[i * n + i] = S::dot(k, &f) + k.armature;
         if O::MOVES {

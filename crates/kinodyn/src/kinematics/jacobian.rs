@@ -67,7 +67,9 @@ fn chain_jacobian(
                 zx_step::<TWIST_QUARTER, true>(k, &body, q[k.iq])
             }
             (true, Shape::RevoluteZ(_)) => zx_step::<TWIST_ANY, true>(k, &body, q[k.iq]),
-            (true, Shape::PrismaticZ(TWIST_NONE)) => zx_step::<TWIST_NONE, false>(k, &body, q[k.iq]),
+            (true, Shape::PrismaticZ(TWIST_NONE)) => {
+                zx_step::<TWIST_NONE, false>(k, &body, q[k.iq])
+            }
             (true, Shape::PrismaticZ(TWIST_QUARTER)) => {
                 zx_step::<TWIST_QUARTER, false>(k, &body, q[k.iq])
             }

@@ -17,10 +17,9 @@
 //!   `q = [x, y, cos(theta), sin(theta)]`, `v = [vx, vy, wz]`;
 //! - `S` and `c_J` are in body axes, as spatial vectors `[angular; linear]`.
 
-use super::{Drive, Joint, Link};
 use crate::math::{Mat3, Vec3, sin_cos, skew};
 use crate::spatial::motion::{M6, V6, v6};
-use crate::spatial::{AngleAxis, Quaternion, RigidInertia, Se3, rotation_about};
+use crate::spatial::{AngleAxis, Quaternion, Se3, rotation_about};
 use rand::Rng;
 
 /// The type of a joint, with the parameters its motion needs beyond the
@@ -599,101 +598,4 @@ impl Jcalc {
             ),
         }
     }
-}
-
-/// A joint and its body as the algorithms over every joint type read them.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub(crate) struct JointRecord {
-    pub parent: Option<usize>,
-    pub kind: JointKind,
-    pub axis: Vec3,
-    /// `-1` for a flipped one-coordinate joint, else `+1`.
-    pub sign: f64,
-    pub offset: f64,
-    /// The joint frame in the parent's body frame (in the world for a root).
-    pub t_pj: Se3,
-    /// The link frame in the body frame.
-    pub t_jl: Se3,
-    /// The body's inertia about its origin, body axes (payload included).
-    pub inertia: RigidInertia,
-    pub drive: Drive,
-    /// First configuration and velocity index (the followed joint's for a mimic).
-    pub iq: usize,
-    pub iv: usize,
-    /// `(multiplier, offset)` of a mimic joint.
-    pub mimic: Option<(f64, f64)>,
-}
-
-impl JointRecord {
-    /// Velocity size of the joint's own motion (1 for a mimic joint: the
-    /// followed joint's velocity).
-    #[inline]
-    pub(crate) fn nv(&self) -> usize {
-        self.kind.nv()
-    }
-
-    /// The factor from the model's velocity coordinates at `iv` to this
-    /// joint's: the multiplier of a mimic joint, else 1.
-    #[inline]
-    pub(crate) fn scale(&self) -> f64 {
-        self.mimic.map_or(1.0, |(m, _)| m)
-    }
-
-    /// The joint's motion at configuration `q` and zero velocity (no bias).
-    #[inline]
-    pub(crate) fn motion_at(&self, q: &[f64]) -> JointMotion {
-        let zeros = [0.0; 6];
-        match self.mimic {
-            Some((m, o)) => jcalc(
-                self.kind,
-                &self.axis,
-                self.sign,
-                self.offset,
-                &[m * q[self.iq] + o],
-                &zeros[..1],
-            ),
-            None => jcalc(
-                self.kind,
-                &self.axis,
-                self.sign,
-                self.offset,
-                &q[self.iq..self.iq + self.kind.nq()],
-                &zeros[..self.kind.nv()],
-            ),
-        }
-    }
-}
-
-/// The records of a model's joints and links (`t_world_base` its base
-/// frame, `body_inertias` about each body origin in body axes; `idx_q`,
-/// `idx_v` the model's index maps).
-pub(crate) fn records(
-    joints: &[Joint],
-    links: &[Link],
-    t_world_base: &Se3,
-    body_inertias: &[RigidInertia],
-    idx_q: &[usize],
-    idx_v: &[usize],
-) -> Vec<JointRecord> {
-    joints
-        .iter()
-        .enumerate()
-        .map(|(i, j)| JointRecord {
-            parent: j.parent,
-            kind: j.kind,
-            axis: j.axis,
-            sign: j.sign(),
-            offset: j.offset,
-            t_pj: match j.parent {
-                Some(p) => links[p].t_joint_link * j.t_parent_joint,
-                None => *t_world_base * j.t_parent_joint,
-            },
-            t_jl: links[i].t_joint_link,
-            inertia: body_inertias[i],
-            drive: j.drive,
-            iq: idx_q[i],
-            iv: idx_v[i],
-            mimic: j.mimic.map(|m| (m.multiplier, m.offset)),
-        })
-        .collect()
 }

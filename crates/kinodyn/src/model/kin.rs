@@ -71,6 +71,10 @@ pub(crate) struct KinJoint {
     /// joint's for a mimic joint).
     pub iq: usize,
     pub iv: usize,
+    /// The joint's first column of CRBA's joint-space matrix before mimic
+    /// joints are folded in (its own velocity coordinates, one for a mimic
+    /// joint): `iv` in a model without mimic joints.
+    pub ie: usize,
     /// `Some` for a joint outside the z-axis specialisation (see
     /// [`is_z_joint`]): its motion by the joint model, its kernel frame its
     /// body frame. The z-axis fields above are then unused.
@@ -130,7 +134,8 @@ impl KinJoint {
         let mut v = [[Vec3::zeros(); LANES]; 4];
         for l in 0..T::WIDTH {
             let qa = self.own_q(g, q, l);
-            let va: [f64; 6] = std::array::from_fn(|c| if c < nv { qd[self.iv + c].lane(l) } else { 0.0 });
+            let va: [f64; 6] =
+                std::array::from_fn(|c| if c < nv { qd[self.iv + c].lane(l) } else { 0.0 });
             let m = g.motion(&qa, &va);
             t[l] = m.t;
             let (mut sv, mut sa) = (crate::spatial::motion::V6::zeros(), m.c);
@@ -506,9 +511,9 @@ pub(crate) fn kernel_joints(
     let keep = joints.iter().zip(&t_pj).all(|(j, t)| {
         !is_z_joint(j)
             || j.axis.x == 0.0
-            && j.axis.y == 0.0
-            && j.axis.z.abs() == 1.0
-            && (j.parent.is_none() || Fixed::new(*t).kind != FixedRotation::General)
+                && j.axis.y == 0.0
+                && j.axis.z.abs() == 1.0
+                && (j.parent.is_none() || Fixed::new(*t).kind != FixedRotation::General)
     });
     let d: Vec<Mat3> = if keep {
         vec![Mat3::identity(); n]
@@ -516,7 +521,10 @@ pub(crate) fn kernel_joints(
         kernel_rotations(parts, &t_pj, &is_z_joint)
     };
     let mut out = Vec::with_capacity(n);
+    let mut slot = 0;
     for (i, j) in joints.iter().enumerate() {
+        let ie = slot;
+        slot += if j.mimic.is_some() { 1 } else { j.kind.nv() };
         let revolute = is_z_joint(j) && j.kind == JointKind::Revolute;
         // the kernel z is the user's axis, except that -z stays z
         let axis_sign = if is_z_joint(j) && j.axis == -Vec3::z() {
@@ -604,6 +612,7 @@ pub(crate) fn kernel_joints(
             coulomb: j.drive.coulomb,
             iq: idx_q[i],
             iv: idx_v[i],
+            ie,
             jcalc: (!is_z_joint(j)).then(|| Jcalc {
                 kind: j.kind,
                 axis: j.axis,

@@ -35,7 +35,7 @@ pub use crate::spatial::Inertial;
 
 use crate::error::{Error, Result};
 use crate::math::{DVec, Vec3};
-use crate::spatial::{RigidInertia, Se3};
+use crate::spatial::Se3;
 
 /// Joint limits in the user's joint variable (SI). `None` means unlimited.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -190,11 +190,9 @@ pub struct Model {
     pub(crate) idx_q: Vec<usize>,
     /// Each joint's first velocity index (the followed joint's for a mimic joint).
     pub(crate) idx_v: Vec<usize>,
-    /// The joints as the algorithms over every joint type read them.
-    pub(crate) records: Vec<joint::JointRecord>,
-    /// The algorithms run over `records` (some joint is not revolute or
-    /// prismatic, or is a mimic joint), not over the one-coordinate kernel
-    /// records `kin`.
+    /// Some joint is outside the kernels' z-axis specialisation (not
+    /// revolute or prismatic, or a mimic joint): its kernel record has a
+    /// [`joint::Jcalc`].
     pub(crate) general: bool,
 }
 
@@ -227,11 +225,6 @@ impl Model {
             link_inertials[tool] =
                 link_inertials[tool].combined(&payload.transformed(&parts.t_flange_tool));
         }
-        let body_inertias: Vec<RigidInertia> = link_inertials
-            .iter()
-            .zip(&parts.links)
-            .map(|(b, l)| RigidInertia::from_inertial(b).transformed(&l.t_joint_link))
-            .collect();
         let general = parts.joints.iter().any(|j| {
             j.mimic.is_some() || !matches!(j.kind, JointKind::Revolute | JointKind::Prismatic)
         });
@@ -253,14 +246,6 @@ impl Model {
             }
         }
         let (kin, kin_tool) = kin::kernel_joints(&parts, &link_inertials, &idx_q, &idx_v, true);
-        let records = joint::records(
-            &parts.joints,
-            &parts.links,
-            &parts.t_world_base,
-            &body_inertias,
-            &idx_q,
-            &idx_v,
-        );
         Ok(Model {
             parts,
             dh: None,
@@ -271,7 +256,6 @@ impl Model {
             nv,
             idx_q,
             idx_v,
-            records,
             general,
         })
     }
@@ -281,13 +265,8 @@ impl Model {
     #[doc(hidden)]
     pub fn with_general_algorithms(&self) -> Model {
         let mut m = self.clone();
-        (m.kin, m.kin_tool) = kin::kernel_joints(
-            &m.parts,
-            &m.link_inertials,
-            &m.idx_q,
-            &m.idx_v,
-            false,
-        );
+        (m.kin, m.kin_tool) =
+            kin::kernel_joints(&m.parts, &m.link_inertials, &m.idx_q, &m.idx_v, false);
         m.general = true;
         m
     }

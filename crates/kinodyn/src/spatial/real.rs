@@ -334,12 +334,10 @@ impl<T: Real> Pose<T> {
     /// The pose whose state `l` is `t[l]`.
     #[inline(always)]
     pub(crate) fn gather(t: &[Se3]) -> Self {
-        let col = |j: usize| {
-            V3 {
-                x: T::from_lanes(|l| t[l].rotation[(0, j)]),
-                y: T::from_lanes(|l| t[l].rotation[(1, j)]),
-                z: T::from_lanes(|l| t[l].rotation[(2, j)]),
-            }
+        let col = |j: usize| V3 {
+            x: T::from_lanes(|l| t[l].rotation[(0, j)]),
+            y: T::from_lanes(|l| t[l].rotation[(1, j)]),
+            z: T::from_lanes(|l| t[l].rotation[(2, j)]),
         };
         Pose {
             r: M3 {
