@@ -365,6 +365,7 @@ pub fn run_study(
         tau_lagrange: block.forces.tau_lagrange,
         simulation: SimResult {
             dof: model.dof(),
+            nq: model.nq(),
             times: simulated.times,
             q: simulated.q,
             qd: simulated.qd,

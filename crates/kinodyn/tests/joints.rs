@@ -435,3 +435,100 @@ fn urdf_floating_bases_planar_joints_and_mimic_joints_load() {
         .model;
     assert_eq!((back.nq(), back.nv()), (6, 5));
 }
+
+/// The world position of the whole robot's centre of mass at `q`.
+fn centre_of_mass(m: &Model, d: &mut Data, q: &[f64]) -> kinodyn::math::Vec3 {
+    fk(m, d, q);
+    let mut c = kinodyn::math::Vec3::zeros();
+    for i in 0..m.n_joints() {
+        let b = m.link_inertial(i);
+        c += d.t_world_link[i].transform_point(&b.com) * b.mass;
+    }
+    c / m.total_mass()
+}
+
+#[test]
+fn floating_bases_simulate_on_the_manifold() {
+    use kinodyn::simulation::{Integrator, SimOptions, ZeroTorque, simulate};
+    let mut r = rng(177);
+    for (case, n) in [1, 1, 3, 5, 8].into_iter().enumerate() {
+        let m = random_mixed_robot(&mut r, n, Some(JointKind::FreeFlyer), false, false);
+        let mut d = Data::new(&m);
+        let q0 = m.random_configuration(&mut r);
+        let qd0 = random_vec(&mut r, m.nv());
+        let t_end = 0.4;
+        let mut options = SimOptions::new(Integrator::dormand_prince(1e-11, 1e-11), t_end);
+        options.hard_stops = false;
+        let sim = simulate(&m, &mut ZeroTorque, q0.as_slice(), qd0.as_slice(), &options).unwrap();
+        let last = sim.len() - 1;
+        for k in 0..sim.len() {
+            let q = sim.q_at(k);
+            let norm = (q[3] * q[3] + q[4] * q[4] + q[5] * q[5] + q[6] * q[6]).sqrt();
+            assert!(
+                (norm - 1.0).abs() < 1e-12,
+                "case {case}: |quaternion| = {norm}"
+            );
+        }
+        // no friction, no stops: T + V is conserved
+        let energy = |q: &[f64], qd: &[f64], d: &mut Data| {
+            kinetic_energy(&m, d, q, qd) + potential_energy(&m, d, q)
+        };
+        let e0 = energy(q0.as_slice(), qd0.as_slice(), &mut d);
+        let e1 = energy(sim.q_at(last), sim.qd_at(last), &mut d);
+        let scale = kinetic_energy(&m, &mut d, q0.as_slice(), qd0.as_slice()).max(1.0);
+        assert!(
+            (e1 - e0).abs() < 1e-7 * scale,
+            "case {case}: energy {e0} -> {e1}"
+        );
+        // no external force but gravity: the centre of mass falls freely,
+        // c(t) = c0 + c'0 t + g t^2 / 2 (c'0 by a central difference in time)
+        let h = 1e-6;
+        let ahead = m.integrate(q0.as_slice(), qd0.as_slice(), h);
+        let behind = m.integrate(q0.as_slice(), qd0.as_slice(), -h);
+        let c0 = centre_of_mass(&m, &mut d, q0.as_slice());
+        let cd0 = (centre_of_mass(&m, &mut d, ahead.as_slice())
+            - centre_of_mass(&m, &mut d, behind.as_slice()))
+            / (2.0 * h);
+        let t = sim.times[last];
+        let expected = c0 + cd0 * t + m.gravity() * (0.5 * t * t);
+        let c1 = centre_of_mass(&m, &mut d, sim.q_at(last));
+        assert!(
+            (c1 - expected).norm() < 1e-6 * (1.0 + cd0.norm()),
+            "case {case}: centre of mass {c1} against {expected}"
+        );
+    }
+}
+
+#[test]
+fn planar_and_spherical_roots_simulate_conserving_energy() {
+    use kinodyn::simulation::{Integrator, SimOptions, ZeroTorque, simulate};
+    let mut r = rng(178);
+    for root in [JointKind::Planar, JointKind::Spherical] {
+        for n in [1, 4] {
+            let m = random_mixed_robot(&mut r, n, Some(root), false, false);
+            let mut d = Data::new(&m);
+            let q0 = m.random_configuration(&mut r);
+            let qd0 = random_vec(&mut r, m.nv());
+            let mut options = SimOptions::new(Integrator::dormand_prince(1e-11, 1e-11), 0.3);
+            options.hard_stops = false;
+            let sim =
+                simulate(&m, &mut ZeroTorque, q0.as_slice(), qd0.as_slice(), &options).unwrap();
+            let last = sim.len() - 1;
+            let q = sim.q_at(last);
+            let unit = match root {
+                JointKind::Planar => q[2].hypot(q[3]),
+                _ => (q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]).sqrt(),
+            };
+            assert!((unit - 1.0).abs() < 1e-12, "{root:?}: unit part {unit}");
+            let e0 = kinetic_energy(&m, &mut d, q0.as_slice(), qd0.as_slice())
+                + potential_energy(&m, &mut d, q0.as_slice());
+            let e1 =
+                kinetic_energy(&m, &mut d, q, sim.qd_at(last)) + potential_energy(&m, &mut d, q);
+            let scale = kinetic_energy(&m, &mut d, q0.as_slice(), qd0.as_slice()).max(1.0);
+            assert!(
+                (e1 - e0).abs() < 1e-7 * scale,
+                "{root:?} n {n}: energy {e0} -> {e1}"
+            );
+        }
+    }
+}

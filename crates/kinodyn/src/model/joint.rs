@@ -410,6 +410,53 @@ pub(crate) fn integrate(kind: JointKind, q: &[f64], v: &[f64], out: &mut [f64]) 
     }
 }
 
+/// `dq/dt` of the configuration `q` moving with velocity `v` (the
+/// derivative of `integrate(q, v t)` at `t = 0`, `q' = N(q) v`): `v` on
+/// vector spaces, `q' = q (x) (0, w) / 2` for a quaternion with the body
+/// angular velocity `w`, `p' = R v` for a free-flyer's position, `(x, y)' =
+/// R(theta) (vx, vy)` and `(cos, sin)' = w (-sin, cos)` for a planar joint.
+/// Writes `out` (`nq` values).
+pub(crate) fn q_rate(kind: JointKind, q: &[f64], v: &[f64], out: &mut [f64]) {
+    // q (x) (0, w) / 2 for q = (qw, qx, qy, qz)
+    let quat_rate = |q: &[f64], w: &[f64], out: &mut [f64]| {
+        let (qw, qx, qy, qz) = (q[0], q[1], q[2], q[3]);
+        let (wx, wy, wz) = (w[0], w[1], w[2]);
+        out[0] = 0.5 * (-qx * wx - qy * wy - qz * wz);
+        out[1] = 0.5 * (qw * wx + qy * wz - qz * wy);
+        out[2] = 0.5 * (qw * wy + qz * wx - qx * wz);
+        out[3] = 0.5 * (qw * wz + qx * wy - qy * wx);
+    };
+    match kind {
+        JointKind::Spherical => quat_rate(q, v, out),
+        JointKind::FreeFlyer => {
+            let p = quat_rotation(&q[3..7]) * Vec3::new(v[0], v[1], v[2]);
+            out[..3].copy_from_slice(p.as_slice());
+            quat_rate(&q[3..7], &v[3..6], &mut out[3..7]);
+        }
+        JointKind::Planar => {
+            let h = q[2].hypot(q[3]);
+            let (co, si) = (q[2] / h, q[3] / h);
+            out[0] = co * v[0] - si * v[1];
+            out[1] = si * v[0] + co * v[1];
+            out[2] = -q[3] * v[2];
+            out[3] = q[2] * v[2];
+        }
+        _ => out.copy_from_slice(&v[..out.len()]),
+    }
+}
+
+/// Scales the unit part of a configuration (a quaternion, a planar joint's
+/// `(cos, sin)`) back to unit norm, in place.
+pub(crate) fn normalize(kind: JointKind, q: &mut [f64]) {
+    if let Some((first, len, _)) = unit_part(kind) {
+        let part = &mut q[first..first + len];
+        let norm = part.iter().map(|x| x * x).sum::<f64>().sqrt();
+        if norm > 0.0 {
+            part.iter_mut().for_each(|x| *x /= norm);
+        }
+    }
+}
+
 /// `q1 (-) q0`: the velocity that [`integrate`] takes from `q0` to `q1` in
 /// unit time (the log map). Writes `out` (`nv` values).
 pub(crate) fn difference(kind: JointKind, q0: &[f64], q1: &[f64], out: &mut [f64]) {

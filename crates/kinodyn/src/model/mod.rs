@@ -725,6 +725,47 @@ impl Model {
         }
     }
 
+    /// `dq/dt` at `q` moving with velocity `v` (`q' = N(q) v`, the joint
+    /// model's `q_rate`: `v` itself for one-coordinate joints, a
+    /// quaternion's derivative `q (x) (0, w) / 2` for a body angular
+    /// velocity `w`), into `out` (length `nq`): what a simulation integrates
+    /// the configuration by. Allocates nothing.
+    ///
+    /// # Panics
+    /// If `q.len() != nq`, `v.len() != nv` or `out.len() != nq`.
+    pub fn q_rate_into(&self, q: &[f64], v: &[f64], out: &mut [f64]) {
+        assert!(
+            q.len() == self.nq && v.len() == self.nv && out.len() == self.nq,
+            "q_rate: q, v or out has the wrong length"
+        );
+        for (i, j) in self.parts.joints.iter().enumerate() {
+            if j.mimic.is_none() {
+                let (a, b) = (self.idx_q[i], self.idx_v[i]);
+                let (nq, nv) = (j.kind.nq(), j.kind.nv());
+                joint::q_rate(j.kind, &q[a..a + nq], &v[b..b + nv], &mut out[a..a + nq]);
+            }
+        }
+    }
+
+    /// Scales every quaternion (and planar `(cos, sin)`) of `q` back to unit
+    /// norm, in place.
+    pub fn normalize(&self, q: &mut [f64]) {
+        for (i, j) in self.parts.joints.iter().enumerate() {
+            if j.mimic.is_none() {
+                let a = self.idx_q[i];
+                joint::normalize(j.kind, &mut q[a..a + j.kind.nq()]);
+            }
+        }
+    }
+
+    /// The configuration index of velocity coordinate `v`, when it is the
+    /// one coordinate of a one-coordinate joint (whose rate it is).
+    pub fn coordinate_of_velocity(&self, v: usize) -> Option<usize> {
+        self.parts.joints.iter().enumerate().find_map(|(i, j)| {
+            (j.mimic.is_none() && j.kind.is_scalar() && self.idx_v[i] == v).then(|| self.idx_q[i])
+        })
+    }
+
     /// `q1 (-) q0`: the velocity that [`Model::integrate`] holds for unit
     /// time to go from `q0` to `q1` (the log map on each joint's manifold).
     ///

@@ -27,7 +27,8 @@ pub trait Controller {
         tau: &mut [f64],
     ) -> Result<()>;
     /// [`Controller::torque`] at many samples `(times[k], q[k], qd[k])`, the
-    /// states one after another (n values each) into `tau` likewise: the
+    /// states one after another (`nq` values each in `q`, n in `qd`) into
+    /// `tau` (n each): the
     /// torques a simulation records at its output times. The default calls
     /// `torque` per sample; a controller may batch it, with the same results.
     fn torques_at(
@@ -39,7 +40,8 @@ pub trait Controller {
         tau: &mut [f64],
     ) -> Result<()> {
         let n = system.dof().max(1);
-        let states = times.iter().zip(q.chunks_exact(n)).zip(qd.chunks_exact(n));
+        let nq = system.nq().max(1);
+        let states = times.iter().zip(q.chunks_exact(nq)).zip(qd.chunks_exact(n));
         for (((&t, q), qd), tau) in states.zip(tau.chunks_exact_mut(n)) {
             self.torque(system, t, q, qd, tau)?;
         }

@@ -188,11 +188,14 @@ pub struct LimitEvent {
 }
 
 /// A simulation's output samples, limit events and counters. Samples are
-/// stored flat by sample: joint `j` at sample `k` is `q[k * dof + j]`.
+/// stored flat by sample: coordinate `j` at sample `k` is `q[k * nq + j]`,
+/// `qd[k * dof + j]`, `tau[k * dof + j]`.
 #[derive(Clone, Debug, PartialEq)]
 pub struct SimResult {
-    /// Number of joints.
+    /// Number of joints (velocity coordinates).
     pub dof: usize,
+    /// Configuration size (`dof` unless a joint has a quaternion).
+    pub nq: usize,
     /// Output times, s.
     pub times: Vec<f64>,
     /// Joint positions per sample.
@@ -210,7 +213,7 @@ pub struct SimResult {
 impl SimResult {
     /// Positions at sample `k`.
     pub fn q_at(&self, k: usize) -> &[f64] {
-        &self.q[k * self.dof..(k + 1) * self.dof]
+        &self.q[k * self.nq..(k + 1) * self.nq]
     }
     /// Velocities at sample `k`.
     pub fn qd_at(&self, k: usize) -> &[f64] {
@@ -231,7 +234,7 @@ impl SimResult {
 
     /// Largest `|q_j(t_k) - q_ref_j(t_k)|` over the samples, per joint.
     pub fn tracking_error(&self, reference: &dyn JointTrajectory) -> Result<Vec<f64>> {
-        if reference.dof() != self.dof {
+        if reference.dof() != self.dof || self.nq != self.dof {
             return Err(Error::InvalidArgument(format!(
                 "the reference has {} joints, the simulation {}",
                 reference.dof(),
@@ -253,7 +256,7 @@ impl SimResult {
     /// (`columns[j][k]`), m or rad; [`SimResult::tracking_error`] is the
     /// largest magnitude of each column.
     pub fn tracking_error_columns(&self, reference: &dyn JointTrajectory) -> Result<Vec<Vec<f64>>> {
-        if reference.dof() != self.dof {
+        if reference.dof() != self.dof || self.nq != self.dof {
             return Err(Error::InvalidArgument(format!(
                 "the reference has {} joints, the simulation {}",
                 reference.dof(),
@@ -295,7 +298,12 @@ impl SimResult {
 struct Plant<'s, 'c> {
     system: &'s mut dyn MechanicalSystem,
     controller: &'c mut dyn Controller,
+    /// Velocity coordinates; configuration size.
     n: usize,
+    nq: usize,
+    /// Per velocity coordinate: its configuration index where it has one
+    /// (`MechanicalSystem::position_index`), for its stops.
+    qi: Vec<usize>,
     tau: Vec<f64>,
     tau_probe: Vec<f64>,
     qdd: Vec<f64>,
@@ -429,16 +437,16 @@ impl Plant<'_, '_> {
 
 impl OdeSystem for Plant<'_, '_> {
     fn dim(&self) -> usize {
-        2 * self.n
+        self.nq + self.n
     }
     fn rhs(&mut self, t: f64, x: &[f64], xdot: &mut [f64]) -> Result<()> {
-        let n = self.n;
-        let (q, qd) = x.split_at(n);
+        let nq = self.nq;
+        let (q, qd) = x.split_at(nq);
         self.dynamics(t, q, qd)?;
-        xdot[..n].copy_from_slice(qd);
-        xdot[n..].copy_from_slice(&self.qdd);
+        self.system.q_rate(q, qd, &mut xdot[..nq]);
+        xdot[nq..].copy_from_slice(&self.qdd);
         for &j in &self.idx {
-            xdot[j] = 0.0;
+            xdot[self.qi[j]] = 0.0;
         }
         Ok(())
     }
@@ -541,7 +549,7 @@ fn robot_system<'m>(
     options: &SimOptions,
 ) -> Result<RobotSystem<'m>> {
     model.check_q(q0)?;
-    model.check_q(qd0)?;
+    model.check_v(qd0)?;
     if options.hard_stops {
         model.check_q_limits(q0)?;
     }
@@ -570,8 +578,9 @@ pub fn simulate_system(
     let mut whole = WholeRun {
         result: SimResult {
             dof: n,
+            nq: system.nq(),
             times: (0..len).map(|k| grid.at(k)).collect(),
-            q: vec![0.0; n * len],
+            q: vec![0.0; system.nq() * len],
             qd: vec![0.0; n * len],
             tau: vec![0.0; n * len],
             events: Vec::new(),
@@ -587,8 +596,8 @@ pub fn simulate_system(
 }
 
 /// A block of consecutive output samples of [`simulate_chunked`], stored
-/// flat by sample as in [`SimResult`]: joint `j` at the block's sample `k`
-/// is `q[k * dof + j]`, output sample `first + k` of the run.
+/// flat by sample as in [`SimResult`]: coordinate `j` at the block's sample
+/// `k` is `q[k * nq + j]`, output sample `first + k` of the run.
 #[derive(Clone, Copy, Debug)]
 pub struct SimChunk<'a> {
     /// Index of the block's first sample among all output samples.
@@ -643,7 +652,7 @@ pub fn simulate_system_chunked(
         chunk: size,
         first: 0,
         times: Vec::with_capacity(size),
-        q: Vec::with_capacity(n * size),
+        q: Vec::with_capacity(system.nq() * size),
         qd: Vec::with_capacity(n * size),
         tau: vec![0.0; n * size],
         clamped: Vec::with_capacity(size),
@@ -707,7 +716,8 @@ fn simulate_named(
 
 /// Where a run's output samples go.
 trait Recorder {
-    /// The state `x` at output sample `k` (time `t`), in order.
+    /// The state `x = [q; qd]` at output sample `k` (time `t`), in order
+    /// (`q` recorded back on its manifold).
     fn record(&mut self, plant: &mut Plant<'_, '_>, k: usize, t: f64, x: &[f64]) -> Result<()>;
     /// Every sample is recorded.
     fn finish(&mut self, plant: &mut Plant<'_, '_>) -> Result<()>;
@@ -727,9 +737,11 @@ struct WholeRun {
 
 impl Recorder for WholeRun {
     fn record(&mut self, plant: &mut Plant<'_, '_>, k: usize, _t: f64, x: &[f64]) -> Result<()> {
-        let n = plant.n;
-        let (q, qd) = x.split_at(n);
-        self.result.q[k * n..(k + 1) * n].copy_from_slice(q);
+        let (n, nq) = (plant.n, plant.nq);
+        let (q, qd) = x.split_at(nq);
+        let out = &mut self.result.q[k * nq..(k + 1) * nq];
+        out.copy_from_slice(q);
+        plant.system.normalize(out);
         self.result.qd[k * n..(k + 1) * n].copy_from_slice(qd);
         Ok(())
     }
@@ -786,9 +798,11 @@ impl Blocks<'_> {
 
 impl Recorder for Blocks<'_> {
     fn record(&mut self, plant: &mut Plant<'_, '_>, _k: usize, t: f64, x: &[f64]) -> Result<()> {
-        let (q, qd) = x.split_at(self.n);
+        let (q, qd) = x.split_at(plant.nq);
         self.times.push(t);
+        let at = self.q.len();
         self.q.extend_from_slice(q);
+        plant.system.normalize(&mut self.q[at..]);
         self.qd.extend_from_slice(qd);
         if self.times.len() == self.chunk {
             self.flush(plant)?;
@@ -809,11 +823,11 @@ fn simulate_inner(
     mut progress: Option<&mut dyn FnMut(f64)>,
     recorder: &mut dyn Recorder,
 ) -> Result<(Vec<LimitEvent>, StepStats)> {
-    let n = system.dof();
-    for (what, v) in [("q0", q0), ("qd0", qd0)] {
-        if v.len() != n {
+    let (n, nq) = (system.dof(), system.nq());
+    for (what, v, len) in [("q0", q0, nq), ("qd0", qd0, n)] {
+        if v.len() != len {
             return Err(Error::InvalidArgument(format!(
-                "{what} has {} entries, the system {n} joints",
+                "{what} has {} entries, the system {len}",
                 v.len()
             )));
         }
@@ -829,6 +843,11 @@ fn simulate_inner(
             return Err(Error::InvalidArgument(format!(
                 "the controller drives {m} joints, the system has {n}"
             )));
+        }
+        if nq != n {
+            return Err(Error::Unsupported(
+                "a controller that follows joint positions needs one coordinate per joint velocity (no quaternion joints)".into(),
+            ));
         }
     }
     if !(options.capture_velocity.is_finite() && options.capture_velocity >= 0.0) {
@@ -851,24 +870,35 @@ fn simulate_inner(
             }
         })
         .collect();
+    let qi: Vec<usize> = (0..n)
+        .map(|j| system.position_index(j).unwrap_or(usize::MAX))
+        .collect();
+    let limits: Vec<Option<(f64, f64)>> = limits
+        .into_iter()
+        .zip(&qi)
+        .map(|(lim, &i)| lim.filter(|_| i < nq))
+        .collect();
     for (j, lim) in limits.iter().enumerate() {
         if let Some((lo, hi)) = *lim {
-            if q0[j] < lo || q0[j] > hi {
+            let q = q0[qi[j]];
+            if q < lo || q > hi {
                 return Err(Error::JointLimit {
                     joint: j + 1,
                     name: format!("joint {}", j + 1),
-                    value: q0[j],
+                    value: q,
                     min: lo,
                     max: hi,
                 });
             }
         }
     }
-    let mut stepper = options.integrator.stepper(2 * n)?;
+    let mut stepper = options.integrator.stepper(nq + n)?;
     let mut plant = Plant {
         system,
         controller,
         n,
+        nq,
+        qi,
         tau: vec![0.0; n],
         tau_probe: vec![0.0; n],
         qdd: vec![0.0; n],
@@ -882,19 +912,20 @@ fn simulate_inner(
         qd_pre: vec![0.0; n],
     };
     let mut events = Vec::new();
-    let mut x = vec![0.0; 2 * n];
-    let mut xi = vec![0.0; 2 * n];
-    let mut xe = vec![0.0; 2 * n];
-    x[..n].copy_from_slice(q0);
-    x[n..].copy_from_slice(qd0);
+    let mut x = vec![0.0; nq + n];
+    let mut xi = vec![0.0; nq + n];
+    let mut xe = vec![0.0; nq + n];
+    x[..nq].copy_from_slice(q0);
+    x[nq..].copy_from_slice(qd0);
 
     // Joints that start on a stop, moving into it or at rest: stop them.
     let mut t = 0.0;
     for (j, lim) in limits.iter().enumerate() {
         if let Some((lo, hi)) = *lim {
-            let side = if x[j] == hi && x[n + j] >= 0.0 {
+            let (q, qd) = (x[plant.qi[j]], x[nq + j]);
+            let side = if q == hi && qd >= 0.0 {
                 Some(LimitSide::Upper)
-            } else if x[j] == lo && x[n + j] <= 0.0 {
+            } else if q == lo && qd <= 0.0 {
                 Some(LimitSide::Lower)
             } else {
                 None
@@ -949,9 +980,10 @@ fn simulate_inner(
                 if plant.locked[j].is_some() {
                     continue;
                 }
-                let (side, limit) = if xe[j] > hi {
+                let qj = plant.qi[j];
+                let (side, limit) = if xe[qj] > hi {
                     (LimitSide::Upper, hi)
-                } else if xe[j] < lo {
+                } else if xe[qj] < lo {
                     (LimitSide::Lower, lo)
                 } else {
                     continue;
@@ -962,7 +994,7 @@ fn simulate_inner(
                 };
                 let tc = bisect(s_prev, s, |s| {
                     stepper.interpolate(s, &mut xi);
-                    Ok(beyond(xi[j]))
+                    Ok(beyond(xi[qj]))
                 })?;
                 if first.as_ref().is_none_or(|(tf, _)| tc < *tf) {
                     first = Some((tc, Candidate::Cross(j, side, limit)));
@@ -975,12 +1007,12 @@ fn simulate_inner(
         }
         if !plant.idx.is_empty() {
             xe.copy_from_slice(stepper.x());
-            plant.dynamics(t_b, &xe[..n], &xe[n..])?;
+            plant.dynamics(t_b, &xe[..nq], &xe[nq..])?;
             if let Some(l) = plant.pulling() {
                 let j = plant.idx[l];
                 let tr = bisect(t_a, t_b, |s| {
                     stepper.interpolate(s, &mut xi);
-                    plant.dynamics(s, &xi[..n], &xi[n..])?;
+                    plant.dynamics(s, &xi[..nq], &xi[nq..])?;
                     Ok(plant.pulling().is_some())
                 })?;
                 if first.as_ref().is_none_or(|(tf, _)| tr < *tf) {
@@ -1004,7 +1036,7 @@ fn simulate_inner(
                 stepper.interpolate(te, &mut x);
                 match cand {
                     Candidate::Cross(j, side, limit) => {
-                        x[j] = limit;
+                        x[plant.qi[j]] = limit;
                         stop_joint(&mut plant, &mut events, &limits, te, &mut x, j, side, true)?;
                     }
                     Candidate::Release(j) => {
@@ -1059,15 +1091,15 @@ fn stop_joint(
     side: LimitSide,
     record: bool,
 ) -> Result<()> {
-    let n = plant.n;
+    let (n, nq) = (plant.n, plant.nq);
     plant.locked_before.copy_from_slice(&plant.locked);
-    plant.qd_pre.copy_from_slice(&x[n..]);
+    plant.qd_pre.copy_from_slice(&x[nq..]);
     plant.locked[j] = Some(side);
     for _ in 0..2 * n + 2 {
-        x[n..].copy_from_slice(&plant.qd_pre);
+        x[nq..].copy_from_slice(&plant.qd_pre);
         plant.refresh_idx();
         {
-            let (q, qd) = x.split_at_mut(n);
+            let (q, qd) = x.split_at_mut(nq);
             plant.impact(t, q, qd)?;
         }
         if let Some(l) = plant.pulling() {
@@ -1081,12 +1113,13 @@ fn stop_joint(
             if plant.locked[k].is_some() {
                 continue;
             }
-            if x[k] >= hi && x[n + k] > 0.0 {
-                x[k] = hi;
+            let qk = plant.qi[k];
+            if x[qk] >= hi && x[nq + k] > 0.0 {
+                x[qk] = hi;
                 plant.locked[k] = Some(LimitSide::Upper);
                 added = true;
-            } else if x[k] <= lo && x[n + k] < 0.0 {
-                x[k] = lo;
+            } else if x[qk] <= lo && x[nq + k] < 0.0 {
+                x[qk] = lo;
                 plant.locked[k] = Some(LimitSide::Lower);
                 added = true;
             }
@@ -1104,7 +1137,7 @@ fn stop_joint(
                     time: t,
                     side,
                     kind: LimitEventKind::Stop,
-                    position: x[k],
+                    position: x[plant.qi[k]],
                     velocity: plant.qd_pre[k],
                 });
             }
@@ -1113,8 +1146,8 @@ fn stop_joint(
                 time: t,
                 side,
                 kind: LimitEventKind::Release,
-                position: x[k],
-                velocity: x[n + k],
+                position: x[plant.qi[k]],
+                velocity: x[nq + k],
             }),
             _ => {}
         }
@@ -1135,8 +1168,8 @@ fn release_joint(
             time: t,
             side,
             kind: LimitEventKind::Release,
-            position: x[j],
-            velocity: x[plant.n + j],
+            position: x[plant.qi[j]],
+            velocity: x[plant.nq + j],
         });
     }
     plant.refresh_idx();
@@ -1156,9 +1189,9 @@ fn settle(
     t: f64,
     x: &mut [f64],
 ) -> Result<()> {
-    let n = plant.n;
+    let nq = plant.nq;
     while !plant.idx.is_empty() {
-        plant.dynamics(t, &x[..n], &x[n..])?;
+        plant.dynamics(t, &x[..nq], &x[nq..])?;
         match plant.pulling() {
             Some(l) => {
                 let j = plant.idx[l];
@@ -1169,35 +1202,36 @@ fn settle(
     }
     for (k, lim) in limits.iter().enumerate() {
         let Some((lo, hi)) = *lim else { continue };
-        if plant.locked[k].is_some() || x[n + k].abs() > capture {
+        if plant.locked[k].is_some() || x[nq + k].abs() > capture {
             continue;
         }
-        let side = if x[k] == hi {
+        let qk = plant.qi[k];
+        let side = if x[qk] == hi {
             LimitSide::Upper
-        } else if x[k] == lo {
+        } else if x[qk] == lo {
             LimitSide::Lower
         } else {
             continue;
         };
-        plant.qd_pre.copy_from_slice(&x[n..]);
+        plant.qd_pre.copy_from_slice(&x[nq..]);
         plant.locked[k] = Some(side);
         plant.refresh_idx();
         {
-            let (q, qd) = x.split_at_mut(n);
+            let (q, qd) = x.split_at_mut(nq);
             plant.impact(t, q, qd)?;
         }
-        plant.dynamics(t, &x[..n], &x[n..])?;
+        plant.dynamics(t, &x[..nq], &x[nq..])?;
         if plant.pulling().is_some() {
             plant.locked[k] = None;
             plant.refresh_idx();
-            x[n..].copy_from_slice(&plant.qd_pre);
+            x[nq..].copy_from_slice(&plant.qd_pre);
         } else {
             events.push(LimitEvent {
                 joint: k,
                 time: t,
                 side,
                 kind: LimitEventKind::Stop,
-                position: x[k],
+                position: x[qk],
                 velocity: plant.qd_pre[k],
             });
         }
@@ -1218,6 +1252,7 @@ mod tests {
                 .unwrap();
         let r = SimResult {
             dof: 2,
+            nq: 2,
             times: vec![0.0, 0.5, 1.0],
             q: vec![0.5, 1.0, 0.5, 1.5, 1.0, 0.0],
             qd: vec![0.0; 6],

@@ -8,13 +8,32 @@ use crate::error::Result;
 use crate::model::Model;
 
 /// An n-DoF mechanical system `M(q) qdd + h(q, qd) = tau` with optional
-/// position stops. The robot implementation ([`super::RobotSystem`]) wraps a
+/// position stops, its configuration possibly on a manifold (`nq != n`). The robot implementation ([`super::RobotSystem`]) wraps a
 /// `Model` and its `Data` and calls ABA and RNEA; tests use small analytic
 /// systems (a pendulum, a mass on a spring).
 pub trait MechanicalSystem {
-    /// Number of joints `n`.
+    /// Number of joints `n` (velocity coordinates).
     fn dof(&self) -> usize;
-    /// Position limits `[min, max]` of joint `j` (0-based), `None` when unlimited.
+    /// Configuration size: `dof()` unless a joint's configuration is not a
+    /// vector space (a quaternion: see [`Model::q_rate_into`]).
+    fn nq(&self) -> usize {
+        self.dof()
+    }
+    /// `dq/dt` at `q` moving with velocity `v` (`nq` values into `out`): `v`
+    /// itself unless `nq() != dof()`.
+    fn q_rate(&self, _q: &[f64], v: &[f64], out: &mut [f64]) {
+        out.copy_from_slice(v);
+    }
+    /// Puts `q` back on the configuration manifold (unit quaternions).
+    fn normalize(&self, _q: &mut [f64]) {}
+    /// The configuration index whose rate is velocity coordinate `j`, when
+    /// there is one (a one-coordinate joint's): `j` unless `nq() != dof()`.
+    fn position_index(&self, j: usize) -> Option<usize> {
+        Some(j)
+    }
+    /// Position limits `[min, max]` of velocity coordinate `j` (0-based; a
+    /// joint's, and its configuration coordinate's, at
+    /// [`MechanicalSystem::position_index`]), `None` when unlimited.
     fn position_limits(&self, joint: usize) -> Option<(f64, f64)>;
     /// Forward dynamics: writes `qdd = M(q)^-1 (tau - h(q, qd))` (all of length n).
     fn forward_dynamics(
@@ -33,9 +52,9 @@ pub trait MechanicalSystem {
         tau: &mut [f64],
     ) -> Result<()>;
     /// [`MechanicalSystem::inverse_dynamics`] at many states at once: `q`,
-    /// `qd`, `qdd` and `tau` hold the states one after another (n values
-    /// each). The default calls `inverse_dynamics` per state; a system may
-    /// batch it, with the same results.
+    /// `qd`, `qdd` and `tau` hold the states one after another (`nq` values
+    /// each in `q`, n in the others). The default calls `inverse_dynamics`
+    /// per state; a system may batch it, with the same results.
     fn inverse_dynamics_many(
         &mut self,
         q: &[f64],
@@ -45,7 +64,7 @@ pub trait MechanicalSystem {
     ) -> Result<()> {
         let n = self.dof().max(1);
         let states = q
-            .chunks_exact(n)
+            .chunks_exact(self.nq().max(1))
             .zip(qd.chunks_exact(n))
             .zip(qdd.chunks_exact(n));
         for (((q, qd), qdd), tau) in states.zip(tau.chunks_exact_mut(n)) {
@@ -68,6 +87,8 @@ pub trait MechanicalSystem {
 pub struct RobotSystem<'m> {
     model: &'m Model,
     data: Data,
+    /// Per velocity coordinate: the one-coordinate joint it belongs to.
+    joint_of: Vec<Option<usize>>,
 }
 
 impl<'m> RobotSystem<'m> {
@@ -75,9 +96,18 @@ impl<'m> RobotSystem<'m> {
     /// ([`crate::dynamics::check_mass`]).
     pub fn new(model: &'m Model) -> Result<Self> {
         crate::dynamics::check_mass(model)?;
+        let joint_of = (0..model.nv())
+            .map(|v| {
+                let q = model.coordinate_of_velocity(v)?;
+                model.joints().iter().enumerate().position(|(i, j)| {
+                    j.mimic.is_none() && j.kind.is_scalar() && model.idx_q(i) == q
+                })
+            })
+            .collect();
         Ok(RobotSystem {
             model,
             data: Data::new(model),
+            joint_of,
         })
     }
 
@@ -91,8 +121,20 @@ impl MechanicalSystem for RobotSystem<'_> {
     fn dof(&self) -> usize {
         self.model.dof()
     }
+    fn nq(&self) -> usize {
+        self.model.nq()
+    }
+    fn q_rate(&self, q: &[f64], v: &[f64], out: &mut [f64]) {
+        self.model.q_rate_into(q, v, out);
+    }
+    fn normalize(&self, q: &mut [f64]) {
+        self.model.normalize(q);
+    }
+    fn position_index(&self, j: usize) -> Option<usize> {
+        self.model.coordinate_of_velocity(j)
+    }
     fn position_limits(&self, joint: usize) -> Option<(f64, f64)> {
-        self.model.joints()[joint].limits.position
+        self.joint_of[joint].and_then(|i| self.model.joints()[i].limits.position)
     }
     fn forward_dynamics(
         &mut self,
@@ -124,6 +166,18 @@ impl MechanicalSystem for RobotSystem<'_> {
         tau: &mut [f64],
     ) -> Result<()> {
         let n = self.model.dof();
+        if self.model.uses_general_algorithms() {
+            // the lane kernels take one-coordinate joints: state by state
+            let nq = self.model.nq();
+            let states = q
+                .chunks_exact(nq)
+                .zip(qd.chunks_exact(n))
+                .zip(qdd.chunks_exact(n));
+            for (((q, qd), qdd), tau) in states.zip(tau.chunks_exact_mut(n)) {
+                self.inverse_dynamics(q, qd, qdd, tau)?;
+            }
+            return Ok(());
+        }
         rnea_batch(
             self.model,
             States::state_major(q, n),
