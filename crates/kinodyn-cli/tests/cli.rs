@@ -1608,3 +1608,92 @@ fn symbolic_prints_the_reports_closed_forms() {
         "function [mass_matrix, coriolis, gravity, inverse_dynamics] = scara_dynamics(q, qd, qdd)"
     );
 }
+
+/// Two links and a hinge, no friction: a robot to drop.
+const FREE_PAIR: &str = r#"<robot name="pair">
+  <link name="body">
+    <inertial><origin xyz="0.1 0 0"/><mass value="2"/>
+      <inertia ixx="0.02" iyy="0.03" izz="0.04" ixy="0" ixz="0" iyz="0"/></inertial>
+  </link>
+  <link name="arm">
+    <inertial><origin xyz="0 0.2 0"/><mass value="1"/>
+      <inertia ixx="0.01" iyy="0.01" izz="0.01" ixy="0" ixz="0" iyz="0"/></inertial>
+  </link>
+  <joint name="hinge" type="revolute">
+    <parent link="body"/><child link="arm"/><origin xyz="0.3 0 0"/><axis xyz="0 0 1"/>
+    <limit lower="-3" upper="3" effort="10" velocity="5"/>
+  </joint>
+</robot>"#;
+
+#[test]
+fn a_floating_base_falls_freely_in_simulate() {
+    let dir = tmpdir("simulate-floating");
+    let urdf = dir.join("pair.urdf");
+    std::fs::write(&urdf, FREE_PAIR).unwrap();
+    let urdf = urdf.to_str().unwrap();
+    // from rest in a uniform field nothing turns: the base falls g t^2 / 2
+    let v = json(&[
+        "simulate",
+        "--passive",
+        "--robot",
+        urdf,
+        "--floating-base",
+        "--duration",
+        "200ms",
+        "--samples",
+        "3",
+        "--json",
+    ]);
+    let q = v["final"]["q"].as_array().unwrap();
+    assert_eq!(q.len(), 8, "{v}");
+    let z = q[2].as_f64().unwrap();
+    assert!(
+        (z + 0.5 * 9.80665 * 0.04).abs() < 1e-7 || (z + 0.5 * 9.81 * 0.04).abs() < 1e-7,
+        "{z}"
+    );
+    assert!((q[3].as_f64().unwrap() - 1.0).abs() < 1e-9, "{v}");
+    assert_eq!(v["joints"].as_array().unwrap().len(), 7, "{v}");
+    // spinning, it keeps a unit quaternion; the CSV has a column per coordinate
+    let out = dir.join("spin.csv");
+    let o = kinodyn(&[
+        "simulate",
+        "--passive",
+        "--robot",
+        urdf,
+        "--floating-base",
+        "--duration",
+        "300ms",
+        "--qd0",
+        "0,0,0,1rad/s,2rad/s,0.5rad/s,0",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let text = std::fs::read_to_string(&out).unwrap();
+    let header = text.lines().next().unwrap();
+    assert!(header.starts_with("t [s],q1 root_joint.x [m],"), "{header}");
+    assert!(
+        header.contains("q4 root_joint.qw [1]") && header.contains("tau7 hinge applied [N m]"),
+        "{header}"
+    );
+    assert_eq!(header.split(',').count(), 1 + 8 + 7 + 7, "{header}");
+    for line in text.lines().skip(1) {
+        let x: Vec<f64> = line.split(',').map(|c| c.parse().unwrap()).collect();
+        let norm = (x[4] * x[4] + x[5] * x[5] + x[6] * x[6] + x[7] * x[7]).sqrt();
+        assert!((norm - 1.0).abs() < 1e-12, "{line}");
+    }
+    assert!(stdout(&o).contains("root_joint.qw"), "{}", stdout(&o));
+    // following a trajectory needs one coordinate per joint
+    fails(
+        &[
+            "simulate",
+            "--robot",
+            urdf,
+            "--floating-base",
+            "--track",
+            out.to_str().unwrap(),
+        ],
+        2,
+        "kinodyn simulate --track",
+    );
+}

@@ -45,13 +45,14 @@ pub fn write_simulation_csv(
     overwrite: bool,
     shared: Option<&SharedColumns>,
 ) -> anyhow::Result<()> {
-    let n = model.dof();
+    let (n, nq) = (model.dof(), model.nq());
     let len = sim.times.len();
-    let column =
-        |flat: &[f64], j: usize| -> Vec<f64> { (0..len).map(|k| flat[k * n + j]).collect() };
-    let q: Vec<Vec<f64>> = (0..n).map(|j| column(sim.q, j)).collect();
-    let qd: Vec<Vec<f64>> = (0..n).map(|j| column(sim.qd, j)).collect();
-    let tau: Vec<Vec<f64>> = (0..n).map(|j| column(sim.tau, j)).collect();
+    let column = |flat: &[f64], stride: usize, j: usize| -> Vec<f64> {
+        (0..len).map(|k| flat[k * stride + j]).collect()
+    };
+    let q: Vec<Vec<f64>> = (0..nq).map(|j| column(sim.q, nq, j)).collect();
+    let qd: Vec<Vec<f64>> = (0..n).map(|j| column(sim.qd, n, j)).collect();
+    let tau: Vec<Vec<f64>> = (0..n).map(|j| column(sim.tau, n, j)).collect();
     let mut cols: Vec<&[f64]> = vec![sim.times];
     cols.extend(q.iter().map(Vec::as_slice));
     cols.extend(qd.iter().map(Vec::as_slice));
@@ -65,8 +66,10 @@ pub fn write_simulation_csv(
         cols.extend_from_slice(errors);
     }
     let header = simulation_header(model, errors.is_some());
-    // the time and the applied forces: 0 and 1 + 2n .. 1 + 3n
-    let which: Vec<usize> = std::iter::once(0).chain(1 + 2 * n..1 + 3 * n).collect();
+    // the time and the applied forces: 0 and 1 + nq + n .. 1 + nq + 2n
+    let which: Vec<usize> = std::iter::once(0)
+        .chain(1 + nq + n..1 + nq + 2 * n)
+        .collect();
     let shared = shared.map(|s| (s, which.as_slice()));
     write_columns_csv_shared(path, &header, &cols, shared, overwrite)?;
     Ok(())
@@ -75,6 +78,9 @@ pub fn write_simulation_csv(
 /// The simulation CSV's header (see [`write_simulation_csv`]), with the
 /// tracking-error columns when `errors`.
 pub fn simulation_header(model: &Model, errors: bool) -> String {
+    if model.uses_general_algorithms() {
+        return coordinate_header(model);
+    }
     let joints = model.joints();
     let mut header = vec!["t [s]".to_string()];
     for (j, joint) in joints.iter().enumerate() {
@@ -110,6 +116,56 @@ pub fn simulation_header(model: &Model, errors: bool) -> String {
                 joint.kind.si_unit()
             ));
         }
+    }
+    header.join(",")
+}
+
+/// Per configuration coordinate of `model`: its name and SI unit (`1` for
+/// a quaternion's or a planar joint's unit-norm parts).
+pub fn coordinate_columns(model: &Model) -> Vec<(String, &'static str)> {
+    let names = model.coordinate_names();
+    let units = model
+        .joints()
+        .iter()
+        .filter(|j| j.mimic.is_none())
+        .flat_map(|j| (0..j.kind.nq()).map(move |k| j.kind.coordinate_unit(k)));
+    names
+        .into_iter()
+        .zip(units)
+        .map(|(n, u)| (n, if u.is_empty() { "1" } else { u }))
+        .collect()
+}
+
+/// Per velocity coordinate of `model`: its name, the unit of its
+/// coordinate's rate (`m/s`, `rad/s`) and of its force (`N`, `N m`).
+pub fn velocity_columns(model: &Model) -> Vec<(String, &'static str, &'static str)> {
+    let names = model.velocity_names();
+    let units = model
+        .joints()
+        .iter()
+        .filter(|j| j.mimic.is_none())
+        .flat_map(|j| (0..j.kind.nv()).map(move |k| j.kind.velocity_unit(k)));
+    names
+        .into_iter()
+        .zip(units)
+        .map(|(n, u)| (n, u, if u == "m/s" { "N" } else { "N m" }))
+        .collect()
+}
+
+/// The simulation CSV's header for a model with multi-coordinate or mimic
+/// joints: a column per configuration coordinate, then per velocity
+/// coordinate its rate and applied force.
+fn coordinate_header(model: &Model) -> String {
+    let mut header = vec!["t [s]".to_string()];
+    for (k, (name, unit)) in coordinate_columns(model).into_iter().enumerate() {
+        header.push(format!("q{} {name} [{unit}]", k + 1));
+    }
+    let velocities = velocity_columns(model);
+    for (k, (name, unit, _)) in velocities.iter().enumerate() {
+        header.push(format!("qd{} {name} [{unit}]", k + 1));
+    }
+    for (k, (name, _, effort)) in velocities.iter().enumerate() {
+        header.push(format!("tau{} {name} applied [{effort}]", k + 1));
     }
     header.join(",")
 }

@@ -4,7 +4,9 @@
 use super::fk::header;
 use super::load_robot;
 use super::progress_bar;
-use super::sim_csv::{all_samples, effort_unit, write_simulation_csv};
+use super::sim_csv::{
+    all_samples, coordinate_columns, effort_unit, velocity_columns, write_simulation_csv,
+};
 use crate::cli::{ControllerArg, IntegratorArg, SimulateArgs};
 use crate::output::{Display, Table, num, print, print_json, sci};
 use anyhow::{Context, bail};
@@ -139,7 +141,10 @@ fn kind_name(kind: LimitEventKind) -> &'static str {
 
 pub fn run(args: &SimulateArgs) -> anyhow::Result<()> {
     let model = load_robot(&args.robot)?;
-    model.require_simple_joints("kinodyn simulate")?;
+    let general = model.uses_general_algorithms();
+    if general && args.track.is_some() {
+        model.require_simple_joints("kinodyn simulate --track")?;
+    }
     let n = model.dof();
     if let Some(path) = &args.out {
         if path.exists() && !args.force {
@@ -198,6 +203,8 @@ pub fn run(args: &SimulateArgs) -> anyhow::Result<()> {
             traj.eval(traj.times()[0], &mut p);
             p.q
         }
+        // a floating base starts at the identity rotation
+        (None, _) if general => model.neutral_q(),
         (None, _) => kinodyn::math::DVec::zeros(n),
     };
     if stops {
@@ -403,7 +410,7 @@ impl Report<'_> {
             .map(|e| {
                 json!({
                     "joint": e.joint + 1,
-                    "name": model.joints()[e.joint].name,
+                    "name": model.joints()[joint_of(model, e.joint)].name,
                     "time": e.time,
                     "limit": side_name(e.side),
                     "kind": kind_name(e.kind),
@@ -412,10 +419,23 @@ impl Report<'_> {
                 })
             })
             .collect();
+        let (joints, efforts): (Vec<String>, Vec<&str>) = if model.uses_general_algorithms() {
+            velocity_columns(model)
+                .into_iter()
+                .map(|(name, _, effort)| (name, effort))
+                .unzip()
+        } else {
+            model
+                .joints()
+                .iter()
+                .map(|j| (j.name.clone(), effort_unit(j.kind)))
+                .unzip()
+        };
         json!({
             "robot": model.name(),
-            "joints": model.joints().iter().map(|j| j.name.clone()).collect::<Vec<_>>(),
-            "effort_units": model.joints().iter().map(|j| effort_unit(j.kind)).collect::<Vec<_>>(),
+            "joints": joints,
+            "coordinates": model.coordinate_names(),
+            "effort_units": efforts,
             "input": self.label,
             "gains": self.gains.map(|(kp, kd)| json!({"kp": kp, "kd": kd})),
             "integrator": integrator_json(self.integrator),
@@ -443,7 +463,6 @@ impl Report<'_> {
     fn text(&self, si: bool) -> String {
         let (sim, model) = (self.sim, self.model);
         let d = Display::new(si);
-        let last = sim.len() - 1;
         let st = &sim.stats;
         let mut s = format!("{}: simulation, {}\n", header(model), self.label);
         s += &format!(
@@ -459,29 +478,11 @@ impl Report<'_> {
             st.rejected,
             st.evaluations
         );
-        let mut head = vec!["joint", "final q", "final qd", "final force"];
-        if self.max_error.is_some() {
-            head.push("max |tracking error|");
+        if model.uses_general_algorithms() {
+            s += &coordinate_tables(model, sim);
+        } else {
+            s += &self.joint_table(&d);
         }
-        let mut t = Table::new(head);
-        for (j, joint) in model.joints().iter().enumerate() {
-            let u = d.joint_unit(joint.kind);
-            let mut row = vec![
-                joint.name.clone(),
-                format!("{} {u}", num(d.joint(joint.kind, sim.q_at(last)[j]), 4)),
-                format!("{} {u}/s", num(d.joint(joint.kind, sim.qd_at(last)[j]), 4)),
-                format!(
-                    "{} {}",
-                    num(sim.tau_at(last)[j], 4),
-                    effort_unit(joint.kind)
-                ),
-            ];
-            if let Some(e) = self.max_error {
-                row.push(format!("{} {}", sci(e[j]), joint.kind.si_unit()));
-            }
-            t.row(row);
-        }
-        s += &t.render();
         if sim.events.is_empty() {
             s += &format!(
                 "\nno limit events{}\n",
@@ -498,7 +499,7 @@ impl Report<'_> {
                 "speed before",
             ]);
             for e in &sim.events {
-                let joint = &model.joints()[e.joint];
+                let joint = &model.joints()[joint_of(model, e.joint)];
                 let u = d.joint_unit(joint.kind);
                 t.row([
                     num(e.time, 6),
@@ -521,10 +522,78 @@ impl Report<'_> {
             s += &format!(
                 "wrote {} samples ({} columns, SI) to {}\n",
                 sim.len(),
-                1 + model.dof() * if self.max_error.is_some() { 4 } else { 3 },
+                1 + model.nq() + model.dof() * if self.max_error.is_some() { 3 } else { 2 },
                 path.display()
             );
         }
         s
     }
+
+    /// The final state per joint of a model of one-coordinate joints.
+    fn joint_table(&self, d: &Display) -> String {
+        let (sim, model) = (self.sim, self.model);
+        let last = sim.len() - 1;
+        let mut head = vec!["joint", "final q", "final qd", "final force"];
+        if self.max_error.is_some() {
+            head.push("max |tracking error|");
+        }
+        let mut t = Table::new(head);
+        for (j, joint) in model.joints().iter().enumerate() {
+            let u = d.joint_unit(joint.kind);
+            let mut row = vec![
+                joint.name.clone(),
+                format!("{} {u}", num(d.joint(joint.kind, sim.q_at(last)[j]), 4)),
+                format!("{} {u}/s", num(d.joint(joint.kind, sim.qd_at(last)[j]), 4)),
+                format!(
+                    "{} {}",
+                    num(sim.tau_at(last)[j], 4),
+                    effort_unit(joint.kind)
+                ),
+            ];
+            if let Some(e) = self.max_error {
+                row.push(format!("{} {}", sci(e[j]), joint.kind.si_unit()));
+            }
+            t.row(row);
+        }
+        t.render()
+    }
+}
+
+/// The joint whose velocity coordinate `v` is (a stop's joint: a
+/// one-coordinate joint).
+fn joint_of(model: &Model, v: usize) -> usize {
+    model
+        .joints()
+        .iter()
+        .enumerate()
+        .position(|(i, j)| j.mimic.is_none() && model.idx_v(i) == v)
+        .unwrap_or(0)
+}
+
+/// The final state of a model with multi-coordinate joints: its
+/// configuration coordinates, then per velocity coordinate its rate and
+/// force, SI.
+fn coordinate_tables(model: &Model, sim: &SimResult) -> String {
+    let last = sim.len() - 1;
+    let mut t = Table::new(["coordinate", "final q"]);
+    for ((name, unit), q) in coordinate_columns(model).iter().zip(sim.q_at(last)) {
+        let unit = if *unit == "1" { "" } else { unit };
+        t.row([
+            name.clone(),
+            format!("{} {unit}", num(*q, 6)).trim_end().to_string(),
+        ]);
+    }
+    let mut s = t.render();
+    s += "\n";
+    let mut t = Table::new(["velocity", "final qd", "final force"]);
+    let columns = velocity_columns(model);
+    for (k, (name, unit, effort)) in columns.iter().enumerate() {
+        t.row([
+            name.clone(),
+            format!("{} {unit}", num(sim.qd_at(last)[k], 4)),
+            format!("{} {effort}", num(sim.tau_at(last)[k], 4)),
+        ]);
+    }
+    s += &t.render();
+    s
 }
