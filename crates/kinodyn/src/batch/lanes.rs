@@ -15,8 +15,7 @@
 
 use super::{OutBlock, States, Worker};
 use crate::data::NeBody;
-use crate::dynamics::rnea::{rnea_backward, rnea_forward};
-use crate::kinematics::fk::joint_and_body;
+use crate::dynamics::rnea::rnea_passes;
 use crate::model::Model;
 use crate::spatial::Se3;
 use crate::spatial::real::{Lane, Pose};
@@ -120,25 +119,19 @@ pub(super) fn rnea_block<'a, 'b>(
         load(qd, k, &mut ws.qd);
         load(qdd, k, &mut ws.qdd);
         let n = ws.dof;
-        let kin = &model.kin[..n];
-        let (q, qd, qdd) = (&ws.q[..n], &ws.qd[..n], &ws.qdd[..n]);
-        rnea_forward(
-            kin,
+        let passes = if model.general {
+            rnea_passes::<Lane, true>
+        } else {
+            rnea_passes::<Lane, false>
+        };
+        passes(
+            &model.kin[..n],
             &model.gravity(),
-            q,
-            qd,
-            qdd,
+            [&ws.q[..n], &ws.qd[..n], &ws.qdd[..n]],
             &mut ws.sc[..n],
             &mut ws.bodies[..n],
-        );
-        rnea_backward(
-            kin,
-            q,
-            qd,
-            qdd,
-            &mut ws.bodies[..n],
             &mut ws.tau[..n],
-            model.general,
+            None,
         );
         out.set_lanes(r, &ws.tau, (count - r).min(LANES));
         r += LANES;
@@ -173,14 +166,18 @@ pub(super) fn fk_block<'a>(
 fn fk_lanes(model: &Model, ws: &mut LaneWorkspace) -> Pose<Lane> {
     let n = ws.dof;
     let kin = &model.kin[..n];
-    for (k, sc) in kin.iter().zip(&mut ws.sc) {
-        *sc = k.sin_cos_of(ws.q[k.iq]);
+    // the batch kernels take one-coordinate joints only (`batch` checks)
+    for (k, (q, sc)) in kin.iter().zip(ws.q.iter().zip(&mut ws.sc)) {
+        *sc = k.sin_cos_of(*q);
     }
     let world = &mut ws.world[..n];
     for i in 0..n {
         let k = &kin[i];
-        let parent = k.parent.map(|p| world[p]);
-        world[i] = joint_and_body(k, parent.as_ref(), &ws.q, ws.sc[i]).1;
+        let joint = match k.parent {
+            Some(p) => k.t_pj.after_pose(&world[p]),
+            None => Pose::splat(&k.t_pj.t),
+        };
+        world[i] = k.body_pose::<Lane, false>(&joint, &ws.q, ws.q[i], ws.sc[i]);
     }
     let b = model.tool_link();
     let link = match &kin[b].t_jl {

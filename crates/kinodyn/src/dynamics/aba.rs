@@ -61,18 +61,35 @@ pub fn aba<'a>(model: &Model, data: &'a mut Data, q: &[f64], qd: &[f64], tau: &[
         q.len() == model.nq() && qd.len() == model.nv() && tau.len() == model.nv(),
         "aba: q, qd or tau has the wrong length"
     );
-    if model.joints().iter().any(|j| j.mimic.is_some()) {
-        // a mimic joint couples two joints' accelerations: no
-        // articulated-body recursion; the mass-matrix route instead
-        return forward_dynamics_cholesky(model, data, q, qd, tau);
+    if model.general {
+        if model.joints().iter().any(|j| j.mimic.is_some()) {
+            // a mimic joint couples two joints' accelerations: no
+            // articulated-body recursion; the mass-matrix route instead
+            return forward_dynamics_cholesky(model, data, q, qd, tau);
+        }
+        aba_passes::<true>(model, data, q, qd, tau);
+    } else {
+        aba_passes::<false>(model, data, q, qd, tau);
     }
+    &data.qdd
+}
+
+/// [`aba`]'s three passes; `GENERAL`: some joint is outside the z-axis
+/// specialisation.
+fn aba_passes<const GENERAL: bool>(
+    model: &Model,
+    data: &mut Data,
+    q: &[f64],
+    qd: &[f64],
+    tau: &[f64],
+) {
     let n = model.kin.len();
     let kin = &model.kin[..];
     let zero = Vec3::zeros();
     // pass 1: velocities, velocity-product accelerations, rigid-body inertias and bias forces
     for i in 0..n {
         let k = &kin[i];
-        if let Some(g) = &k.jcalc {
+        if let Some(g) = k.jcalc.as_ref().filter(|_| GENERAL) {
             jcalc_velocity(k, g, i, data, q, qd);
             continue;
         }
@@ -109,7 +126,7 @@ pub fn aba<'a>(model: &Model, data: &'a mut Data, q: &[f64], qd: &[f64], tau: &[
     // pass 2: articulated inertias, tip to base
     for i in (0..n).rev() {
         let k = &kin[i];
-        if let Some(g) = &k.jcalc {
+        if let Some(g) = k.jcalc.as_ref().filter(|_| GENERAL) {
             jcalc_articulated(k, g, i, data, qd, tau);
             continue;
         }
@@ -156,7 +173,7 @@ pub fn aba<'a>(model: &Model, data: &'a mut Data, q: &[f64], qd: &[f64], tau: &[
         let ap = with_transport!(*step, |t| t.motion_to_body(parent));
         let c = data.aba_c[i];
         let mut a = [ap[0] + c[0], ap[1] + c[1]];
-        if let Some(g) = &k.jcalc {
+        if let Some(g) = k.jcalc.as_ref().filter(|_| GENERAL) {
             jcalc_acceleration(k, g, i, data, a);
             continue;
         }
@@ -170,7 +187,6 @@ pub fn aba<'a>(model: &Model, data: &'a mut Data, q: &[f64], qd: &[f64], tau: &[
         }
         data.aba_a[i] = a;
     }
-    &data.qdd
 }
 
 /// Column `c` of a motion subspace as a [`Pair`] `(angular, linear)`.

@@ -134,7 +134,11 @@ fn zx_step<const TWIST: u8, const TURN: bool>(
 /// If `q.len() != model.nq()`.
 pub fn crba<'a>(model: &Model, data: &'a mut Data, q: &[f64]) -> &'a DMat {
     assert_eq!(q.len(), model.nq(), "crba: q has the wrong length");
-    crba_kernel(model, data, q);
+    if model.general {
+        crba_kernel::<true>(model, data, q);
+    } else {
+        crba_kernel::<false>(model, data, q);
+    }
     if data.crba_expanded.nrows() > 0 {
         fold_mimic_joints(model, data);
     }
@@ -236,7 +240,7 @@ fn jcalc_body(
 }
 
 #[multiversion(targets("x86_64+avx2"))]
-fn crba_kernel(model: &Model, data: &mut Data, q: &[f64]) {
+fn crba_kernel<const GENERAL: bool>(model: &Model, data: &mut Data, q: &[f64]) {
     let n = model.kin.len();
     let kin = &model.kin[..];
     let composite = &mut data.crba_ic[..n];
@@ -272,7 +276,7 @@ fn crba_kernel(model: &Model, data: &mut Data, q: &[f64]) {
         let k = &kin[i];
         let mut ic = CompactInertia::of(&k.inertia);
         ic += if chain { carry } else { composite[i] };
-        if let Some(g) = &k.jcalc {
+        if let Some(g) = k.jcalc.as_ref().filter(|_| GENERAL) {
             let moved = jcalc_body(k, g, q, &ic, i, columns, m, subtree);
             if let Some(p) = k.parent {
                 composite[p] += moved;

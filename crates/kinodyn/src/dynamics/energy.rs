@@ -24,7 +24,13 @@ pub fn kinetic_energy(model: &Model, data: &mut Data, q: &[f64], qd: &[f64]) -> 
     for (i, k) in model.kin.iter().enumerate() {
         let joint = Pose::splat(&k.t_pj.t);
         let (t, joint_velocity) = match &k.jcalc {
-            None => (k.body_pose(&joint, q, k.sin_cos_of(q[k.iq])), None),
+            None => {
+                let qi = q[k.iq];
+                (
+                    k.body_pose::<f64, false>(&joint, q, qi, k.sin_cos_of(qi)),
+                    None,
+                )
+            }
             Some(g) => {
                 let (m, v, _) = k.jcalc_motion(g, q, qd, zeros.as_slice());
                 (joint.compose(&m), Some(v))

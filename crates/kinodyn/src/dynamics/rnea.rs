@@ -78,32 +78,38 @@ fn rnea_impl(
         q.len() == model.nq() && qd.len() == model.nv() && qdd.len() == model.nv(),
         "rnea: q, qd or qdd has the wrong length"
     );
+    let wrench = wrench.map(|wr| tool_wrench_in_body(model, data, q, wr));
     let n = model.kin.len();
-    let kin = &model.kin[..];
-    rnea_forward(
-        kin,
-        &model.gravity(),
-        q,
-        qd,
-        qdd,
-        &mut data.ne_sc[..n],
-        &mut data.ne_bodies[..n],
-    );
-    if let Some(wr) = wrench {
-        let (b, force, moment) = tool_wrench_in_body(model, data, q, wr);
-        let nb = &mut data.ne_bodies[b];
-        nb.f = V3::splat(&(nb.f.to_vec3() - force));
-        nb.n = V3::splat(&(nb.n.to_vec3() - moment));
+    let (kin, g, sc) = (&model.kin[..], &model.gravity(), &mut data.ne_sc[..n]);
+    let (bodies, tau) = (&mut data.ne_bodies[..n], data.tau.as_mut_slice());
+    if model.general {
+        rnea_passes::<f64, true>(kin, g, [q, qd, qdd], sc, bodies, tau, wrench);
+    } else {
+        rnea_passes::<f64, false>(kin, g, [q, qd, qdd], sc, bodies, tau, wrench);
     }
-    rnea_backward(
-        kin,
-        q,
-        qd,
-        qdd,
-        &mut data.ne_bodies[..n],
-        data.tau.as_mut_slice(),
-        model.general,
-    );
+}
+
+/// RNEA's two passes over one state (`T = f64`) or a lane group, with an
+/// external wrench on body `b` (`(b, force, moment)`, body axes, the moment
+/// about its origin) between them. `GENERAL`: some joint is outside the
+/// z-axis specialisation (compiled without the joint model otherwise).
+#[inline(always)]
+pub(crate) fn rnea_passes<T: Real, const GENERAL: bool>(
+    kin: &[KinJoint],
+    gravity: &Vec3,
+    [q, qd, qdd]: [&[T]; 3],
+    sc: &mut [[T; 2]],
+    bodies: &mut [NeBody<T>],
+    tau: &mut [T],
+    wrench: Option<(usize, Vec3, Vec3)>,
+) {
+    rnea_forward::<T, GENERAL>(kin, gravity, q, qd, qdd, sc, bodies);
+    if let Some((b, force, moment)) = wrench {
+        let nb = &mut bodies[b];
+        nb.f = nb.f.add(V3::splat(&-force));
+        nb.n = nb.n.add(V3::splat(&-moment));
+    }
+    rnea_backward::<T, GENERAL>(kin, q, qd, qdd, bodies, tau);
 }
 
 /// The wrench the environment exerts on the tool (`[force; moment]`, world
@@ -132,7 +138,7 @@ fn tool_wrench_in_body(
 /// origin: `f = m dv + dw x h + w x (w x h)`, `n = I_o dw + w x I_o w + h x
 /// dv`. `sc` receives the joints' sines and cosines, formed first.
 #[inline(always)]
-pub(crate) fn rnea_forward<T: Real>(
+fn rnea_forward<T: Real, const GENERAL: bool>(
     kin: &[KinJoint],
     gravity: &Vec3,
     q: &[T],
@@ -141,21 +147,23 @@ pub(crate) fn rnea_forward<T: Real>(
     sc: &mut [[T; 2]],
     bodies: &mut [NeBody<T>],
 ) {
-    for (k, sc) in kin.iter().zip(sc.iter_mut()) {
-        *sc = k.sin_cos_of(q[k.iq]);
+    for (i, (k, sc)) in kin.iter().zip(sc.iter_mut()).enumerate() {
+        *sc = k.sin_cos_of(q[if GENERAL { k.iq } else { i }]);
     }
     let minus_g = V3::splat(&-gravity);
     for i in 0..kin.len() {
         let k = &kin[i];
-        if let Some(g) = &k.jcalc {
+        if let Some(g) = k.jcalc.as_ref().filter(|_| GENERAL) {
             // out of line, so the z-axis step below keeps its registers
             jcalc_body(k, g, i, q, qd, qdd, bodies, minus_g);
             continue;
         }
-        let Pose { r, p } = k.moved_pose(&Pose::splat(&k.t_pj.t), q[k.iq], sc[i]);
+        // a model of z-axis joints only has one coordinate per joint
+        let (iq, iv) = if GENERAL { (k.iq, k.iv) } else { (i, i) };
+        let Pose { r, p } = k.moved_pose(&Pose::splat(&k.t_pj.t), q[iq], sc[i]);
         let (w_in, dw_in, dv_in) = carried(bodies, k.parent, &r, p, minus_g);
         let (mut w, mut dw, mut dv) = (w_in, dw_in, dv_in);
-        let (rate, acc) = (qd[k.iv].scale(k.sign), qdd[k.iv].scale(k.sign));
+        let (rate, acc) = (qd[iv].scale(k.sign), qdd[iv].scale(k.sign));
         if k.revolute {
             // w += rate z; dw += w_in x (rate z) + acc z
             w.z = w.z.add(rate);
@@ -250,28 +258,27 @@ fn jcalc_body<T: Real>(
 
 /// RNEA's backward pass: each joint's force `S^T f` plus its drive's
 /// armature and friction into `tau`, and each body's force and moment moved
-/// to its parent. With `accumulate` (a model with joints outside the z-axis
+/// to its parent. With `GENERAL` (joints outside the z-axis
 /// specialisation, whose forces may add to another joint's: a mimic
 /// joint's) `tau` is zeroed and every joint's force added; else each is
 /// written.
 #[inline(always)]
-pub(crate) fn rnea_backward<T: Real>(
+fn rnea_backward<T: Real, const GENERAL: bool>(
     kin: &[KinJoint],
     q: &[T],
     qd: &[T],
     qdd: &[T],
     bodies: &mut [NeBody<T>],
     tau: &mut [T],
-    accumulate: bool,
 ) {
-    if accumulate {
+    if GENERAL {
         for t in tau.iter_mut() {
             *t = T::default();
         }
     }
     for i in (0..kin.len()).rev() {
         let k = &kin[i];
-        if let Some(g) = &k.jcalc {
+        if let Some(g) = k.jcalc.as_ref().filter(|_| GENERAL) {
             k.jcalc_force(g, q, qd, qdd, [bodies[i].n, bodies[i].f], tau);
         } else {
             let (f, nm) = (bodies[i].f, bodies[i].n);
@@ -280,7 +287,8 @@ pub(crate) fn rnea_backward<T: Real>(
             } else {
                 f.z.scale(k.sign)
             };
-            let (qd, qdd) = (qd[k.iv], qdd[k.iv]);
+            let iv = if GENERAL { k.iv } else { i };
+            let (qd, qdd) = (qd[iv], qdd[iv]);
             let drive = along.add(qdd.scale(k.armature));
             let joint = if k.friction {
                 drive.zip(qd, |d, x| {
@@ -297,11 +305,7 @@ pub(crate) fn rnea_backward<T: Real>(
                 // an ideal drive's friction is 0.0 (which turns -0 into +0)
                 drive.map(|d| d + 0.0)
             };
-            tau[k.iv] = if accumulate {
-                tau[k.iv].add(joint)
-            } else {
-                joint
-            };
+            tau[iv] = if GENERAL { tau[iv].add(joint) } else { joint };
         }
         if let Some(pi) = k.parent {
             let b = &bodies[i];

@@ -10,10 +10,9 @@
 use crate::data::Data;
 use crate::error::{Error, Result};
 use crate::math::DVec;
-use crate::model::kin::KinJoint;
 use crate::model::{Model, TaskCoord};
 use crate::spatial::Se3;
-use crate::spatial::real::{Pose, Real};
+use crate::spatial::real::Pose;
 
 /// Forward kinematics for the configuration `q` (length `model.nq()`, SI,
 /// the user's variables).
@@ -25,11 +24,29 @@ use crate::spatial::real::{Pose, Real};
 /// If `q.len() != model.nq()` (call [`Model::check_q`] first on user input).
 pub fn fk<'a>(model: &Model, data: &'a mut Data, q: &[f64]) -> &'a Se3 {
     assert_eq!(q.len(), model.nq(), "fk: q has the wrong length");
+    if model.general {
+        fk_bodies::<true>(model, data, q);
+    } else {
+        fk_bodies::<false>(model, data, q);
+    }
+    data.t_world_tool = data.t_world_link[model.tool_link()] * *model.t_flange_tool();
+    &data.t_world_tool
+}
+
+/// [`fk`]'s body and link frames; `GENERAL`: some joint is outside the
+/// z-axis specialisation.
+fn fk_bodies<const GENERAL: bool>(model: &Model, data: &mut Data, q: &[f64]) {
     for (i, k) in model.kin.iter().enumerate() {
-        let parent = k.parent.map(|p| Pose::from_se3(&data.t_world_body[p]));
-        let (joint, body) = joint_and_body(k, parent.as_ref(), q, k.sin_cos_of(q[k.iq]));
-        let (t_world_joint, body) = (joint.to_se3(), body.to_se3());
-        data.axis_world[i] = match &k.jcalc {
+        let t_world_joint = match k.parent {
+            Some(p) => k.t_pj.after(&data.t_world_body[p]),
+            None => k.t_pj.t,
+        };
+        let qi = q[if GENERAL { k.iq } else { i }];
+        let joint = Pose::from_se3(&t_world_joint);
+        let body = k
+            .body_pose::<f64, GENERAL>(&joint, q, qi, k.sin_cos_of(qi))
+            .to_se3();
+        data.axis_world[i] = match k.jcalc.as_ref().filter(|_| GENERAL) {
             None => t_world_joint.rotation.column(2) * k.axis_sign,
             Some(g) => t_world_joint.rotation * g.axis,
         };
@@ -39,26 +56,6 @@ pub fn fk<'a>(model: &Model, data: &'a mut Data, q: &[f64]) -> &'a Se3 {
         };
         data.t_world_body[i] = body;
     }
-    data.t_world_tool = data.t_world_link[model.tool_link()] * *model.t_flange_tool();
-    &data.t_world_tool
-}
-
-/// FK's step over any scalar (one state or a lane group): joint `k`'s frame
-/// and body frame from its parent's body pose `parent` (`None` for a root:
-/// the world), `[s, c]` from [`KinJoint::sin_cos_of`].
-#[inline(always)]
-pub(crate) fn joint_and_body<T: Real>(
-    k: &KinJoint,
-    parent: Option<&Pose<T>>,
-    q: &[T],
-    sc: [T; 2],
-) -> (Pose<T>, Pose<T>) {
-    let joint = match parent {
-        Some(w) => k.t_pj.after_pose(w),
-        None => Pose::splat(&k.t_pj.t),
-    };
-    let body = k.body_pose(&joint, q, sc);
-    (joint, body)
 }
 
 /// The value of one task coordinate at the tool pose `t_world_tool`.

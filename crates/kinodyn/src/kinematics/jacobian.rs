@@ -17,6 +17,7 @@ use super::fk::task_value;
 use crate::data::Data;
 use crate::error::{Error, Result};
 use crate::math::{DMat, Mat3, Vec3, sin_cos};
+use crate::model::joint::Jcalc;
 use crate::model::kin::{Fixed, KinJoint, Shape};
 use crate::model::{Model, TaskCoord};
 use crate::spatial::Se3;
@@ -34,7 +35,7 @@ use serde::Serialize;
 /// light pass writes `v = s z x (p - o)` over `o`. A prismatic column is
 /// `[s z; 0]`. A joint moved by its joint model adds its columns last, from
 /// its body pose (kept in `data.t_world_body`, the only other field written).
-fn chain_jacobian(
+fn chain_jacobian<const GENERAL: bool>(
     model: &Model,
     data: &mut Data,
     q: &[f64],
@@ -43,7 +44,7 @@ fn chain_jacobian(
     out: &mut DMat,
 ) -> Se3 {
     let chain = std::mem::take(&mut data.support[link]);
-    if model.general || chain.len() < model.nv() {
+    if GENERAL || chain.len() < model.nv() {
         out.fill(0.0);
     }
     // column-major 6 x n: column j is cols[6 j..6 j + 6]
@@ -51,15 +52,6 @@ fn chain_jacobian(
     let mut body = Se3::identity();
     for &i in &chain {
         let k = &model.kin[i];
-        if let Some(g) = &k.jcalc {
-            let t_world_joint = match k.parent {
-                Some(_) => k.t_pj.after(&body),
-                None => k.t_pj.t,
-            };
-            body = t_world_joint * k.jcalc_at(g, q).t;
-            data.t_world_body[i] = body;
-            continue;
-        }
         let z;
         (body, z) = match (k.parent.is_some(), k.shape) {
             (true, Shape::RevoluteZ(TWIST_NONE)) => zx_step::<TWIST_NONE, true>(k, &body, q[k.iq]),
@@ -75,6 +67,13 @@ fn chain_jacobian(
             }
             (true, Shape::PrismaticZ(_)) => zx_step::<TWIST_ANY, false>(k, &body, q[k.iq]),
             (has_parent, _) => {
+                // a joint moved by its joint model: its columns come last
+                if let Some(g) = k.jcalc.as_ref().filter(|_| GENERAL) {
+                    let b = jcalc_body(k, g, &body, q);
+                    data.t_world_body[i] = b;
+                    body = b;
+                    continue;
+                }
                 let t_world_joint = if has_parent {
                     k.t_pj.after(&body)
                 } else {
@@ -108,26 +107,40 @@ fn chain_jacobian(
     // subspace's column c (body axes, at the body origin `o`) in the world,
     // its linear part moved to `p`, `[R v + R w x (p - o); R w]`, times a
     // mimic joint's multiplier (added: a mimic joint shares its column)
-    for &i in &chain {
-        let k = &model.kin[i];
-        let Some(g) = &k.jcalc else { continue };
-        let body = &data.t_world_body[i];
-        let s = k.jcalc_at(g, q).s;
-        let scale = g.scale();
-        for c in 0..g.nv() {
-            let sc = s.column(c);
-            let w = body.rotation * Vec3::new(sc[0], sc[1], sc[2]) * scale;
-            let v = body.rotation * Vec3::new(sc[3], sc[4], sc[5]) * scale
-                + w.cross(&(p - body.translation));
-            let col = &mut cols[6 * (k.iv + c)..6 * (k.iv + c) + 6];
-            for a in 0..3 {
-                col[a] += v[a];
-                col[a + 3] += w[a];
+    if GENERAL {
+        for &i in &chain {
+            let k = &model.kin[i];
+            let Some(g) = &k.jcalc else { continue };
+            let body = &data.t_world_body[i];
+            let s = k.jcalc_at(g, q).s;
+            let scale = g.scale();
+            for c in 0..g.nv() {
+                let sc = s.column(c);
+                let w = body.rotation * Vec3::new(sc[0], sc[1], sc[2]) * scale;
+                let v = body.rotation * Vec3::new(sc[3], sc[4], sc[5]) * scale
+                    + w.cross(&(p - body.translation));
+                let col = &mut cols[6 * (k.iv + c)..6 * (k.iv + c) + 6];
+                for a in 0..3 {
+                    col[a] += v[a];
+                    col[a + 3] += w[a];
+                }
             }
         }
     }
     data.support[link] = chain;
     frame
+}
+
+/// The body pose of a [`Jcalc`] joint `g` (joint `k`) below its parent's
+/// body pose `parent` (ignored for a root): out of line, so the z-axis
+/// steps of [`chain_jacobian`] keep their registers.
+#[inline(never)]
+fn jcalc_body(k: &KinJoint, g: &Jcalc, parent: &Se3, q: &[f64]) -> Se3 {
+    let t_world_joint = match k.parent {
+        Some(_) => k.t_pj.after(parent),
+        None => k.t_pj.t,
+    };
+    t_world_joint * k.jcalc_at(g, q).t
 }
 
 /// Joint `k` (of [`Shape`] `RevoluteZ` or `PrismaticZ` with twist code
@@ -202,7 +215,11 @@ pub fn tool_jacobian<'a>(
     assert_eq!(q.len(), model.nq(), "tool_jacobian: q has the wrong length");
     let mut j = std::mem::take(&mut data.jacobian);
     let tool = model.tool_link();
-    data.t_world_tool = chain_jacobian(model, data, q, tool, &model.kin_tool, &mut j);
+    data.t_world_tool = if model.general {
+        chain_jacobian::<true>(model, data, q, tool, &model.kin_tool, &mut j)
+    } else {
+        chain_jacobian::<false>(model, data, q, tool, &model.kin_tool, &mut j)
+    };
     if frame == ReferenceFrame::Local {
         rotate_to_local(&mut j, &data.t_world_tool.rotation);
     }
@@ -228,7 +245,11 @@ pub fn link_jacobian<'a>(
     let mut j = std::mem::take(&mut data.jacobian);
     let identity = Fixed::new(Se3::identity());
     let t_kernel_link = model.kin[link].t_jl.as_ref().unwrap_or(&identity);
-    data.t_world_link[link] = chain_jacobian(model, data, q, link, t_kernel_link, &mut j);
+    data.t_world_link[link] = if model.general {
+        chain_jacobian::<true>(model, data, q, link, t_kernel_link, &mut j)
+    } else {
+        chain_jacobian::<false>(model, data, q, link, t_kernel_link, &mut j)
+    };
     if frame == ReferenceFrame::Local {
         rotate_to_local(&mut j, &data.t_world_link[link].rotation);
     }

@@ -183,12 +183,19 @@ impl KinJoint {
     }
 
     /// The body pose from the joint frame's pose `joint` (in any frame)
-    /// over any scalar: the z-axis turn or slide by `[s, c]` of
-    /// [`KinJoint::sin_cos_of`], or the joint model's motion.
+    /// over any scalar: the z-axis turn or slide to `qi` (the joint's
+    /// coordinate) by `[s, c]` of [`KinJoint::sin_cos_of`], or, with
+    /// `GENERAL`, the joint model's motion at the model's `q`.
     #[inline(always)]
-    pub(crate) fn body_pose<T: Real>(&self, joint: &Pose<T>, q: &[T], sc: [T; 2]) -> Pose<T> {
-        match &self.jcalc {
-            None => self.moved_pose(joint, q[self.iq], sc),
+    pub(crate) fn body_pose<T: Real, const GENERAL: bool>(
+        &self,
+        joint: &Pose<T>,
+        q: &[T],
+        qi: T,
+        sc: [T; 2],
+    ) -> Pose<T> {
+        match self.jcalc.as_ref().filter(|_| GENERAL) {
+            None => self.moved_pose(joint, qi, sc),
             Some(g) => joint.compose(&self.jcalc_pose(g, q)),
         }
     }
