@@ -13,7 +13,7 @@ use crate::data::Data;
 use crate::math::{DMat, Vec3, sin_cos_unbranched};
 use crate::model::Model;
 use crate::model::joint::Jcalc;
-use crate::model::kin::{KinJoint, Shape};
+use crate::model::kin::{KinJoint, StepShape};
 use crate::spatial::elementary::{
     CompactInertia, Pair, Step, TWIST_ANY, TWIST_NONE, TWIST_QUARTER, Transport, Turn, ZxStep,
 };
@@ -22,7 +22,7 @@ use std::marker::PhantomData;
 
 /// A joint's motion subspace `S` as CRBA uses it: the force column
 /// `F = I S` (Featherstone eq. 6.13's `F_i = I^c_i S_i`) and `S^T f`.
-/// Implemented once per [`Shape`], so each is compiled without branches.
+/// Implemented once per [`StepShape`], so each is compiled without branches.
 trait Subspace {
     fn column(k: &KinJoint, ic: &CompactInertia) -> Pair;
     fn dot(k: &KinJoint, f: &Pair) -> f64;
@@ -80,11 +80,11 @@ impl Subspace for PrismaticZ {
     }
 }
 
-/// Joint `k`'s D-H-shaped step at `q` (its [`Shape`] says it has one): the
+/// Joint `k`'s D-H-shaped step at `q` (its [`StepShape`] says it has one): the
 /// turn `Rz(theta)` of sine and cosine `(s, c)` when `TURN`, else the travel
 /// `theta` along the body z, after the twist `Rx(alpha)`.
 #[inline(always)]
-fn zx_step<const TWIST: u8, const TURN: bool>(
+fn zx_transport<const TWIST: u8, const TURN: bool>(
     k: &KinJoint,
     q: f64,
     (s, c): (f64, f64),
@@ -304,25 +304,25 @@ fn crba_kernel<const GENERAL: bool>(model: &Model, data: &mut Data, q: &[f64]) {
             // the parent is the chain's root: its row and diagonal are read
             // off here, and nothing moves on
             let _ = match kp.shape {
-                Shape::RevoluteZ(_) => with_step(
+                StepShape::RevoluteZ(_) => with_step(
                     k,
                     q[k.iq],
                     sc[i],
                     Lift::<Root<RevoluteZ>>(body, kp, PhantomData),
                 ),
-                Shape::PrismaticZ(_) => with_step(
+                StepShape::PrismaticZ(_) => with_step(
                     k,
                     q[k.iq],
                     sc[i],
                     Lift::<Root<PrismaticZ>>(body, kp, PhantomData),
                 ),
-                Shape::General if kp.revolute => with_step(
+                StepShape::General if kp.revolute => with_step(
                     k,
                     q[k.iq],
                     sc[i],
                     Lift::<Root<RevoluteZ>>(body, kp, PhantomData),
                 ),
-                Shape::General => with_step(
+                StepShape::General => with_step(
                     k,
                     q[k.iq],
                     sc[i],
@@ -341,7 +341,7 @@ fn crba_kernel<const GENERAL: bool>(model: &Model, data: &mut Data, q: &[f64]) {
 }
 
 /// A computation over joint `k`'s subspace and its parent-to-body step,
-/// compiled once per [`Shape`] by [`with_step`].
+/// compiled once per [`StepShape`] by [`with_step`].
 trait Visit {
     fn visit<S: Subspace, T: Transport>(self, t: &T) -> CompactInertia;
 }
@@ -350,22 +350,26 @@ trait Visit {
 #[inline(always)]
 fn with_step<V: Visit>(k: &KinJoint, q: f64, sc: (f64, f64), v: V) -> CompactInertia {
     match k.shape {
-        Shape::RevoluteZ(TWIST_NONE) => {
-            v.visit::<RevoluteZ, _>(&zx_step::<TWIST_NONE, true>(k, q, sc))
+        StepShape::RevoluteZ(TWIST_NONE) => {
+            v.visit::<RevoluteZ, _>(&zx_transport::<TWIST_NONE, true>(k, q, sc))
         }
-        Shape::RevoluteZ(TWIST_QUARTER) => {
-            v.visit::<RevoluteZ, _>(&zx_step::<TWIST_QUARTER, true>(k, q, sc))
+        StepShape::RevoluteZ(TWIST_QUARTER) => {
+            v.visit::<RevoluteZ, _>(&zx_transport::<TWIST_QUARTER, true>(k, q, sc))
         }
-        Shape::RevoluteZ(_) => v.visit::<RevoluteZ, _>(&zx_step::<TWIST_ANY, true>(k, q, sc)),
-        Shape::PrismaticZ(TWIST_NONE) => {
-            v.visit::<PrismaticZ, _>(&zx_step::<TWIST_NONE, false>(k, q, sc))
+        StepShape::RevoluteZ(_) => {
+            v.visit::<RevoluteZ, _>(&zx_transport::<TWIST_ANY, true>(k, q, sc))
         }
-        Shape::PrismaticZ(TWIST_QUARTER) => {
-            v.visit::<PrismaticZ, _>(&zx_step::<TWIST_QUARTER, false>(k, q, sc))
+        StepShape::PrismaticZ(TWIST_NONE) => {
+            v.visit::<PrismaticZ, _>(&zx_transport::<TWIST_NONE, false>(k, q, sc))
         }
-        Shape::PrismaticZ(_) => v.visit::<PrismaticZ, _>(&zx_step::<TWIST_ANY, false>(k, q, sc)),
-        Shape::General if k.revolute => v.visit::<RevoluteZ, _>(&Step::of_joint(k, q)),
-        Shape::General => v.visit::<PrismaticZ, _>(&Step::of_joint(k, q)),
+        StepShape::PrismaticZ(TWIST_QUARTER) => {
+            v.visit::<PrismaticZ, _>(&zx_transport::<TWIST_QUARTER, false>(k, q, sc))
+        }
+        StepShape::PrismaticZ(_) => {
+            v.visit::<PrismaticZ, _>(&zx_transport::<TWIST_ANY, false>(k, q, sc))
+        }
+        StepShape::General if k.revolute => v.visit::<RevoluteZ, _>(&Step::of_joint(k, q)),
+        StepShape::General => v.visit::<PrismaticZ, _>(&Step::of_joint(k, q)),
     }
 }
 
@@ -393,10 +397,10 @@ impl Body<'_> {
     #[inline(always)]
     fn root(self) {
         match self.k.shape {
-            Shape::RevoluteZ(_) => self.root_as::<RevoluteZ>(),
-            Shape::PrismaticZ(_) => self.root_as::<PrismaticZ>(),
-            Shape::General if self.k.revolute => self.root_as::<RevoluteZ>(),
-            Shape::General => self.root_as::<PrismaticZ>(),
+            StepShape::RevoluteZ(_) => self.root_as::<RevoluteZ>(),
+            StepShape::PrismaticZ(_) => self.root_as::<PrismaticZ>(),
+            StepShape::General if self.k.revolute => self.root_as::<RevoluteZ>(),
+            StepShape::General => self.root_as::<PrismaticZ>(),
         }
     }
 

@@ -23,9 +23,9 @@
 
 use crate::data::{Data, JointRates};
 use crate::kinematics::fk;
-use crate::kinematics::jacobian::zx_step;
+use crate::kinematics::jacobian::zx_pose;
 use crate::math::{DMat, DVec, Vec3, skew};
-use crate::model::kin::{KinJoint, Shape};
+use crate::model::kin::{KinJoint, StepShape};
 use crate::model::{JointKind, Model};
 use crate::spatial::Se3;
 use crate::spatial::elementary::{TWIST_ANY, TWIST_NONE, TWIST_QUARTER};
@@ -276,20 +276,24 @@ fn pair_share(j: &JointRates, qd_j: f64, l: &LinkTerms, rel: &Vec3) -> (f64, Vec
 }
 
 /// Body i's kernel frame in the world and its joint's `s z` (`fk`'s step:
-/// the D-H shapes by `jacobian::zx_step`, any other joint by its placement and motion).
+/// the D-H shapes by `jacobian::zx_pose`, any other joint by its placement and motion).
 #[inline(always)]
 fn body_step(k: &KinJoint, bodies: &[Se3], q: f64) -> (Se3, Vec3) {
     match (k.parent, k.shape) {
-        (Some(p), Shape::RevoluteZ(TWIST_NONE)) => zx_step::<TWIST_NONE, true>(k, &bodies[p], q),
-        (Some(p), Shape::RevoluteZ(TWIST_QUARTER)) => {
-            zx_step::<TWIST_QUARTER, true>(k, &bodies[p], q)
+        (Some(p), StepShape::RevoluteZ(TWIST_NONE)) => {
+            zx_pose::<TWIST_NONE, true>(k, &bodies[p], q)
         }
-        (Some(p), Shape::RevoluteZ(_)) => zx_step::<TWIST_ANY, true>(k, &bodies[p], q),
-        (Some(p), Shape::PrismaticZ(TWIST_NONE)) => zx_step::<TWIST_NONE, false>(k, &bodies[p], q),
-        (Some(p), Shape::PrismaticZ(TWIST_QUARTER)) => {
-            zx_step::<TWIST_QUARTER, false>(k, &bodies[p], q)
+        (Some(p), StepShape::RevoluteZ(TWIST_QUARTER)) => {
+            zx_pose::<TWIST_QUARTER, true>(k, &bodies[p], q)
         }
-        (Some(p), Shape::PrismaticZ(_)) => zx_step::<TWIST_ANY, false>(k, &bodies[p], q),
+        (Some(p), StepShape::RevoluteZ(_)) => zx_pose::<TWIST_ANY, true>(k, &bodies[p], q),
+        (Some(p), StepShape::PrismaticZ(TWIST_NONE)) => {
+            zx_pose::<TWIST_NONE, false>(k, &bodies[p], q)
+        }
+        (Some(p), StepShape::PrismaticZ(TWIST_QUARTER)) => {
+            zx_pose::<TWIST_QUARTER, false>(k, &bodies[p], q)
+        }
+        (Some(p), StepShape::PrismaticZ(_)) => zx_pose::<TWIST_ANY, false>(k, &bodies[p], q),
         (parent, _) => {
             let t_world_joint = match parent {
                 Some(p) => k.t_pj.after(&bodies[p]),

@@ -18,7 +18,7 @@ use crate::data::Data;
 use crate::error::{Error, Result};
 use crate::math::{DMat, Mat3, Vec3, sin_cos};
 use crate::model::joint::Jcalc;
-use crate::model::kin::{Fixed, KinJoint, Shape};
+use crate::model::kin::{Fixed, KinJoint, StepShape};
 use crate::model::{Model, TaskCoord};
 use crate::spatial::Se3;
 use crate::spatial::elementary::{TWIST_ANY, TWIST_NONE, TWIST_QUARTER};
@@ -54,18 +54,20 @@ fn chain_jacobian<const GENERAL: bool>(
         let k = &model.kin[i];
         let z;
         (body, z) = match (k.parent.is_some(), k.shape) {
-            (true, Shape::RevoluteZ(TWIST_NONE)) => zx_step::<TWIST_NONE, true>(k, &body, q[k.iq]),
-            (true, Shape::RevoluteZ(TWIST_QUARTER)) => {
-                zx_step::<TWIST_QUARTER, true>(k, &body, q[k.iq])
+            (true, StepShape::RevoluteZ(TWIST_NONE)) => {
+                zx_pose::<TWIST_NONE, true>(k, &body, q[k.iq])
             }
-            (true, Shape::RevoluteZ(_)) => zx_step::<TWIST_ANY, true>(k, &body, q[k.iq]),
-            (true, Shape::PrismaticZ(TWIST_NONE)) => {
-                zx_step::<TWIST_NONE, false>(k, &body, q[k.iq])
+            (true, StepShape::RevoluteZ(TWIST_QUARTER)) => {
+                zx_pose::<TWIST_QUARTER, true>(k, &body, q[k.iq])
             }
-            (true, Shape::PrismaticZ(TWIST_QUARTER)) => {
-                zx_step::<TWIST_QUARTER, false>(k, &body, q[k.iq])
+            (true, StepShape::RevoluteZ(_)) => zx_pose::<TWIST_ANY, true>(k, &body, q[k.iq]),
+            (true, StepShape::PrismaticZ(TWIST_NONE)) => {
+                zx_pose::<TWIST_NONE, false>(k, &body, q[k.iq])
             }
-            (true, Shape::PrismaticZ(_)) => zx_step::<TWIST_ANY, false>(k, &body, q[k.iq]),
+            (true, StepShape::PrismaticZ(TWIST_QUARTER)) => {
+                zx_pose::<TWIST_QUARTER, false>(k, &body, q[k.iq])
+            }
+            (true, StepShape::PrismaticZ(_)) => zx_pose::<TWIST_ANY, false>(k, &body, q[k.iq]),
             (has_parent, _) => {
                 // a joint moved by its joint model: its columns come last
                 if let Some(g) = k.jcalc.as_ref().filter(|_| GENERAL) {
@@ -143,13 +145,13 @@ fn jcalc_body(k: &KinJoint, g: &Jcalc, parent: &Se3, q: &[f64]) -> Se3 {
     t_world_joint * k.jcalc_at(g, q).t
 }
 
-/// Joint `k` (of [`Shape`] `RevoluteZ` or `PrismaticZ` with twist code
+/// Joint `k` (of [`StepShape`] `RevoluteZ` or `PrismaticZ` with twist code
 /// `TWIST`, `TURN` for revolute) below the body pose `body`: its body pose
 /// and `s z` (z its kernel z axis in the world). The placement is
 /// `Rx(alpha)` and a translation, the motion `Rz(theta)` or `theta` along z:
 /// `Fixed::after` and `KinJoint::moved` without their matches.
 #[inline(always)]
-pub(crate) fn zx_step<const TWIST: u8, const TURN: bool>(
+pub(crate) fn zx_pose<const TWIST: u8, const TURN: bool>(
     k: &KinJoint,
     body: &Se3,
     q: f64,

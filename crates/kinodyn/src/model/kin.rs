@@ -42,8 +42,8 @@ const DEGENERATE: f64 = 1e-9;
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub(crate) struct KinJoint {
     pub parent: Option<usize>,
-    /// How the kernels step across this joint, classified once (see [`Shape`]).
-    pub shape: Shape,
+    /// How the kernels step across this joint, classified once (see [`StepShape`]).
+    pub shape: StepShape,
     pub revolute: bool,
     /// Motion value `theta = sign * q + offset` about/along the kernel z axis.
     pub sign: f64,
@@ -89,7 +89,7 @@ pub(crate) fn is_z_joint(j: &Joint) -> bool {
 
 impl KinJoint {
     /// `(cos alpha, sin alpha)` of the placement's turn about x, `(1, 0)`
-    /// when there is none: the twist of a joint of [`Shape`] `RevoluteZ` or
+    /// when there is none: the twist of a joint of [`StepShape`] `RevoluteZ` or
     /// `PrismaticZ`.
     #[inline(always)]
     pub(crate) fn twist(&self) -> (f64, f64) {
@@ -314,32 +314,32 @@ pub(crate) enum FixedRotation {
 /// A joint's motion and placement as the kernels take them, classified
 /// once when the model is built so each shape is compiled separately.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub(crate) enum Shape {
+pub(crate) enum StepShape {
     /// Revolute about the kernel z axis, placed by `Rx(alpha)` (or no
     /// rotation); the twist's code is one of `spatial::elementary`'s
     /// `TWIST_*`.
     RevoluteZ(u8),
-    /// Prismatic along the kernel z axis, placed as [`Shape::RevoluteZ`].
+    /// Prismatic along the kernel z axis, placed as [`StepShape::RevoluteZ`].
     PrismaticZ(u8),
     /// Any other placement (the motion still about or along the kernel z).
     General,
 }
 
-impl Shape {
+impl StepShape {
     /// The shape of a joint placed by `kind`.
-    pub(crate) fn of(revolute: bool, kind: FixedRotation) -> Shape {
+    pub(crate) fn of(revolute: bool, kind: FixedRotation) -> StepShape {
         use crate::spatial::elementary::{TWIST_ANY, TWIST_NONE, TWIST_QUARTER};
         let twist = match kind {
             FixedRotation::Identity => TWIST_NONE,
             FixedRotation::X { c, s } if c == 1.0 && s == 0.0 => TWIST_NONE,
             FixedRotation::X { c, s } if c == 0.0 && (s == 1.0 || s == -1.0) => TWIST_QUARTER,
             FixedRotation::X { .. } => TWIST_ANY,
-            _ => return Shape::General,
+            _ => return StepShape::General,
         };
         if revolute {
-            Shape::RevoluteZ(twist)
+            StepShape::RevoluteZ(twist)
         } else {
-            Shape::PrismaticZ(twist)
+            StepShape::PrismaticZ(twist)
         }
     }
 }
@@ -601,9 +601,9 @@ pub(crate) fn kernel_joints(
         out.push(KinJoint {
             parent: j.parent,
             shape: if is_z_joint(j) {
-                Shape::of(revolute, placement.kind)
+                StepShape::of(revolute, placement.kind)
             } else {
-                Shape::General
+                StepShape::General
             },
             revolute,
             sign,

@@ -389,22 +389,22 @@ pub(crate) struct ZxStep<const TWIST: u8, const TURN: bool = true> {
 
 /// A [`ZxStep`] by the shape of its twist.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub(crate) enum DhStep {
+pub(crate) enum ZxTransport {
     Any(ZxStep<TWIST_ANY>),
     None(ZxStep<TWIST_NONE>),
     Quarter(ZxStep<TWIST_QUARTER>),
 }
 
-impl DhStep {
+impl ZxTransport {
     /// From the joint turn `(c, s)`, the twist `(ca, sa)` and the origin `p`.
     #[inline(always)]
     pub(crate) fn new(c: f64, s: f64, ca: f64, sa: f64, p: Vec3) -> Self {
         if sa == 0.0 && ca == 1.0 {
-            DhStep::None(ZxStep { c, s, ca, sa, p })
+            ZxTransport::None(ZxStep { c, s, ca, sa, p })
         } else if ca == 0.0 && (sa == 1.0 || sa == -1.0) {
-            DhStep::Quarter(ZxStep { c, s, ca, sa, p })
+            ZxTransport::Quarter(ZxStep { c, s, ca, sa, p })
         } else {
-            DhStep::Any(ZxStep { c, s, ca, sa, p })
+            ZxTransport::Any(ZxStep { c, s, ca, sa, p })
         }
     }
 }
@@ -414,9 +414,9 @@ impl DhStep {
 macro_rules! with_transport {
     ($step:expr, |$t:ident| $body:expr) => {
         match $step.as_dh() {
-            Some($crate::spatial::elementary::DhStep::Any($t)) => $body,
-            Some($crate::spatial::elementary::DhStep::None($t)) => $body,
-            Some($crate::spatial::elementary::DhStep::Quarter($t)) => $body,
+            Some($crate::spatial::elementary::ZxTransport::Any($t)) => $body,
+            Some($crate::spatial::elementary::ZxTransport::None($t)) => $body,
+            Some($crate::spatial::elementary::ZxTransport::Quarter($t)) => $body,
             None => {
                 let $t = $step;
                 $body
@@ -429,10 +429,12 @@ pub(crate) use with_transport;
 impl Step {
     /// The D-H shape of this step, if it has it.
     #[inline(always)]
-    pub(crate) fn as_dh(&self) -> Option<DhStep> {
+    pub(crate) fn as_dh(&self) -> Option<ZxTransport> {
         match (self.motion, self.fixed) {
-            (Turn::Z { c, s }, Turn::X { c: ca, s: sa }) => Some(DhStep::new(c, s, ca, sa, self.p)),
-            (Turn::Z { c, s }, Turn::Identity) => Some(DhStep::new(c, s, 1.0, 0.0, self.p)),
+            (Turn::Z { c, s }, Turn::X { c: ca, s: sa }) => {
+                Some(ZxTransport::new(c, s, ca, sa, self.p))
+            }
+            (Turn::Z { c, s }, Turn::Identity) => Some(ZxTransport::new(c, s, 1.0, 0.0, self.p)),
             _ => None,
         }
     }
