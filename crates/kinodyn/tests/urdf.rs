@@ -722,3 +722,34 @@ fn missing_mesh_file_is_an_error() {
     assert_eq!(imp.model.links()[0].visuals.len(), 1);
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn an_inertial_origins_rpy_turns_the_tensor_not_the_centre_of_mass() {
+    // as tiago_pro's head_2_link: the inertia frame turned a quarter about x
+    let m = import(
+        r#"<robot name="r">
+  <link name="base"/>
+  <link name="head">
+    <inertial>
+      <origin xyz="0.01 0.2 -0.03" rpy="1.5707963267948966 0 0"/>
+      <mass value="2"/>
+      <inertia ixx="0.1" iyy="0.2" izz="0.3" ixy="0.01" ixz="0.02" iyz="0.03"/>
+    </inertial>
+  </link>
+  <joint name="j" type="revolute">
+    <parent link="base"/><child link="head"/><axis xyz="0 0 1"/>
+    <limit lower="-1" upper="1" effort="1" velocity="1"/>
+  </joint>
+</robot>"#,
+    );
+    let b = m.link_inertial(0);
+    assert_eq!(b.com, kinodyn::math::Vec3::new(0.01, 0.2, -0.03));
+    let r = kinodyn::Rpy {
+        roll: std::f64::consts::FRAC_PI_2,
+        pitch: 0.0,
+        yaw: 0.0,
+    }
+    .to_rotation();
+    let i = kinodyn::math::Mat3::new(0.1, 0.01, 0.02, 0.01, 0.2, 0.03, 0.02, 0.03, 0.3);
+    assert!((b.inertia - r * i * r.transpose()).abs().max() < 1e-15, "{}", b.inertia);
+}

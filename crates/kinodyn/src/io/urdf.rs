@@ -1049,12 +1049,10 @@ fn parse_link(
                 }
                 None
             } else {
-                let b = Inertial::from_frame(
-                    mass,
-                    frame.translation,
-                    inertia,
-                    &Se3::from_rotation(frame.rotation),
-                );
+                // the origin places the inertia's frame: its xyz is the
+                // centre of mass, its rpy turns the tensor's axes (not the
+                // centre of mass)
+                let b = Inertial::from_frame(mass, Vec3::zeros(), inertia, &frame);
                 let loc = format!("{}: link \"{name}\" (line {line})", ctx.file);
                 check_inertial_values(&b, &loc)?;
                 if let Err(e) = check_inertial_physical(&b, &loc) {
