@@ -751,5 +751,9 @@ fn an_inertial_origins_rpy_turns_the_tensor_not_the_centre_of_mass() {
     }
     .to_rotation();
     let i = kinodyn::math::Mat3::new(0.1, 0.01, 0.02, 0.01, 0.2, 0.03, 0.02, 0.03, 0.3);
-    assert!((b.inertia - r * i * r.transpose()).abs().max() < 1e-15, "{}", b.inertia);
+    assert!(
+        (b.inertia - r * i * r.transpose()).abs().max() < 1e-15,
+        "{}",
+        b.inertia
+    );
 }
