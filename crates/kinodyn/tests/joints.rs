@@ -532,3 +532,60 @@ fn planar_and_spherical_roots_simulate_conserving_energy() {
         }
     }
 }
+
+#[test]
+fn euler_lagrange_covers_helical_joints() {
+    use kinodyn::dynamics::lagrange;
+    let mut r = rng(179);
+    let mut helical = 0;
+    for n in 1..=7 {
+        for _ in 0..4 {
+            let m = support::random_screw_robot(&mut r, n);
+            assert!(lagrange::covers(&m));
+            helical += m
+                .joints()
+                .iter()
+                .filter(|j| matches!(j.kind, JointKind::Helical { .. }))
+                .count();
+            let mut d = Data::new(&m);
+            let q = m.random_configuration(&mut r);
+            let (qd, qdd) = (random_vec(&mut r, n), random_vec(&mut r, n));
+            let ne = rnea(&m, &mut d, q.as_slice(), qd.as_slice(), qdd.as_slice()).clone();
+            let el =
+                lagrange::inverse_dynamics(&m, &mut d, q.as_slice(), qd.as_slice(), qdd.as_slice())
+                    .clone();
+            close(
+                el.as_slice(),
+                ne.as_slice(),
+                1e-10,
+                "Euler–Lagrange O(n^2) against RNEA",
+            );
+            let ch = lagrange::inverse_dynamics_christoffel(
+                &m,
+                &mut d,
+                q.as_slice(),
+                qd.as_slice(),
+                qdd.as_slice(),
+            )
+            .clone();
+            close(
+                ch.as_slice(),
+                ne.as_slice(),
+                1e-10,
+                "Euler–Lagrange by Christoffel against RNEA",
+            );
+            let ml = lagrange::mass_matrix(&m, &mut d, q.as_slice()).clone();
+            let mc = crba(&m, &mut d, q.as_slice()).clone();
+            close(
+                ml.as_slice(),
+                mc.as_slice(),
+                1e-10,
+                "Lagrange M against CRBA",
+            );
+        }
+    }
+    assert!(helical > 10, "{helical} helical joints");
+    // no other multi-coordinate or mimic joint
+    let m = random_mixed_robot(&mut r, 3, Some(JointKind::Spherical), false, false);
+    assert!(!lagrange::covers(&m));
+}

@@ -453,15 +453,50 @@ pub fn random_mixed_robot(
     mimic: bool,
     drives: bool,
 ) -> Model {
+    random_robot_of(
+        rng,
+        n,
+        |rng, i| match (i, root) {
+            (0, Some(k)) => k,
+            _ => random_joint_kind(rng),
+        },
+        mimic,
+        drives,
+    )
+}
+
+/// A random tree of `n` revolute, prismatic and helical joints (the
+/// one-coordinate joints whose axis is fixed in the parent), with drives.
+pub fn random_screw_robot(rng: &mut impl Rng, n: usize) -> Model {
+    random_robot_of(
+        rng,
+        n,
+        |rng, _| match rng.random_range(0..3) {
+            0 => JointKind::Revolute,
+            1 => JointKind::Prismatic,
+            _ => JointKind::Helical {
+                pitch: rng.random_range(-0.3..0.3),
+            },
+        },
+        false,
+        true,
+    )
+}
+
+/// [`random_mixed_robot`] with joint i of type `kind(rng, i)`.
+pub fn random_robot_of<R: Rng>(
+    rng: &mut R,
+    n: usize,
+    mut kind_of: impl FnMut(&mut R, usize) -> JointKind,
+    mimic: bool,
+    drives: bool,
+) -> Model {
     use kinodyn::model::{Link, Mimic, ModelParts};
     use kinodyn::{Joint, Se3};
     let mut joints: Vec<Joint> = Vec::new();
     let mut links = Vec::new();
     for i in 0..n {
-        let kind = match (i, root) {
-            (0, Some(k)) => k,
-            _ => random_joint_kind(rng),
-        };
+        let kind = kind_of(rng, i);
         let parent = if i == 0 {
             None
         } else if rng.random_bool(0.6) {

@@ -62,7 +62,7 @@ pub fn run(args: &DynamicsArgs) -> anyhow::Result<()> {
         Some(w) => rnea_with_wrench(&model, &mut data, q, &qd, &qdd, w).clone(),
         None => rnea(&model, &mut data, q, &qd, &qdd).clone(),
     };
-    if model.uses_general_algorithms() {
+    if !lagrange::covers(&model) {
         return run_general(args, &model, &mut data, q, &qd, &qdd, &tau_rnea);
     }
     // the Christoffel route: it also leaves C(q, qd) and g(q) in `data`, shown below
@@ -175,7 +175,7 @@ fn run_general(
     }
     let d = Display::new(args.out.si);
     let mut s = format!("{} at q = ({})\n", header(model), joint_list(model, q, &d));
-    s += "SI units: forces in N, torques in N m (per velocity coordinate); the Euler–Lagrange route covers revolute and prismatic joints only, so the Newton–Euler forces are shown alone.\n\n";
+    s += "SI units: forces in N, torques in N m (per velocity coordinate); the Euler–Lagrange route covers revolute, prismatic and helical joints only, so the Newton–Euler forces are shown alone.\n\n";
     let mut t = Table::new(["coordinate", "unit", "tau (Newton-Euler)", "g(q)"]);
     let mut k = 0;
     for j in model.joints().iter().filter(|j| j.mimic.is_none()) {

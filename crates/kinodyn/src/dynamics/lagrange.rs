@@ -54,6 +54,11 @@ fn link_jacobians(model: &Model, data: &mut Data, q: &[f64]) {
             let z = data.axis_world[j] * joint.sign();
             let (v, w) = match joint.kind {
                 JointKind::Prismatic => (z, Vec3::zeros()),
+                // a screw: the turn's velocity and the slide's
+                JointKind::Helical { pitch } => (
+                    z.cross(&(c - data.t_world_body[j].translation)) + z * pitch,
+                    z,
+                ),
                 _ => (z.cross(&(c - data.t_world_body[j].translation)), z),
             };
             data.lag_jv[i][j] = v;
@@ -103,8 +108,7 @@ fn mass_matrix_from_jacobians(model: &Model, data: &mut Data) {
 /// the armature, from the link Jacobians. Writes and returns `data.mass_matrix`.
 ///
 /// # Panics
-/// If `q.len() != model.dof()`, or the model has a joint other than revolute
-/// and prismatic or a mimic joint.
+/// If `q.len() != model.dof()`, or the model is not one [`covers`].
 pub fn mass_matrix<'a>(model: &Model, data: &'a mut Data, q: &[f64]) -> &'a DMat {
     assert_lagrange_model(model);
     link_jacobians(model, data, q);
@@ -174,8 +178,7 @@ fn mass_matrix_derivatives(model: &Model, data: &mut Data) {
 /// Returns `data`'s buffer (entry k is `dM/dq_k`); runs [`mass_matrix`] too.
 ///
 /// # Panics
-/// If `q.len() != model.dof()`, or the model has a joint other than revolute
-/// and prismatic or a mimic joint.
+/// If `q.len() != model.dof()`, or the model is not one [`covers`].
 pub fn mass_matrix_partials<'a>(model: &Model, data: &'a mut Data, q: &[f64]) -> &'a [DMat] {
     assert_lagrange_model(model);
     link_jacobians(model, data, q);
@@ -213,8 +216,7 @@ pub fn coriolis_matrix<'a>(model: &Model, data: &'a mut Data, q: &[f64], qd: &[f
 /// that hold the robot still. Writes and returns `data.gravity`.
 ///
 /// # Panics
-/// If `q.len() != model.dof()`, or the model has a joint other than revolute
-/// and prismatic or a mimic joint.
+/// If `q.len() != model.dof()`, or the model is not one [`covers`].
 pub fn gravity_vector<'a>(model: &Model, data: &'a mut Data, q: &[f64]) -> &'a DVec {
     assert_lagrange_model(model);
     link_jacobians(model, data, q);
@@ -278,7 +280,16 @@ fn pair_share(j: &JointRates, qd_j: f64, l: &LinkTerms, rel: &Vec3) -> (f64, Vec
 /// Body i's kernel frame in the world and its joint's `s z` (`fk`'s step:
 /// the D-H shapes by `jacobian::zx_pose`, any other joint by its placement and motion).
 #[inline(always)]
-fn body_step(k: &KinJoint, bodies: &[Se3], q: f64) -> (Se3, Vec3) {
+fn body_step(k: &KinJoint, bodies: &[Se3], q_all: &[f64], q: f64) -> (Se3, Vec3) {
+    if let Some(g) = &k.jcalc {
+        // a helical joint, moved by the joint model
+        let t_world_joint = match k.parent {
+            Some(p) => k.t_pj.after(&bodies[p]),
+            None => k.t_pj.t,
+        };
+        let z = t_world_joint.rotation * g.axis * g.sign;
+        return (t_world_joint * k.jcalc_at(g, q_all).t, z);
+    }
     match (k.parent, k.shape) {
         (Some(p), StepShape::RevoluteZ(TWIST_NONE)) => {
             zx_pose::<TWIST_NONE, true>(k, &bodies[p], q)
@@ -391,7 +402,7 @@ fn inverse_dynamics_kernel(model: &Model, data: &mut Data, q: &[f64], qd: &[f64]
         let k = &kin[i];
         let (qi, qdi, qddi) = (q[i], qd[i], qdd[i]);
         // forward kinematics of body i and link i (`fk`'s step)
-        let (body, z) = body_step(k, bodies, qi);
+        let (body, z) = body_step(k, bodies, q, qi);
         let link = match &k.t_jl {
             Some(t) => t.after(&body),
             None => body,
@@ -407,11 +418,17 @@ fn inverse_dynamics_kernel(model: &Model, data: &mut Data, q: &[f64], qd: &[f64]
             None => (Vec3::zeros(), Vec3::zeros(), Vec3::zeros(), Vec3::zeros()),
         };
         let rate = &mut rates[i];
-        rate.revolute = k.revolute;
+        let pitch = match k.jcalc.map(|g| g.kind) {
+            Some(JointKind::Helical { pitch }) => Some(pitch),
+            _ => None,
+        };
+        rate.revolute = k.revolute || pitch.is_some();
         rate.wparent = wp;
         rate.uparent = up;
-        if k.revolute {
-            let (w, u) = (z, -z.cross(&body.translation));
+        if rate.revolute {
+            // J_v col = w x c + u: about the axis through the body origin,
+            // and along it for a screw
+            let (w, u) = (z, -z.cross(&body.translation) + z * pitch.unwrap_or(0.0));
             let wsum = wp + w * qdi;
             let wdot = wp.cross(&w);
             rate.w = w;
@@ -509,12 +526,24 @@ pub fn inverse_dynamics_christoffel<'a>(
     &data.tau_lagrange
 }
 
-/// The Euler–Lagrange route covers models whose joints are all revolute or
-/// prismatic, none a mimic joint (check with [`Model::require_simple_joints`]
-/// and [`Model::uses_general_algorithms`]).
+/// The Euler–Lagrange route covers the models of [`covers`].
 fn assert_lagrange_model(model: &Model) {
     assert!(
-        !model.general,
-        "lagrange: the Euler–Lagrange route covers revolute and prismatic joints without mimic joints"
+        covers(model),
+        "lagrange: the Euler–Lagrange route covers revolute, prismatic and helical joints without mimic joints"
     );
+}
+
+/// The Euler–Lagrange route covers `model`: every joint is revolute,
+/// prismatic or helical (one coordinate, its axis fixed in the parent), none
+/// a mimic joint.
+pub fn covers(model: &Model) -> bool {
+    !model.general
+        || model.joints().iter().all(|j| {
+            j.mimic.is_none()
+                && matches!(
+                    j.kind,
+                    JointKind::Revolute | JointKind::Prismatic | JointKind::Helical { .. }
+                )
+        })
 }
