@@ -120,18 +120,25 @@ pub fn simulation_header(model: &Model, errors: bool) -> String {
     header.join(",")
 }
 
-/// Per configuration coordinate of `model`: its name and SI unit (`1` for
-/// a quaternion's or a planar joint's unit-norm parts).
-pub fn coordinate_columns(model: &Model) -> Vec<(String, &'static str)> {
-    let names = model.coordinate_names();
-    let units = model
+/// `unit(kind, k)` of each of the `size(kind)` coordinates of every joint
+/// but a mimic one, in the model's order.
+fn units_of(
+    model: &Model,
+    size: fn(JointKind) -> usize,
+    unit: fn(JointKind, usize) -> &'static str,
+) -> impl Iterator<Item = &'static str> + '_ {
+    model
         .joints()
         .iter()
         .filter(|j| j.mimic.is_none())
-        .flat_map(|j| (0..j.kind.nq()).map(move |k| j.kind.coordinate_unit(k)));
-    names
-        .into_iter()
-        .zip(units)
+        .flat_map(move |j| (0..size(j.kind)).map(move |k| unit(j.kind, k)))
+}
+
+/// Per configuration coordinate of `model`: its name and SI unit (`1` for
+/// a quaternion's or a planar joint's unit-norm parts).
+pub fn coordinate_columns(model: &Model) -> Vec<(String, &'static str)> {
+    let units = units_of(model, JointKind::nq, JointKind::coordinate_unit);
+    (model.coordinate_names().into_iter().zip(units))
         .map(|(n, u)| (n, if u.is_empty() { "1" } else { u }))
         .collect()
 }
@@ -139,15 +146,8 @@ pub fn coordinate_columns(model: &Model) -> Vec<(String, &'static str)> {
 /// Per velocity coordinate of `model`: its name, the unit of its
 /// coordinate's rate (`m/s`, `rad/s`) and of its force (`N`, `N m`).
 pub fn velocity_columns(model: &Model) -> Vec<(String, &'static str, &'static str)> {
-    let names = model.velocity_names();
-    let units = model
-        .joints()
-        .iter()
-        .filter(|j| j.mimic.is_none())
-        .flat_map(|j| (0..j.kind.nv()).map(move |k| j.kind.velocity_unit(k)));
-    names
-        .into_iter()
-        .zip(units)
+    let units = units_of(model, JointKind::nv, JointKind::velocity_unit);
+    (model.velocity_names().into_iter().zip(units))
         .map(|(n, u)| (n, u, if u == "m/s" { "N" } else { "N m" }))
         .collect()
 }
