@@ -25,23 +25,32 @@ use crate::spatial::real::Pose;
 pub fn fk<'a>(model: &Model, data: &'a mut Data, q: &[f64]) -> &'a Se3 {
     assert_eq!(q.len(), model.nq(), "fk: q has the wrong length");
     if model.general {
-        fk_bodies::<true>(model, data, q);
+        // a mimic joint has no coordinate: `q` may be shorter than the joints
+        let coords = q.iter().chain(std::iter::repeat(&0.0));
+        fk_bodies::<true>(model, data, q, coords);
     } else {
-        fk_bodies::<false>(model, data, q);
+        fk_bodies::<false>(model, data, q, q.iter());
     }
     data.t_world_tool = data.t_world_link[model.tool_link()] * *model.t_flange_tool();
     &data.t_world_tool
 }
 
 /// [`fk`]'s body and link frames; `GENERAL`: some joint is outside the
-/// z-axis specialisation.
-fn fk_bodies<const GENERAL: bool>(model: &Model, data: &mut Data, q: &[f64]) {
-    for (i, k) in model.kin.iter().enumerate() {
+/// z-axis specialisation. Without it joint i's coordinate is the i-th of
+/// `coords` (`q`'s values in order).
+#[inline(always)]
+fn fk_bodies<'q, const GENERAL: bool>(
+    model: &Model,
+    data: &mut Data,
+    q: &[f64],
+    coords: impl Iterator<Item = &'q f64>,
+) {
+    for (i, (k, &qz)) in model.kin.iter().zip(coords).enumerate() {
         let t_world_joint = match k.parent {
             Some(p) => k.t_pj.after(&data.t_world_body[p]),
             None => k.t_pj.t,
         };
-        let qi = q[if GENERAL { k.iq } else { i }];
+        let qi = if GENERAL { q[k.iq] } else { qz };
         let joint = Pose::from_se3(&t_world_joint);
         let body = k
             .body_pose::<f64, GENERAL>(&joint, q, qi, k.sin_cos_of(qi))
