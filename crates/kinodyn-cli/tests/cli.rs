@@ -1682,7 +1682,30 @@ fn a_floating_base_falls_freely_in_simulate() {
         let norm = (x[4] * x[4] + x[5] * x[5] + x[6] * x[6] + x[7] * x[7]).sqrt();
         assert!((norm - 1.0).abs() < 1e-12, "{line}");
     }
-    assert!(stdout(&o).contains("root_joint.qw"), "{}", stdout(&o));
+    let text = stdout(&o);
+    assert!(text.contains("root_joint.qw"), "{text}");
+    assert!(
+        text.contains("\nSI units") && !text.contains("mm"),
+        "{text}"
+    );
+    // the wrong number of values: one line, and a hint per coordinate
+    let err = fails(
+        &[
+            "simulate",
+            "--passive",
+            "--robot",
+            urdf,
+            "--floating-base",
+            "--from",
+            "1,2",
+        ],
+        2,
+        "expected 8 joint values",
+    );
+    assert!(
+        err.contains("hint: give one value per coordinate, in order: root_joint.x"),
+        "{err}"
+    );
     // following a trajectory needs one coordinate per joint
     fails(
         &[

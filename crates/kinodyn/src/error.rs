@@ -47,8 +47,12 @@ pub enum Error {
         expected: usize,
         /// How many were given.
         got: usize,
-        /// The joint names, comma separated.
+        /// The joint names, comma separated (the coordinates' names when
+        /// `per_coordinate`).
         names: String,
+        /// The model has multi-coordinate or mimic joints: one value per
+        /// configuration or velocity coordinate, not per joint.
+        per_coordinate: bool,
     },
     /// A joint value outside the joint's position limits.
     #[error("joint {joint} ({name}) = {value} is outside its limits [{min}, {max}] (SI units)")]

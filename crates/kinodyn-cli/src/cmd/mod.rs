@@ -169,7 +169,14 @@ pub fn joint_values(
 /// A hint line for common errors, printed under the error.
 pub fn hint(err: &anyhow::Error) -> Option<String> {
     match err.downcast_ref::<kinodyn::Error>()? {
-        kinodyn::Error::JointCount { names, .. } => Some(format!("give one value per joint, in order: {names}")),
+        kinodyn::Error::JointCount {
+            names,
+            per_coordinate,
+            ..
+        } => Some(format!(
+            "give one value per {}, in order: {names}",
+            if *per_coordinate { "coordinate" } else { "joint" }
+        )),
         kinodyn::Error::OutOfReach { .. } => Some("check the target's units (bare numbers are metres and radians)".into()),
         kinodyn::Error::IkNotConverged { .. } => {
             Some("try more starts (--restarts 32), an --initial guess, or a --mask for fewer pose components".into())

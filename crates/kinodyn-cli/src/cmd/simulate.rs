@@ -512,12 +512,16 @@ impl Report<'_> {
             }
             s += &t.render();
         }
-        s += &format!(
-            "\nLengths in {}, angles in {}{}; forces in N and N m.\n",
-            d.length_unit,
-            d.angle_unit(),
-            if si { "" } else { " (--si for m and rad)" }
-        );
+        if model.uses_general_algorithms() {
+            s += "\nSI units, as the coordinates' columns say; forces in N and N m.\n";
+        } else {
+            s += &format!(
+                "\nLengths in {}, angles in {}{}; forces in N and N m.\n",
+                d.length_unit,
+                d.angle_unit(),
+                if si { "" } else { " (--si for m and rad)" }
+            );
+        }
         if let Some(path) = self.out {
             s += &format!(
                 "wrote {} samples ({} columns, SI) to {}\n",
@@ -559,15 +563,10 @@ impl Report<'_> {
     }
 }
 
-/// The joint whose velocity coordinate `v` is (a stop's joint: a
-/// one-coordinate joint).
+/// The joint of a stop event's velocity coordinate `v` (stops act on
+/// one-coordinate joints only).
 fn joint_of(model: &Model, v: usize) -> usize {
-    model
-        .joints()
-        .iter()
-        .enumerate()
-        .position(|(i, j)| j.mimic.is_none() && model.idx_v(i) == v)
-        .unwrap_or(0)
+    model.joint_of_velocity(v).unwrap_or(v)
 }
 
 /// The final state of a model with multi-coordinate joints: its

@@ -624,6 +624,7 @@ impl Model {
                 expected: self.nq,
                 got: n,
                 names: self.coordinate_names().join(", "),
+                per_coordinate: self.general,
             });
         }
         Ok(())
@@ -636,6 +637,7 @@ impl Model {
                 expected: self.nv,
                 got: n,
                 names: self.velocity_names().join(", "),
+                per_coordinate: self.general,
             });
         }
         Ok(())
@@ -758,12 +760,19 @@ impl Model {
         }
     }
 
+    /// The one-coordinate joint (no mimic) whose velocity is coordinate `v`.
+    pub fn joint_of_velocity(&self, v: usize) -> Option<usize> {
+        self.parts
+            .joints
+            .iter()
+            .enumerate()
+            .position(|(i, j)| j.mimic.is_none() && j.kind.is_scalar() && self.idx_v[i] == v)
+    }
+
     /// The configuration index of velocity coordinate `v`, when it is the
     /// one coordinate of a one-coordinate joint (whose rate it is).
     pub fn coordinate_of_velocity(&self, v: usize) -> Option<usize> {
-        self.parts.joints.iter().enumerate().find_map(|(i, j)| {
-            (j.mimic.is_none() && j.kind.is_scalar() && self.idx_v[i] == v).then(|| self.idx_q[i])
-        })
+        self.joint_of_velocity(v).map(|i| self.idx_q[i])
     }
 
     /// `q1 (-) q0`: the velocity that [`Model::integrate`] holds for unit

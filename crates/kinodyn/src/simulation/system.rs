@@ -97,12 +97,7 @@ impl<'m> RobotSystem<'m> {
     pub fn new(model: &'m Model) -> Result<Self> {
         crate::dynamics::check_mass(model)?;
         let joint_of = (0..model.nv())
-            .map(|v| {
-                let q = model.coordinate_of_velocity(v)?;
-                model.joints().iter().enumerate().position(|(i, j)| {
-                    j.mimic.is_none() && j.kind.is_scalar() && model.idx_q(i) == q
-                })
-            })
+            .map(|v| model.joint_of_velocity(v))
             .collect();
         Ok(RobotSystem {
             model,
@@ -131,7 +126,7 @@ impl MechanicalSystem for RobotSystem<'_> {
         self.model.normalize(q);
     }
     fn position_index(&self, j: usize) -> Option<usize> {
-        self.model.coordinate_of_velocity(j)
+        self.joint_of[j].map(|i| self.model.idx_q(i))
     }
     fn position_limits(&self, joint: usize) -> Option<(f64, f64)> {
         self.joint_of[joint].and_then(|i| self.model.joints()[i].limits.position)
